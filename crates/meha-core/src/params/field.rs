@@ -1,0 +1,190 @@
+//! The machinery shared by every parameter struct: a declared allowed range per field, and
+//! access by config key (what the grid explorer uses to set an axis value).
+
+use crate::error::ParamError;
+
+/// Static description of one numeric parameter: its config key, default and allowed range.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FieldSpec {
+    /// Config key, with the unit in its name (`lead_mm`).
+    pub key: &'static str,
+    /// Default (the thesis prototype's value).
+    pub default: f64,
+    /// Lower bound of the allowed range.
+    pub lo: f64,
+    /// Whether the lower bound is excluded (`value > lo`) rather than included (`value >= lo`).
+    pub lo_open: bool,
+    /// Upper bound (inclusive) of the allowed range.
+    pub hi: f64,
+    /// Whether the value must be a whole number (teeth, piston counts).
+    pub integer: bool,
+}
+
+impl FieldSpec {
+    /// The allowed range as text, e.g. `(0, 50]`.
+    pub fn range_text(&self) -> String {
+        let open = if self.lo_open { "(" } else { "[" };
+        let int = if self.integer { " whole number" } else { "" };
+        format!("{open}{}, {}]{int}", self.lo, self.hi)
+    }
+
+    /// Check one value against this field's range.
+    pub fn check(&self, section: &'static str, value: f64) -> Result<(), ParamError> {
+        let range = || self.range_text();
+        if !value.is_finite() {
+            return Err(ParamError::NotFinite {
+                section,
+                key: self.key,
+                value,
+                range: range(),
+            });
+        }
+        let below = if self.lo_open {
+            value <= self.lo
+        } else {
+            value < self.lo
+        };
+        if below || value > self.hi {
+            return Err(ParamError::OutOfRange {
+                section,
+                key: self.key,
+                value,
+                range: range(),
+            });
+        }
+        if self.integer && value.fract() != 0.0 {
+            return Err(ParamError::NotInteger {
+                section,
+                key: self.key,
+                value,
+                range: range(),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Nearest valid key to a misspelt one (for "did you mean" hints); `None` when nothing is close.
+pub fn suggest<'a>(key: &str, valid: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let mut best: Option<(&str, usize)> = None;
+    for v in valid {
+        let d = edit_distance(key, v);
+        if best.is_none_or(|(_, bd)| d < bd) {
+            best = Some((v, d));
+        }
+    }
+    best.filter(|&(v, d)| d <= (v.len().max(key.len()) / 3).max(2))
+        .map(|(v, _)| v)
+}
+
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut cur = vec![i + 1; b.len() + 1];
+        for (j, &cb) in b.iter().enumerate() {
+            let sub = prev[j] + usize::from(ca != cb);
+            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __lo_open {
+    (gt) => {
+        true
+    };
+    (ge) => {
+        false
+    };
+}
+
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __is_int {
+    (real) => {
+        false
+    };
+    (int) => {
+        true
+    };
+}
+
+/// Declare a plain-data parameter struct of `f64` fields with serde, defaults (the thesis
+/// prototype), allowed ranges and access by key. Each field is written
+/// `/// doc (unit, default)` `name: default, (gt|ge lo, hi, real|int);`.
+#[macro_export]
+macro_rules! param_struct {
+    (
+        $(#[$meta:meta])*
+        $name:ident, section = $section:literal {
+            $( $(#[doc = $doc:expr])* $field:ident : $default:expr, ($lk:ident $lo:expr, $hi:expr, $kind:ident) ; )*
+        }
+    ) => {
+        $(#[$meta])*
+        #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+        #[serde(deny_unknown_fields, default)]
+        pub struct $name {
+            $( $(#[doc = $doc])* pub $field: f64, )*
+        }
+
+        impl $name {
+            /// Config section name of this struct.
+            pub const SECTION: &'static str = $section;
+
+            /// Every field: key, default and allowed range.
+            pub const FIELDS: &'static [$crate::params::FieldSpec] = &[
+                $( $crate::params::FieldSpec {
+                    key: stringify!($field),
+                    default: $default,
+                    lo: $lo,
+                    lo_open: $crate::__lo_open!($lk),
+                    hi: $hi,
+                    integer: $crate::__is_int!($kind),
+                }, )*
+            ];
+
+            /// The thesis prototype's values (see `docs/MODEL.md`).
+            pub const fn prototype() -> Self {
+                Self { $( $field: $default, )* }
+            }
+
+            /// Value of a field by its config key.
+            pub fn get(&self, key: &str) -> Option<f64> {
+                match key {
+                    $( stringify!($field) => Some(self.$field), )*
+                    _ => None,
+                }
+            }
+
+            /// Set a field by its config key; `false` if there is no such key (the value is
+            /// not range-checked here: call [`Self::validate`]).
+            pub fn set(&mut self, key: &str, value: f64) -> bool {
+                match key {
+                    $( stringify!($field) => { self.$field = value; true } )*
+                    _ => false,
+                }
+            }
+
+            /// Check every field against its allowed range; the first violation is returned
+            /// with the section, key, value and range.
+            pub fn validate(&self) -> Result<(), $crate::error::ParamError> {
+                for spec in Self::FIELDS {
+                    // Every key of FIELDS is a field of Self: get() cannot miss.
+                    let v = self.get(spec.key).unwrap_or(f64::NAN);
+                    spec.check(Self::SECTION, v)?;
+                }
+                Ok(())
+            }
+        }
+
+        impl Default for $name {
+            fn default() -> Self {
+                Self::prototype()
+            }
+        }
+    };
+}

@@ -1,0 +1,1 @@
+//! Nonlinear plant of section 3.12 (to come).
