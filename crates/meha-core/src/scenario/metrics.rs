@@ -1,0 +1,41 @@
+//! Metrics of one simulated run. Scenario-specific metrics are `None` when they do not apply
+//! (a step has no phase lag), never NaN.
+
+use serde::Serialize;
+
+/// What a run reports. Units are in the names; angles are at the actuator output.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
+pub struct Metrics {
+    /// Step: 10–90 % rise time (s).
+    pub rise_time_s: Option<f64>,
+    /// Step: overshoot beyond the commanded value (deg at the output).
+    pub overshoot_deg: Option<f64>,
+    /// Step: overshoot in motor-encoder increments (3000 per motor revolution, sec. 6.1).
+    pub overshoot_increments: Option<f64>,
+    /// Step: settling time into the band documented in docs/MODEL.md (s).
+    pub settling_time_s: Option<f64>,
+    /// Step: error at the end of the run (deg).
+    pub steady_error_deg: Option<f64>,
+    /// Sine: output/command amplitude at the command frequency (–).
+    pub amplitude_ratio: Option<f64>,
+    /// Sine: phase lag of the output behind the command (deg, positive = lagging).
+    pub phase_lag_deg: Option<f64>,
+    /// RMS tracking error over the scored window (deg).
+    pub rms_error_deg: f64,
+    /// Largest absolute tracking error over the scored window (deg).
+    pub max_error_deg: f64,
+    /// Largest absolute motor current (A).
+    pub peak_current_a: f64,
+    /// Largest absolute motor voltage (V).
+    pub peak_voltage_v: f64,
+    /// Fraction of the scored window with the voltage or current at its limit (–).
+    pub saturated_fraction: f64,
+    /// Highest chamber pressure of any side of any MEHA (Pa, absolute).
+    pub peak_pressure_pa: f64,
+    /// Lowest chamber pressure of any side of any MEHA (Pa, absolute).
+    pub min_pressure_pa: f64,
+    /// Sine: electrical energy drawn per period by each active motor (J).
+    pub energy_per_period_j: Option<f64>,
+    /// Fault scenario: largest deviation from the fault-free response after t_fault (deg).
+    pub fault_deviation_deg: Option<f64>,
+}

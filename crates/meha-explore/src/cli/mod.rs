@@ -1,0 +1,14 @@
+//! The subcommands of the `meha-explore` binary.
+
+pub mod size;
+
+use std::io::Write as _;
+
+/// Write to stdout (a closed pipe is not an error worth a panic).
+pub fn print(s: &str) -> anyhow::Result<()> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(s.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        r => Ok(r?),
+    }
+}

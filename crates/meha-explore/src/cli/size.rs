@@ -1,0 +1,26 @@
+//! `meha-explore size DESIGN.toml [--json]`.
+
+use clap::Args;
+use std::path::PathBuf;
+
+/// Size one design and print the report.
+#[derive(Debug, Args)]
+pub struct SizeArgs {
+    /// Design file (any subset of keys; the rest are the prototype's).
+    pub design: PathBuf,
+    /// Print one JSON object instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Run the subcommand.
+pub fn run(args: &SizeArgs) -> anyhow::Result<()> {
+    let spec = meha_explore::load_spec(&args.design)?;
+    let sizing = meha_core::size(&spec)?;
+    let out = if args.json {
+        serde_json::to_string_pretty(&meha_explore::report::sizing_json(&sizing))? + "\n"
+    } else {
+        meha_explore::report::sizing_table(&sizing)
+    };
+    super::print(&out)
+}
