@@ -1,1 +1,33 @@
-//! placeholder
+//! # meha-py: `import meha`
+//!
+//! The native part (`meha._meha`) of the Python package `meha`: parameter classes, sizing,
+//! simulation, exploration and the Pareto filter, each a thin layer over meha-core and
+//! meha-explore. Arguments are converted while holding the GIL; the work runs with the GIL
+//! released ([`errors::detach`]) and long calls check for Ctrl-C between chunks. The
+//! pure-Python package (`python/meha/`) re-exports everything and adds the result classes and
+//! Dask support.
+
+pub mod convert;
+pub mod errors;
+pub mod params;
+pub mod sizing;
+pub mod spec;
+
+/// Native core of meha (import `meha`, not this module).
+#[pyo3::pymodule(name = "_meha")]
+mod meha_native {
+    use pyo3::prelude::*;
+
+    #[pymodule_export]
+    use crate::errors::{ConfigError, DesignError, MehaError, SimulationError};
+    #[pymodule_export]
+    use crate::params::{PyAero, PyDesign, PyFluid, PyLimits, PyLoad, PyMotor, PyRequirement};
+    #[pymodule_export]
+    use crate::sizing::{size, size_many};
+
+    #[pymodule_init]
+    fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {
+        m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+        Ok(())
+    }
+}
