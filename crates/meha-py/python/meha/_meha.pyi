@@ -1,0 +1,323 @@
+"""Type stub of meha's native module ``meha._meha`` (import ``meha``, not this module).
+
+Checked against the built module by ``tests/test_stub.py``: every name, every signature and
+every parameter class's field list must match.
+"""
+
+import os
+from collections.abc import Iterable, Mapping
+from typing import Any, ClassVar, TypedDict, final
+
+import numpy as np
+import numpy.typing as npt
+
+__all__ = [
+    "ConfigError",
+    "DesignError",
+    "MehaError",
+    "SimulationError",
+    "Aero",
+    "Design",
+    "Fluid",
+    "Limits",
+    "Load",
+    "Motor",
+    "Requirement",
+    "size",
+    "size_many",
+    "__version__",
+]
+
+__version__: str
+
+class MehaError(Exception):
+    """Base class of every error meha raises on purpose."""
+
+class ConfigError(MehaError):
+    """Unusable input: file, TOML, unknown key, wrong type, simulation/grid setting."""
+
+class DesignError(MehaError):
+    """A design parameter outside its allowed range, or contradicting another."""
+
+class SimulationError(MehaError):
+    """The simulation diverged, or dt exceeds the design's stability limit."""
+
+class _FieldInfo(TypedDict):
+    """One field of a parameter class (``Design.fields()[key]``)."""
+
+    default: float
+    min: float
+    max: float
+    min_exclusive: bool
+    integer: bool
+    range: str
+
+@final
+class Design:
+    """One MEHA design: transmission, pistons, lever, channels, accumulator, structure,
+    friction and leakage, in user units (``lead_mm``). Config section ``[design]``."""
+
+    section: ClassVar[str]
+    lead_mm: float
+    gear_ratio: float
+    motor_gear_teeth: float
+    idler_gear_teeth: float
+    idler_count: float
+    gear_module_mm: float
+    gear_face_width_mm: float
+    input_piston_mm: float
+    input_pistons_per_side: float
+    output_piston_mm: float
+    shaft_mm: float
+    lever_mm: float
+    neutral_length_mm: float
+    input_stroke_margin_mm: float
+    output_stroke_margin_mm: float
+    channel_length_mm: float
+    channel_mm: float
+    bypass_length_mm: float
+    bypass_mm: float
+    channel_loss_coefficient: float
+    bypass_loss_coefficient: float
+    accumulator_piston_mm: float
+    accumulator_spring_n_per_mm: float
+    accumulator_precompression_mm: float
+    accumulator_safety_factor: float
+    lever_breadth_mm: float
+    lever_height_mm: float
+    casing_wall_mm: float
+    ballscrew_shaft_mm: float
+    ballscrew_shaft_length_mm: float
+    nut_mass_g: float
+    steel_density_kg_per_m3: float
+    casing_density_kg_per_m3: float
+    input_static_friction_n: float
+    input_kinetic_friction_n: float
+    output_static_friction_n: float
+    output_kinetic_friction_n: float
+    stribeck_velocity_m_per_s: float
+    internal_leakage_m3_per_pa_s: float
+    external_leakage_m3_per_pa_s: float
+
+    def __new__(cls, **fields: float) -> Design:
+        """Keys not given keep the prototype's values; raises ConfigError / DesignError."""
+    @staticmethod
+    def prototype() -> Design:
+        """The thesis prototype's values."""
+    @staticmethod
+    def fields() -> dict[str, _FieldInfo]:
+        """Every field with its default and allowed range."""
+    def to_dict(self) -> dict[str, float]:
+        """Every field as ``{key: value}``."""
+    def replace(self, **changes: float) -> Design:
+        """A validated copy with some fields changed."""
+    def __dir__(self) -> list[str]: ...
+    def __getnewargs_ex__(self) -> tuple[tuple[()], dict[str, float]]: ...
+    def __eq__(self, value: object, /) -> bool: ...
+    def __ne__(self, value: object, /) -> bool: ...
+
+@final
+class Motor:
+    """The motor: Faulhaber 2232BX4 by default. Config section ``[motor]``."""
+
+    section: ClassVar[str]
+    resistance_ohm: float
+    inductance_h: float
+    torque_constant_nm_per_a: float
+    back_emf_v_s_per_rad: float
+    inertia_kg_m2: float
+    no_load_speed_rpm: float
+    mass_g: float
+    diameter_mm: float
+
+    def __new__(cls, **fields: float) -> Motor:
+        """Keys not given keep the prototype's values; raises ConfigError / DesignError."""
+    @staticmethod
+    def prototype() -> Motor:
+        """The thesis prototype's values."""
+    @staticmethod
+    def fields() -> dict[str, _FieldInfo]:
+        """Every field with its default and allowed range."""
+    def to_dict(self) -> dict[str, float]:
+        """Every field as ``{key: value}``."""
+    def replace(self, **changes: float) -> Motor:
+        """A validated copy with some fields changed."""
+    def __dir__(self) -> list[str]: ...
+    def __getnewargs_ex__(self) -> tuple[tuple[()], dict[str, float]]: ...
+    def __eq__(self, value: object, /) -> bool: ...
+    def __ne__(self, value: object, /) -> bool: ...
+
+@final
+class Fluid:
+    """The hydraulic fluid. Config section ``[fluid]``."""
+
+    section: ClassVar[str]
+    viscosity_pa_s: float
+    density_kg_per_m3: float
+    bulk_modulus_pa: float
+    thermal_expansion_per_k: float
+
+    def __new__(cls, **fields: float) -> Fluid:
+        """Keys not given keep the prototype's values; raises ConfigError / DesignError."""
+    @staticmethod
+    def prototype() -> Fluid:
+        """The thesis prototype's values."""
+    @staticmethod
+    def fields() -> dict[str, _FieldInfo]:
+        """Every field with its default and allowed range."""
+    def to_dict(self) -> dict[str, float]:
+        """Every field as ``{key: value}``."""
+    def replace(self, **changes: float) -> Fluid:
+        """A validated copy with some fields changed."""
+    def __dir__(self) -> list[str]: ...
+    def __getnewargs_ex__(self) -> tuple[tuple[()], dict[str, float]]: ...
+    def __eq__(self, value: object, /) -> bool: ...
+    def __ne__(self, value: object, /) -> bool: ...
+
+@final
+class Load:
+    """The load at the output: hinge-moment slope and surface inertia. Config section ``[load]``."""
+
+    section: ClassVar[str]
+    hinge_moment_slope_nm_per_deg: float
+    inertia_kg_m2: float
+
+    def __new__(cls, **fields: float) -> Load:
+        """Keys not given keep the prototype's values; raises ConfigError / DesignError."""
+    @staticmethod
+    def prototype() -> Load:
+        """The thesis prototype's values."""
+    @staticmethod
+    def fields() -> dict[str, _FieldInfo]:
+        """Every field with its default and allowed range."""
+    def to_dict(self) -> dict[str, float]:
+        """Every field as ``{key: value}``."""
+    def replace(self, **changes: float) -> Load:
+        """A validated copy with some fields changed."""
+    def __dir__(self) -> list[str]: ...
+    def __getnewargs_ex__(self) -> tuple[tuple[()], dict[str, float]]: ...
+    def __eq__(self, value: object, /) -> bool: ...
+    def __ne__(self, value: object, /) -> bool: ...
+
+@final
+class Aero:
+    """An aerodynamic control surface (eqs. 2-1..2-7); replaces ``Load.hinge_moment_slope_nm_per_deg``."""
+
+    section: ClassVar[str]
+    mach: float
+    speed_of_sound_m_per_s: float
+    air_density_kg_per_m3: float
+    surface_area_m2: float
+    aspect_ratio: float
+    mean_chord_m: float
+    hinge_line_m: float
+    angle_of_attack_deg: float
+
+    def __new__(cls, **fields: float) -> Aero:
+        """Keys not given keep the prototype's values; raises ConfigError / DesignError."""
+    @staticmethod
+    def prototype() -> Aero:
+        """The thesis prototype's values."""
+    @staticmethod
+    def fields() -> dict[str, _FieldInfo]:
+        """Every field with its default and allowed range."""
+    def to_dict(self) -> dict[str, float]:
+        """Every field as ``{key: value}``."""
+    def replace(self, **changes: float) -> Aero:
+        """A validated copy with some fields changed."""
+    def __dir__(self) -> list[str]: ...
+    def __getnewargs_ex__(self) -> tuple[tuple[()], dict[str, float]]: ...
+    def __eq__(self, value: object, /) -> bool: ...
+    def __ne__(self, value: object, /) -> bool: ...
+
+@final
+class Requirement:
+    """The required motion (+-20 deg at 3 Hz by default). Config section ``[requirement]``."""
+
+    section: ClassVar[str]
+    amplitude_deg: float
+    frequency_hz: float
+    design_reduction_ratio: float
+
+    def __new__(cls, **fields: float) -> Requirement:
+        """Keys not given keep the prototype's values; raises ConfigError / DesignError."""
+    @staticmethod
+    def prototype() -> Requirement:
+        """The thesis prototype's values."""
+    @staticmethod
+    def fields() -> dict[str, _FieldInfo]:
+        """Every field with its default and allowed range."""
+    def to_dict(self) -> dict[str, float]:
+        """Every field as ``{key: value}``."""
+    def replace(self, **changes: float) -> Requirement:
+        """A validated copy with some fields changed."""
+    def __dir__(self) -> list[str]: ...
+    def __getnewargs_ex__(self) -> tuple[tuple[()], dict[str, float]]: ...
+    def __eq__(self, value: object, /) -> bool: ...
+    def __ne__(self, value: object, /) -> bool: ...
+
+@final
+class Limits:
+    """Supply, component ratings, strength and temperature limits. Config section ``[limits]``."""
+
+    section: ClassVar[str]
+    supply_voltage_v: float
+    current_limit_a: float
+    ballscrew_static_load_n: float
+    ballscrew_dynamic_load_n: float
+    ballscrew_speed_limit_rpm: float
+    bearing_static_load_n: float
+    seal_pressure_mpa: float
+    casing_strength_mpa: float
+    lever_strength_mpa: float
+    gear_strength_mpa: float
+    min_contact_ratio: float
+    min_lever_mm: float
+    temperature_nominal_c: float
+    temperature_min_c: float
+    temperature_max_c: float
+
+    def __new__(cls, **fields: float) -> Limits:
+        """Keys not given keep the prototype's values; raises ConfigError / DesignError."""
+    @staticmethod
+    def prototype() -> Limits:
+        """The thesis prototype's values."""
+    @staticmethod
+    def fields() -> dict[str, _FieldInfo]:
+        """Every field with its default and allowed range."""
+    def to_dict(self) -> dict[str, float]:
+        """Every field as ``{key: value}``."""
+    def replace(self, **changes: float) -> Limits:
+        """A validated copy with some fields changed."""
+    def __dir__(self) -> list[str]: ...
+    def __getnewargs_ex__(self) -> tuple[tuple[()], dict[str, float]]: ...
+    def __eq__(self, value: object, /) -> bool: ...
+    def __ne__(self, value: object, /) -> bool: ...
+
+
+_DesignArg = Design | str | os.PathLike[str] | None
+
+def size(
+    design: _DesignArg = None,
+    *,
+    motor: Motor | None = None,
+    fluid: Fluid | None = None,
+    load: Load | None = None,
+    aero: Aero | None = None,
+    requirement: Requirement | None = None,
+    limits: Limits | None = None,
+) -> dict[str, Any]:
+    """Size one design: the object ``meha-explore size --json`` prints, as a dict."""
+
+def size_many(
+    designs: Iterable[Design] | Mapping[str, npt.ArrayLike],
+    *,
+    base: _DesignArg = None,
+    motor: Motor | None = None,
+    fluid: Fluid | None = None,
+    load: Load | None = None,
+    aero: Aero | None = None,
+    requirement: Requirement | None = None,
+    limits: Limits | None = None,
+) -> dict[str, Any]:
+    """Size many designs: numpy columns of every ``size()`` key, ``feasible``, ``violations``."""

@@ -1,0 +1,118 @@
+"""The parameter classes: construction, validation, round trips."""
+
+from __future__ import annotations
+
+import copy
+import math
+import pickle
+
+import pytest
+
+import meha
+
+CLASSES = [
+    meha.Design,
+    meha.Motor,
+    meha.Fluid,
+    meha.Load,
+    meha.Aero,
+    meha.Requirement,
+    meha.Limits,
+]
+
+
+def changed(cls: type) -> dict[str, float]:
+    """A valid non-prototype value for every field: the middle of its range (whole for
+    counts), kept consistent with the cross-field rules by starting from the defaults."""
+    out = {}
+    for key, info in cls.fields().items():
+        lo, hi, d = info["min"], info["max"], info["default"]
+        v = d + 1.0 if info["integer"] else d * 1.01 if d != 0 else (lo + hi) / 4
+        out[key] = min(max(v, lo), hi)
+
+    return out
+
+
+@pytest.mark.parametrize("cls", CLASSES, ids=lambda c: c.__name__)
+class TestRoundTrips:
+    def test_prototype_equals_defaults(self, cls: type) -> None:
+        p = cls.prototype()
+        assert p == cls()
+        assert p.to_dict() == {k: f["default"] for k, f in cls.fields().items()}
+        assert repr(p) == f"{cls.__name__}()"
+
+    def test_dict_round_trip(self, cls: type) -> None:
+        values = changed(cls)
+        p = cls(**values)
+        assert p.to_dict() == values
+        assert cls(**p.to_dict()) == p
+        assert p != cls.prototype()
+        for key, v in values.items():
+            assert getattr(p, key) == v
+            assert key in dir(p)
+
+    def test_replace_pickle_copy_repr(self, cls: type) -> None:
+        key, info = next(iter(cls.fields().items()))
+        v = info["default"] + 1.0 if info["integer"] else info["default"] * 1.5 + 0.25
+        v = min(v, info["max"])
+        p = cls.prototype().replace(**{key: v})
+        assert getattr(p, key) == v
+        assert cls.prototype() == cls()  # replace made a copy
+        for q in (pickle.loads(pickle.dumps(p)), copy.copy(p), copy.deepcopy(p)):
+            assert q == p and type(q) is cls
+        assert eval(repr(p), {cls.__name__: cls}) == p
+
+    def test_frozen(self, cls: type) -> None:
+        p = cls.prototype()
+        key = next(iter(cls.fields()))
+        with pytest.raises(AttributeError):
+            setattr(p, key, 1.0)
+
+    def test_unknown_key_is_config_error_with_hint(self, cls: type) -> None:
+        key = next(iter(cls.fields()))
+        with pytest.raises(meha.ConfigError, match=f"did you mean `{key}`"):
+            cls(**{key + "x": 1.0})
+        with pytest.raises(meha.ConfigError, match="unknown key"):
+            cls.prototype().replace(**{"zzzzzzzzzzzzzzzzzzzz": 1.0})
+
+    def test_wrong_type_is_config_error(self, cls: type) -> None:
+        key = next(iter(cls.fields()))
+        for bad in ("1.0", None, True, [1.0]):
+            with pytest.raises(meha.ConfigError, match=key):
+                cls(**{key: bad})
+
+    def test_out_of_range_is_design_error_naming_field_value_range(self, cls: type) -> None:
+        for key, info in cls.fields().items():
+            bad = info["max"] * 2 + 1
+            with pytest.raises(meha.DesignError) as e:
+                cls(**{key: bad})
+            msg = str(e.value)
+            assert key in msg and info["range"] in msg and f"[{cls.section}]" in msg
+            with pytest.raises(meha.DesignError, match="finite"):
+                cls(**{key: math.nan})
+
+
+def test_integer_fields_and_cross_field_rules() -> None:
+    with pytest.raises(meha.DesignError, match="whole number"):
+        meha.Design(motor_gear_teeth=12.5)
+    assert meha.Design(motor_gear_teeth=13).motor_gear_teeth == 13.0
+    with pytest.raises(meha.DesignError, match="static friction"):
+        meha.Design(input_kinetic_friction_n=500.0)
+    with pytest.raises(meha.DesignError, match="temperature"):
+        meha.Limits(temperature_min_c=60.0)
+    # DesignError and ConfigError are MehaErrors and distinct.
+    assert issubclass(meha.DesignError, meha.MehaError)
+    assert issubclass(meha.ConfigError, meha.MehaError)
+    assert issubclass(meha.SimulationError, meha.MehaError)
+    assert not issubclass(meha.DesignError, meha.ConfigError)
+
+
+def test_numpy_scalars_are_numbers() -> None:
+    import numpy as np
+    assert meha.Design(lever_mm=np.float32(25.0)).lever_mm == 25.0
+    assert meha.Design(motor_gear_teeth=np.int64(14)).motor_gear_teeth == 14.0
+
+
+def test_unknown_attribute() -> None:
+    with pytest.raises(AttributeError, match="did you mean `lever_mm`"):
+        meha.Design.prototype().lever_m  # noqa: B018
