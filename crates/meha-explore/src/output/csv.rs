@@ -1,0 +1,134 @@
+//! `designs.csv` and `pareto.csv`: one row per design, units in every header.
+//!
+//! Columns: `index`, every axis key (user units, as in the grid file), `status`, `reasons`
+//! (`; `-separated), every [`SIZING_OUTPUTS`] quantity (SI), every metric scored on the worst
+//! mode (`rms_error_deg`, …), then every metric per mode (`active_damped_rms_error_deg`, …).
+//! An objective's column is the column of its output name. Numbers are written in Rust's
+//! shortest round-trip form (`{:?}`), so a value read back is bitwise the value computed;
+//! a value that does not exist (not simulated, not applicable, not finite) is an empty cell.
+
+use crate::evaluate::{METRICS, OutputRef, Row, SIZING_OUTPUTS};
+use crate::grid::Grid;
+use std::io::Write;
+
+/// The header names, in column order.
+pub fn header(grid: &Grid) -> Vec<String> {
+    let mut h = vec!["index".to_owned()];
+    h.extend(grid.axes().iter().map(|a| a.key.to_owned()));
+    h.push("status".into());
+    h.push("reasons".into());
+    h.extend(SIZING_OUTPUTS.iter().map(|(n, _)| (*n).to_owned()));
+    h.extend(METRICS.iter().map(|(n, _, _)| (*n).to_owned()));
+    for m in grid.modes() {
+        h.extend(
+            METRICS
+                .iter()
+                .map(|(n, _, _)| format!("{}_{n}", m.column())),
+        );
+    }
+    h
+}
+
+/// The header line, newline-terminated.
+pub fn header_line(grid: &Grid) -> Vec<u8> {
+    let mut s = header(grid).join(",");
+    s.push('\n');
+    s.into_bytes()
+}
+
+fn num(out: &mut Vec<u8>, v: Option<f64>) {
+    out.push(b',');
+    if let Some(v) = v.filter(|v| v.is_finite()) {
+        let _ = write!(out, "{:?}", v + 0.0);
+    }
+}
+
+/// Append one row (newline-terminated) to `out`.
+pub fn write_row(grid: &Grid, row: &Row, out: &mut Vec<u8>) {
+    let _ = write!(out, "{}", row.index);
+    for v in grid.values_at(row.index).unwrap_or_default() {
+        num(out, Some(v));
+    }
+    let _ = write!(out, ",{},", row.status.name());
+    let reasons = row.reasons.join("; ");
+    if reasons.contains([',', '"', '\n', '\r']) {
+        out.push(b'"');
+        out.extend_from_slice(
+            reasons
+                .replace('"', "\"\"")
+                .replace(['\n', '\r'], " ")
+                .as_bytes(),
+        );
+        out.push(b'"');
+    } else {
+        out.extend_from_slice(reasons.as_bytes());
+    }
+    for i in 0..SIZING_OUTPUTS.len() {
+        num(out, row.output(OutputRef::Sizing(i)));
+    }
+    for i in 0..METRICS.len() {
+        num(out, row.output(OutputRef::Worst(i)));
+    }
+    for m in 0..grid.modes().len() {
+        for i in 0..METRICS.len() {
+            num(out, row.output(OutputRef::Mode(m, i)));
+        }
+    }
+    out.push(b'\n');
+}
+
+/// One column of [`columns`].
+#[derive(Debug, Clone, PartialEq)]
+pub enum Column {
+    /// Unsigned integers (`index`).
+    Index(Vec<u64>),
+    /// Numbers; NaN where the CSV cell is empty (numpy's missing value, never in a file).
+    Float(Vec<f64>),
+    /// Text (`status`, `reasons`).
+    Text(Vec<String>),
+}
+
+/// The CSV's columns for `rows`, by name and in the CSV's order: what the Python layer turns
+/// into numpy arrays / a DataFrame with exactly the CSV's column names.
+pub fn columns(grid: &Grid, rows: &[Row]) -> Vec<(String, Column)> {
+    let names = header(grid);
+    let mut cols: Vec<Column> = Vec::with_capacity(names.len());
+    cols.push(Column::Index(rows.iter().map(|r| r.index).collect()));
+    let values: Vec<Vec<f64>> = rows
+        .iter()
+        .map(|r| grid.values_at(r.index).unwrap_or_default())
+        .collect();
+    for a in 0..grid.axes().len() {
+        cols.push(Column::Float(
+            values
+                .iter()
+                .map(|v| v.get(a).copied().unwrap_or(f64::NAN))
+                .collect(),
+        ));
+    }
+    cols.push(Column::Text(
+        rows.iter().map(|r| r.status.name().to_owned()).collect(),
+    ));
+    cols.push(Column::Text(
+        rows.iter().map(|r| r.reasons.join("; ")).collect(),
+    ));
+    let float = |f: &dyn Fn(&Row) -> Option<f64>| {
+        Column::Float(
+            rows.iter()
+                .map(|r| f(r).filter(|v| v.is_finite()).unwrap_or(f64::NAN))
+                .collect(),
+        )
+    };
+    for i in 0..SIZING_OUTPUTS.len() {
+        cols.push(float(&|r| r.output(OutputRef::Sizing(i))));
+    }
+    for i in 0..METRICS.len() {
+        cols.push(float(&|r| r.output(OutputRef::Worst(i))));
+    }
+    for m in 0..grid.modes().len() {
+        for i in 0..METRICS.len() {
+            cols.push(float(&|r| r.output(OutputRef::Mode(m, i))));
+        }
+    }
+    names.into_iter().zip(cols).collect()
+}

@@ -1,0 +1,214 @@
+//! `summary.json`: what was run and what came out. Everything but the `run` object (threads,
+//! wall time, rates) is a function of the grid file and the evaluated range, so two runs of
+//! the same grid — any thread count, sharded and merged or not — agree on it byte for byte.
+
+use crate::error::ExploreError;
+use crate::evaluate::Status;
+use crate::grid::Grid;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Design count by status. `ok + infeasible + rejected + diverged + error` is the number of
+/// designs evaluated, always.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Counts {
+    /// Status `ok`.
+    pub ok: u64,
+    /// Status `infeasible`.
+    pub infeasible: u64,
+    /// Status `rejected`.
+    pub rejected: u64,
+    /// Status `diverged`.
+    pub diverged: u64,
+    /// Status `error`.
+    pub error: u64,
+}
+
+impl Counts {
+    /// Count one design.
+    pub fn add(&mut self, s: Status) {
+        *match s {
+            Status::Ok => &mut self.ok,
+            Status::Infeasible => &mut self.infeasible,
+            Status::Rejected => &mut self.rejected,
+            Status::Diverged => &mut self.diverged,
+            Status::Error => &mut self.error,
+        } += 1;
+    }
+
+    /// Add another count.
+    pub fn merge(&mut self, o: &Counts) {
+        self.ok += o.ok;
+        self.infeasible += o.infeasible;
+        self.rejected += o.rejected;
+        self.diverged += o.diverged;
+        self.error += o.error;
+    }
+
+    /// The sum over every status.
+    pub fn total(&self) -> u64 {
+        self.ok + self.infeasible + self.rejected + self.diverged + self.error
+    }
+}
+
+/// The grid a summary belongs to.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct GridInfo {
+    /// Grid name.
+    pub name: String,
+    /// The grid file as given on the command line.
+    pub file: String,
+    /// SHA-256 of the grid file.
+    pub sha256: String,
+    /// Number of designs in the whole grid.
+    pub designs: u64,
+    /// Axes as `section.key` and their lengths, in index order.
+    pub axes: Vec<(String, u64)>,
+}
+
+/// An objective and its direction.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ObjectiveInfo {
+    /// Output name.
+    pub name: String,
+    /// `"min"` or `"max"`.
+    pub direction: String,
+}
+
+/// A constraint as applied.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ConstraintInfo {
+    /// Output name.
+    pub output: String,
+    /// Lower bound.
+    pub min: Option<f64>,
+    /// Upper bound.
+    pub max: Option<f64>,
+}
+
+/// Run-specific figures: excluded when comparing runs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+pub struct RunInfo {
+    /// Worker threads (for a merge: `null`).
+    pub threads: Option<usize>,
+    /// Wall time (s); for a merge, the sum over the shards.
+    pub wall_time_s: f64,
+    /// Designs evaluated per second of wall time.
+    pub designs_per_s: f64,
+    /// Designs simulated per second of wall time.
+    pub simulated_designs_per_s: f64,
+    /// Number of shards merged (0 for a direct run).
+    pub merged_shards: u64,
+}
+
+/// The content of `summary.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// The meha version that wrote it.
+    pub meha_version: String,
+    /// `false` while the run is in progress or when it was interrupted.
+    pub complete: bool,
+    /// The grid.
+    pub grid: GridInfo,
+    /// `[k, n]` for `--shard k/n` (1-based), `null` for a whole run or a merge.
+    pub shard: Option<(u64, u64)>,
+    /// Evaluated index range `[start, end)`.
+    pub range: (u64, u64),
+    /// Design count by status; sums to `range.1 - range.0` when complete.
+    pub counts: Counts,
+    /// Designs that were simulated (in at least one mode).
+    pub simulated: u64,
+    /// Designs on the Pareto front (`pareto.csv` rows).
+    pub pareto_size: u64,
+    /// Objectives, in order.
+    pub objectives: Vec<ObjectiveInfo>,
+    /// Constraints applied (including the default bandwidth criterion).
+    pub constraints: Vec<ConstraintInfo>,
+    /// Simulated modes.
+    pub modes: Vec<String>,
+    /// Index of the thesis prototype in the grid, if it is on it.
+    pub prototype_index: Option<u64>,
+    /// Files written next to this one.
+    pub files: Vec<String>,
+    /// Timing (differs between runs).
+    pub run: RunInfo,
+}
+
+impl Summary {
+    /// A summary of nothing evaluated yet over `range` of `grid`.
+    pub fn new(grid: &Grid, shard: Option<(u64, u64)>, range: (u64, u64)) -> Summary {
+        Summary {
+            meha_version: env!("CARGO_PKG_VERSION").to_owned(),
+            complete: false,
+            grid: GridInfo {
+                name: grid.name().to_owned(),
+                file: grid.path().display().to_string(),
+                sha256: grid.sha256().to_owned(),
+                designs: grid.len(),
+                axes: grid
+                    .axes()
+                    .iter()
+                    .map(|a| (format!("{}.{}", a.section, a.key), a.values.len() as u64))
+                    .collect(),
+            },
+            shard,
+            range,
+            counts: Counts::default(),
+            simulated: 0,
+            pareto_size: 0,
+            objectives: grid
+                .objectives()
+                .iter()
+                .map(|o| ObjectiveInfo {
+                    name: o.name.clone(),
+                    direction: o.direction.name().to_owned(),
+                })
+                .collect(),
+            constraints: grid
+                .constraints()
+                .iter()
+                .map(|c| ConstraintInfo {
+                    output: c.output.clone(),
+                    min: c.min,
+                    max: c.max,
+                })
+                .collect(),
+            modes: grid.modes().iter().map(|m| m.name().to_owned()).collect(),
+            prototype_index: grid.prototype_index(),
+            files: Vec::new(),
+            run: RunInfo::default(),
+        }
+    }
+
+    /// Pretty JSON, newline-terminated (non-finite timing figures become 0).
+    pub fn to_json(&self) -> String {
+        let mut s = self.clone();
+        for v in [
+            &mut s.run.wall_time_s,
+            &mut s.run.designs_per_s,
+            &mut s.run.simulated_designs_per_s,
+        ] {
+            if !v.is_finite() {
+                *v = 0.0;
+            }
+        }
+        serde_json::to_string_pretty(&s).unwrap_or_default() + "\n"
+    }
+
+    /// Write `dir/summary.json` atomically (temp file + rename).
+    pub fn write(&self, dir: &Path) -> Result<(), ExploreError> {
+        let path = dir.join("summary.json");
+        let tmp = dir.join(".summary.json.tmp");
+        std::fs::write(&tmp, self.to_json()).map_err(ExploreError::io(&tmp))?;
+        std::fs::rename(&tmp, &path).map_err(ExploreError::io(&path))
+    }
+
+    /// Read `dir/summary.json`.
+    pub fn read(dir: &Path) -> Result<Summary, ExploreError> {
+        let path = dir.join("summary.json");
+        let text = std::fs::read_to_string(&path).map_err(ExploreError::io(&path))?;
+        serde_json::from_str(&text).map_err(|e| {
+            ExploreError::Refused(format!("{}: not a meha summary: {e}", path.display()))
+        })
+    }
+}

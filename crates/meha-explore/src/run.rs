@@ -1,0 +1,508 @@
+//! Running a grid: fixed-size index chunks evaluated in parallel with rayon, written in index
+//! order, so the output is byte-identical for any thread count.
+//!
+//! Memory does not grow with the grid: a batch of chunks is evaluated, its rows are formatted
+//! (in parallel, inside the chunk), then appended whole to `designs.csv` in chunk order and
+//! dropped. The Pareto front is kept incrementally — front(A ∪ B) = front(front(A) ∪ front(B))
+//! — so only the front's rows, a bounded sample of `ok` designs for the plot and the counts
+//! stay in memory. Because whole chunks are appended in index order, an interrupted run's
+//! `designs.csv` is always a prefix of the full one at a chunk boundary (the basis for resume).
+
+use crate::error::ExploreError;
+use crate::evaluate::{Evaluator, OutputRef, Row, Status};
+use crate::grid::{Direction, Grid};
+use crate::output::{self, Counts, PlotData, Summary, csv as out_csv};
+use crate::pareto;
+use rayon::prelude::*;
+use std::io::Write;
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+/// Designs per chunk: the unit of parallel work and of writing. Fixed (never derived from
+/// the thread count) so that nothing about the output depends on scheduling.
+pub const CHUNK: u64 = 1024;
+
+/// Chunks evaluated between two writes.
+const BATCH_CHUNKS: usize = 64;
+
+/// Largest number of `ok` designs sampled for the plot's cloud.
+pub const CLOUD_POINTS: u64 = 20_000;
+
+/// Default cap on the designs of one run without `--yes`.
+pub const DEFAULT_MAX_DESIGNS: u64 = 10_000_000;
+
+/// How to run a grid to disk.
+#[derive(Debug, Clone)]
+#[allow(clippy::struct_excessive_bools)] // independent switches, each a CLI flag
+pub struct RunOptions {
+    /// Output directory (created if needed).
+    pub out_dir: PathBuf,
+    /// Worker threads; 0 = one per core.
+    pub threads: usize,
+    /// Write `designs.csv` (every design). `pareto.csv`, `summary.json`, `pareto.svg` are
+    /// always written.
+    pub designs_csv: bool,
+    /// Draw a progress bar on stderr (the binary sets it when stderr is a terminal and
+    /// `--quiet` is not given).
+    pub progress: bool,
+    /// Overwrite an output directory that holds a different run.
+    pub force: bool,
+    /// Designs allowed without `yes`.
+    pub max_designs: u64,
+    /// Allow more than `max_designs`.
+    pub yes: bool,
+    /// `Some((k, n))`: evaluate only the k-th (1-based) of n contiguous index ranges.
+    pub shard: Option<(u64, u64)>,
+    /// Set to stop after the batch in flight (Ctrl-C): the outputs are flushed, the summary
+    /// is marked incomplete and [`ExploreError::Interrupted`] is returned.
+    pub cancel: Option<Arc<AtomicBool>>,
+}
+
+impl RunOptions {
+    /// Defaults: every core, `designs.csv` on, no progress bar, no force, the default cap.
+    pub fn new(out_dir: impl Into<PathBuf>) -> RunOptions {
+        RunOptions {
+            out_dir: out_dir.into(),
+            threads: 0,
+            designs_csv: true,
+            progress: false,
+            force: false,
+            max_designs: DEFAULT_MAX_DESIGNS,
+            yes: false,
+            shard: None,
+            cancel: None,
+        }
+    }
+}
+
+/// `meha-out/<grid name>/` or the grid's `[output] directory`; a shard's default is the
+/// `shard-K-of-N/` directory inside it.
+pub fn default_out_dir(grid: &Grid, shard: Option<(u64, u64)>) -> PathBuf {
+    let base = grid
+        .output()
+        .directory
+        .clone()
+        .unwrap_or_else(|| Path::new("meha-out").join(grid.name()));
+    match shard {
+        Some((k, n)) => base.join(format!("shard-{k}-of-{n}")),
+        None => base,
+    }
+}
+
+/// Index range `[start, end)` of shard `k` (1-based) of `n` over `len` designs.
+pub fn shard_range(len: u64, k: u64, n: u64) -> Result<Range<u64>, ExploreError> {
+    if n == 0 || k == 0 || k > n {
+        return Err(ExploreError::Refused(format!(
+            "--shard {k}/{n}: K must be in 1..=N and N at least 1"
+        )));
+    }
+    let at = |i: u64| (u128::from(len) * u128::from(i) / u128::from(n)) as u64;
+    Ok(at(k - 1)..at(k))
+}
+
+fn pool(threads: usize) -> Result<rayon::ThreadPool, ExploreError> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| ExploreError::Refused(format!("cannot start {threads} threads: {e}")))
+}
+
+fn chunks(range: &Range<u64>) -> Vec<Range<u64>> {
+    let mut v = Vec::new();
+    let mut s = range.start;
+    while s < range.end {
+        let e = (s + CHUNK).min(range.end);
+        v.push(s..e);
+        s = e;
+    }
+    v
+}
+
+/// Evaluate `range` of `grid` in memory on `threads` threads (0 = one per core), rows in
+/// index order; the same rows for any thread count. For Dask-style chunked use from Python.
+pub fn evaluate_range(
+    grid: &Grid,
+    range: Range<u64>,
+    threads: usize,
+) -> Result<Vec<Row>, ExploreError> {
+    if range.end > grid.len() || range.start > range.end {
+        return Err(ExploreError::IndexOutOfRange {
+            index: range.end.max(range.start),
+            len: grid.len(),
+        });
+    }
+    let ev = Evaluator::new(grid);
+    let parts: Vec<Vec<Row>> = pool(threads)?.install(|| {
+        chunks(&range)
+            .into_par_iter()
+            .map(|c| c.map(|i| ev.evaluate(i)).collect())
+            .collect()
+    });
+    Ok(parts.into_iter().flatten().collect())
+}
+
+/// A front member with its formatted CSV line.
+#[derive(Debug, Clone)]
+pub(crate) struct FrontEntry {
+    pub(crate) index: u64,
+    pub(crate) objectives: Vec<f64>,
+    pub(crate) line: Vec<u8>,
+}
+
+/// front(entries), keeping index order.
+pub(crate) fn reduce_front(entries: Vec<FrontEntry>, maximize: &[bool]) -> Vec<FrontEntry> {
+    if entries.len() <= 1 {
+        return entries;
+    }
+    let flat: Vec<f64> = entries
+        .iter()
+        .flat_map(|e| e.objectives.iter().copied())
+        .collect();
+    let keep = pareto::front(&flat, maximize);
+    let mut entries: Vec<Option<FrontEntry>> = entries.into_iter().map(Some).collect();
+    keep.into_iter().filter_map(|i| entries[i].take()).collect()
+}
+
+/// Sort the final front by the first objective (ascending), then index.
+pub(crate) fn sort_front(front: &mut [FrontEntry]) {
+    front.sort_by(|a, b| {
+        a.objectives[0]
+            .total_cmp(&b.objectives[0])
+            .then(a.index.cmp(&b.index))
+    });
+}
+
+/// Stride of the deterministic cloud sample over a grid of `len` designs.
+pub(crate) fn cloud_stride(len: u64) -> u64 {
+    len.div_ceil(CLOUD_POINTS).max(1)
+}
+
+struct ChunkOut {
+    bytes: Vec<u8>,
+    counts: Counts,
+    simulated: u64,
+    front: Vec<FrontEntry>,
+    cloud: Vec<(u64, f64, f64)>,
+    prototype: Option<(f64, f64)>,
+}
+
+struct Ctx<'g> {
+    grid: &'g Grid,
+    ev: Evaluator<'g>,
+    maximize: Vec<bool>,
+    plot_refs: Option<(OutputRef, OutputRef)>,
+    stride: u64,
+    prototype: Option<u64>,
+    designs_csv: bool,
+}
+
+impl Ctx<'_> {
+    fn chunk(&self, r: Range<u64>) -> ChunkOut {
+        let mut out = ChunkOut {
+            bytes: Vec::with_capacity(if self.designs_csv {
+                1200 * CHUNK as usize
+            } else {
+                0
+            }),
+            counts: Counts::default(),
+            simulated: 0,
+            front: Vec::new(),
+            cloud: Vec::new(),
+            prototype: None,
+        };
+        for i in r {
+            let row = self.ev.evaluate(i);
+            out.counts.add(row.status);
+            if row.metrics.iter().any(Option::is_some) {
+                out.simulated += 1;
+            }
+            if self.designs_csv {
+                out_csv::write_row(self.grid, &row, &mut out.bytes);
+            }
+            if let Some((rx, ry)) = self.plot_refs {
+                let xy = || Some((row.output(rx)?, row.output(ry)?));
+                if Some(i) == self.prototype {
+                    out.prototype = xy().filter(|(x, y)| x.is_finite() && y.is_finite());
+                }
+                if row.status == Status::Ok && i % self.stride == 0 {
+                    if let Some((x, y)) = xy() {
+                        out.cloud.push((i, x, y));
+                    }
+                }
+            }
+            if row.status == Status::Ok {
+                if let Some(obj) = row.objectives.clone() {
+                    let mut line = Vec::new();
+                    out_csv::write_row(self.grid, &row, &mut line);
+                    out.front.push(FrontEntry {
+                        index: i,
+                        objectives: obj,
+                        line,
+                    });
+                }
+            }
+        }
+        out.front = reduce_front(std::mem::take(&mut out.front), &self.maximize);
+        out
+    }
+}
+
+/// Refuse an output directory that holds a different run (unless `force`), create it, and
+/// clear the files of a previous run of the same grid.
+fn prepare_dir(
+    dir: &Path,
+    grid: &Grid,
+    opts: &RunOptions,
+    range: &Range<u64>,
+) -> Result<(), ExploreError> {
+    let ours = [
+        output::DESIGNS_CSV,
+        output::PARETO_CSV,
+        output::SUMMARY_JSON,
+        output::PARETO_SVG,
+        output::SHARD_JSON,
+    ];
+    if dir.exists() && !opts.force {
+        if !dir.is_dir() {
+            return Err(ExploreError::Refused(format!(
+                "output path {} exists and is not a directory",
+                dir.display()
+            )));
+        }
+        if dir.join(output::SUMMARY_JSON).exists() {
+            let same = Summary::read(dir).ok().filter(|s| {
+                s.grid.sha256 == grid.sha256()
+                    && s.shard == opts.shard
+                    && s.range == (range.start, range.end)
+            });
+            if same.is_none() {
+                return Err(ExploreError::Refused(format!(
+                    "output directory {} holds a different run (another grid file, shard or \
+                     version); choose another --out or pass --force to overwrite it",
+                    dir.display()
+                )));
+            }
+        } else if let Some(f) = ours.iter().find(|f| dir.join(f).exists()) {
+            return Err(ExploreError::Refused(format!(
+                "output directory {} holds {f} but no summary.json (not a meha run, or a \
+                 damaged one); choose another --out or pass --force",
+                dir.display()
+            )));
+        }
+    }
+    std::fs::create_dir_all(dir).map_err(|e| {
+        ExploreError::Refused(format!(
+            "cannot create output directory {}: {e}",
+            dir.display()
+        ))
+    })?;
+    for f in ours {
+        let p = dir.join(f);
+        if p.exists() {
+            std::fs::remove_file(&p).map_err(|e| {
+                ExploreError::Refused(format!("cannot replace {}: {e}", p.display()))
+            })?;
+        }
+    }
+    Ok(())
+}
+
+/// Shard-local plot data, stored as `shard.json` so that `merge` can redraw the plot.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub(crate) struct ShardData {
+    pub(crate) cloud: Vec<(u64, f64, f64)>,
+    pub(crate) prototype: Option<(f64, f64)>,
+}
+
+/// Evaluate a grid (or one shard of it) to disk: `designs.csv` (unless turned off),
+/// `pareto.csv`, `summary.json`, `pareto.svg` (with two or more objectives) and, for a
+/// shard, `shard.json`. Every check (cap, directory) happens before any file is written.
+pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
+    let t0 = Instant::now();
+    let range = match opts.shard {
+        Some((k, n)) => shard_range(grid.len(), k, n)?,
+        None => 0..grid.len(),
+    };
+    let count = range.end - range.start;
+    if count > opts.max_designs && !opts.yes {
+        return Err(ExploreError::Refused(format!(
+            "{count} designs is more than the cap of {} without --yes (a grid of {} designs: \
+             check the axes, or pass --yes, --max-designs N or --shard K/N)",
+            opts.max_designs,
+            grid.len()
+        )));
+    }
+    let pool = pool(opts.threads)?;
+    let dir = &opts.out_dir;
+    prepare_dir(dir, grid, opts, &range)?;
+    let mut summary = Summary::new(grid, opts.shard, (range.start, range.end));
+    summary.write(dir).map_err(|e| {
+        ExploreError::Refused(format!(
+            "output directory {} is not writable: {e}",
+            dir.display()
+        ))
+    })?;
+
+    let maximize: Vec<bool> = grid
+        .objectives()
+        .iter()
+        .map(|o| o.direction == Direction::Max)
+        .collect();
+    let plot_refs = (grid.objectives().len() >= 2).then(|| {
+        let r = |i: usize| {
+            OutputRef::resolve(&grid.objectives()[i].name, grid.modes())
+                .unwrap_or(OutputRef::Sizing(0))
+        };
+        (r(0), r(1))
+    });
+    let designs_csv = opts.designs_csv && grid.output().designs_csv;
+    let ctx = Ctx {
+        grid,
+        ev: Evaluator::new(grid),
+        maximize: maximize.clone(),
+        plot_refs,
+        stride: cloud_stride(grid.len()),
+        prototype: grid.prototype_index(),
+        designs_csv,
+    };
+
+    let designs_path = dir.join(output::DESIGNS_CSV);
+    let mut designs = if designs_csv {
+        let f = std::fs::File::create(&designs_path).map_err(ExploreError::io(&designs_path))?;
+        let mut w = std::io::BufWriter::with_capacity(1 << 20, f);
+        w.write_all(&out_csv::header_line(grid))
+            .map_err(ExploreError::io(&designs_path))?;
+        Some(w)
+    } else {
+        None
+    };
+
+    let bar = opts.progress.then(|| {
+        let b = indicatif::ProgressBar::with_draw_target(
+            Some(count),
+            indicatif::ProgressDrawTarget::stderr(),
+        );
+        if let Ok(style) = indicatif::ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:40}] {human_pos}/{human_len} designs  {per_sec}  ETA {eta}",
+        ) {
+            b.set_style(style.progress_chars("=> "));
+        }
+        b
+    });
+
+    let all = chunks(&range);
+    let mut front: Vec<FrontEntry> = Vec::new();
+    let mut plot = PlotData {
+        x_name: grid
+            .objectives()
+            .first()
+            .map(|o| o.name.clone())
+            .unwrap_or_default(),
+        y_name: grid
+            .objectives()
+            .get(1)
+            .map(|o| o.name.clone())
+            .unwrap_or_default(),
+        ..PlotData::default()
+    };
+    let mut interrupted = false;
+    for batch in all.chunks(BATCH_CHUNKS) {
+        if opts
+            .cancel
+            .as_ref()
+            .is_some_and(|c| c.load(Ordering::SeqCst))
+        {
+            interrupted = true;
+            break;
+        }
+        let outs: Vec<ChunkOut> =
+            pool.install(|| batch.par_iter().map(|c| ctx.chunk(c.clone())).collect());
+        let mut candidates = std::mem::take(&mut front);
+        for o in outs {
+            if let Some(w) = designs.as_mut() {
+                w.write_all(&o.bytes)
+                    .map_err(ExploreError::io(&designs_path))?;
+            }
+            summary.counts.merge(&o.counts);
+            summary.simulated += o.simulated;
+            candidates.extend(o.front);
+            plot.cloud.extend(o.cloud);
+            if o.prototype.is_some() {
+                plot.prototype = o.prototype;
+            }
+            if let Some(b) = &bar {
+                b.inc(o.counts.total());
+            }
+        }
+        front = reduce_front(candidates, &maximize);
+    }
+    if let Some(mut w) = designs.take() {
+        w.flush().map_err(ExploreError::io(&designs_path))?;
+    }
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    sort_front(&mut front);
+    let mut files = Vec::new();
+    if designs_csv {
+        files.push(output::DESIGNS_CSV.to_owned());
+    }
+    write_pareto(dir, grid, &front)?;
+    files.push(output::PARETO_CSV.to_owned());
+    plot.front = front
+        .iter()
+        .filter_map(|e| Some((*e.objectives.first()?, *e.objectives.get(1)?)))
+        .collect();
+    if opts.shard.is_some() {
+        let data = ShardData {
+            cloud: plot.cloud.clone(),
+            prototype: plot.prototype,
+        };
+        let p = dir.join(output::SHARD_JSON);
+        std::fs::write(&p, serde_json::to_string(&data).unwrap_or_default() + "\n")
+            .map_err(ExploreError::io(&p))?;
+        files.push(output::SHARD_JSON.to_owned());
+    }
+    if let Some(svg) = output::plot::render(&plot) {
+        let p = dir.join(output::PARETO_SVG);
+        std::fs::write(&p, svg).map_err(ExploreError::io(&p))?;
+        files.push(output::PARETO_SVG.to_owned());
+    }
+    files.push(output::SUMMARY_JSON.to_owned());
+    summary.files = files;
+    summary.pareto_size = front.len() as u64;
+    summary.complete = !interrupted;
+    let wall = t0.elapsed().as_secs_f64();
+    summary.run = output::summary::RunInfo {
+        threads: Some(pool.current_num_threads()),
+        wall_time_s: wall,
+        designs_per_s: summary.counts.total() as f64 / wall,
+        simulated_designs_per_s: summary.simulated as f64 / wall,
+        merged_shards: 0,
+    };
+    summary.write(dir)?;
+    if interrupted {
+        return Err(ExploreError::Interrupted {
+            done: summary.counts.total(),
+            total: count,
+        });
+    }
+    Ok(summary)
+}
+
+/// Write `pareto.csv` from sorted front entries.
+pub(crate) fn write_pareto(
+    dir: &Path,
+    grid: &Grid,
+    front: &[FrontEntry],
+) -> Result<(), ExploreError> {
+    let p = dir.join(output::PARETO_CSV);
+    let mut bytes = out_csv::header_line(grid);
+    for e in front {
+        bytes.extend_from_slice(&e.line);
+    }
+    std::fs::write(&p, bytes).map_err(ExploreError::io(&p))
+}
