@@ -7,29 +7,47 @@ use std::process::ExitCode;
 
 /// Design-space explorer for Miniature Electro-Hydrostatic Actuators.
 #[derive(Debug, Parser)]
-#[command(name = "meha-explore", version, about)]
+#[command(
+    name = "meha-explore",
+    version,
+    about,
+    args_conflicts_with_subcommands = true,
+    subcommand_negates_reqs = true
+)]
 struct Cli {
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
+    /// Default command: explore a grid.
+    #[command(flatten)]
+    explore: cli::explore::ExploreArgs,
 }
 
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Size one design: every derived quantity of the thesis chapters 3–4 and its feasibility.
     Size(cli::size::SizeArgs),
+    /// Combine `--shard K/N` output directories into the files of a single run.
+    Merge(cli::merge::MergeArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
-        Command::Size(a) => cli::size::run(a),
+        Some(Command::Size(a)) => cli::size::run(a),
+        Some(Command::Merge(a)) => cli::merge::run(a),
+        None => cli::explore::run(&cli.explore),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
-            // Bad input (config, parameter ranges) is exit code 2.
-            ExitCode::from(2)
+            // Bad input (config, parameter ranges, refused runs) is exit code 2; a failure
+            // while running (I/O) is 1; an interrupted run 130.
+            match e.downcast_ref::<meha_explore::ExploreError>() {
+                Some(meha_explore::ExploreError::Interrupted { .. }) => ExitCode::from(130),
+                Some(x) if !x.is_bad_input() => ExitCode::from(1),
+                _ => ExitCode::from(2),
+            }
         }
     }
 }

@@ -1,5 +1,7 @@
 //! The subcommands of the `meha-explore` binary.
 
+pub mod explore;
+pub mod merge;
 pub mod size;
 
 use std::io::Write as _;
