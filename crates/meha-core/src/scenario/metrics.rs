@@ -38,4 +38,6 @@ pub struct Metrics {
     pub energy_per_period_j: Option<f64>,
     /// Fault scenario: largest deviation from the fault-free response after t_fault (deg).
     pub fault_deviation_deg: Option<f64>,
+    /// The fixed step actually used (s).
+    pub dt_s: f64,
 }

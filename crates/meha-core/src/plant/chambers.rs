@@ -1,0 +1,80 @@
+//! Chamber pressures of one side each (eqs. 3-52..3-56, with the P_B correction of 3-56),
+//! the algebraic channel drop (sec. 3.12: "a polynomial function of the flow rate") and the
+//! internal/external leakage (eqs. 3-53, 3-54).
+
+/// Hydraulic constants of one MEHA's closed circuit (SI).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Circuit {
+    /// Fluid volume of one side at neutral V_o (m³), `Sizing::side_volume_m3`.
+    pub side_volume: f64,
+    /// Bulk modulus B_o (Pa).
+    pub bulk_modulus: f64,
+    /// Total input-piston area of one side, the 2A_ip of eqs. 3-49, 3-50, 3-55 (m²).
+    pub area_input: f64,
+    /// Output-piston annulus A (m²).
+    pub area_output: f64,
+    /// Laminar (Pa·s/m³) and quadratic (Pa·s²/m⁶) coefficients of one connecting channel.
+    pub channel_r: f64,
+    /// See `channel_r`.
+    pub channel_k: f64,
+    /// Internal leakage coefficient C_lossi (m³/(Pa·s)), eq. 3-53.
+    pub internal_leakage: f64,
+    /// External leakage coefficient C_losse (m³/(Pa·s)), eq. 3-54.
+    pub external_leakage: f64,
+}
+
+/// Channel drop Δp(Q) = R Q + K Q|Q| (Pa), the laminar term of eq. 3-31 plus the CFD term.
+#[inline]
+pub fn channel_drop(r: f64, k: f64, q: f64) -> f64 {
+    crate::sizing::channels::pressure_drop(r, k, q)
+}
+
+/// Flows of one step (m³/s) for the energy budget.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Flows {
+    /// Internal leakage A → B, eq. 3-53.
+    pub internal: f64,
+    /// External leakage of side A and side B into the accumulator, eq. 3-54 (3-56 with P_B).
+    pub external_a: f64,
+    /// See `external_a`.
+    pub external_b: f64,
+}
+
+impl Circuit {
+    /// Instantaneous volumes (V_A, V_B) for output-piston displacement `x` and nut position
+    /// `x_ip` (m): V_o + A x − 2A_ip x_ip and V_o − A x + 2A_ip x_ip (eqs. 3-55, 3-56).
+    #[inline]
+    pub fn volumes(&self, x: f64, x_ip: f64) -> (f64, f64) {
+        let dv = self.area_output * x - self.area_input * x_ip;
+        (self.side_volume + dv, self.side_volume - dv)
+    }
+
+    /// Advance (P_A, P_B) over `dt` with nut speed `v_nut` and output-piston speed `v_out`
+    /// (m/s), volumes `va`, `vb`, accumulator pressure `p_acc` (explicit in the leakage
+    /// terms, whose time constants are hours). Eqs. 3-52..3-56, the external leakage of
+    /// side B using P_B (the printed P_A is a slip).
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    pub fn advance(
+        &self,
+        p_a: f64,
+        p_b: f64,
+        v_nut: f64,
+        v_out: f64,
+        va: f64,
+        vb: f64,
+        p_acc: f64,
+        dt: f64,
+    ) -> (f64, f64, Flows) {
+        let q_in = self.area_input * v_nut; // eq. 3-49
+        let q_op = self.area_output * v_out; // eq. 3-52
+        let fl = Flows {
+            internal: self.internal_leakage * (p_a - p_b), // eq. 3-53
+            external_a: self.external_leakage * (p_a - p_acc), // eq. 3-54
+            external_b: self.external_leakage * (p_b - p_acc), // eq. 3-56 corrected
+        };
+        let pa = p_a + dt * self.bulk_modulus / va * (q_in - q_op - fl.external_a - fl.internal); // eq. 3-55
+        let pb = p_b + dt * self.bulk_modulus / vb * (-q_in + q_op - fl.external_b + fl.internal); // eq. 3-56
+        (pa, pb, fl)
+    }
+}

@@ -1,0 +1,109 @@
+//! The motor controller's cascade (Fig. 3-10): outer position loop on the motor angle, inner
+//! speed PI, both clamped, with conditional-integration anti-windup.
+
+use serde::{Deserialize, Serialize};
+
+/// Gains in SI.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Gains {
+    /// Position-loop proportional gain K_p,pos on motor angle (1/s).
+    pub kp_position: f64,
+    /// Position-loop integral gain K_i,pos (1/s², default 0).
+    pub ki_position: f64,
+    /// Speed-loop proportional gain K_p,ω (V·s/rad).
+    pub kp_speed: f64,
+    /// Speed-loop integral gain K_i,ω (V/rad).
+    pub ki_speed: f64,
+}
+
+/// Closed speed-loop bandwidth of the `auto` rule (rad/s): matches the prototype's no-load
+/// gains of SEED-NOTES (0.04 V·s/rad), which reproduce Table 6-7.
+pub const AUTO_SPEED_BANDWIDTH: f64 = 300.0;
+/// Position-loop bandwidth over speed-loop bandwidth of the `auto` rule (–).
+pub const AUTO_POSITION_RATIO: f64 = 1.0 / 3.0;
+/// PI zero of the speed loop over its bandwidth (–).
+pub const AUTO_INTEGRAL_RATIO: f64 = 0.5;
+
+impl Gains {
+    /// The `auto` rule (docs/MODEL.md): place the closed speed-loop pole of the rigid
+    /// motor + reflected load (J ω̇ = K_t (V − K_m ω)/R) at ω_s = 300 rad/s:
+    /// K_p,ω = ω_s J R / K_t − K_m (≥ 0), K_i,ω = K_p,ω ω_s / 2, K_p,pos = ω_s / 3, K_i,pos = 0.
+    /// `inertia` is the total inertia at one motor (kg·m²): rotor + transmission + its share
+    /// of the load and output pistons over N².
+    pub fn auto(inertia: f64, resistance: f64, kt: f64, ke: f64) -> Self {
+        let w = AUTO_SPEED_BANDWIDTH;
+        let kp = (w * inertia * resistance / kt - ke).max(0.1 * ke);
+        Self {
+            kp_position: w * AUTO_POSITION_RATIO,
+            ki_position: 0.0,
+            kp_speed: kp,
+            ki_speed: kp * w * AUTO_INTEGRAL_RATIO,
+        }
+    }
+}
+
+/// Controller state.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ControllerState {
+    /// Position-loop integrator (rad/s).
+    pub int_position: f64,
+    /// Speed-loop integrator (V).
+    pub int_speed: f64,
+}
+
+/// Limits the controller output respects.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControlLimits {
+    /// Motor speed limit (rad/s), `Sizing::motor_speed_limit_rad_per_s`.
+    pub speed: f64,
+    /// Supply voltage (V).
+    pub voltage: f64,
+}
+
+impl ControllerState {
+    /// One controller sample: returns (speed command, voltage demand, voltage saturated).
+    /// The speed integrator is updated later by [`ControllerState::integrate`] once the
+    /// current limit is known (anti-windup needs both).
+    #[inline]
+    pub fn output(
+        &self,
+        g: &Gains,
+        lim: &ControlLimits,
+        theta_cmd: f64,
+        theta: f64,
+        omega: f64,
+    ) -> (f64, f64, bool) {
+        let e = theta_cmd - theta;
+        let w_cmd = (g.kp_position * e + self.int_position).clamp(-lim.speed, lim.speed);
+        let v = g.kp_speed * (w_cmd - omega) + self.int_speed;
+        let vs = v.clamp(-lim.voltage, lim.voltage);
+        (w_cmd, vs, vs.abs() < v.abs())
+    }
+
+    /// Integrate with conditional anti-windup: an integrator is frozen while its loop output
+    /// is saturated and the error would push it further into saturation.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    pub fn integrate(
+        &mut self,
+        g: &Gains,
+        lim: &ControlLimits,
+        theta_cmd: f64,
+        theta: f64,
+        omega: f64,
+        w_cmd: f64,
+        v: f64,
+        saturated: bool,
+        dt: f64,
+    ) {
+        let e_w = w_cmd - omega;
+        if !(saturated && e_w * v > 0.0) {
+            self.int_speed += g.ki_speed * e_w * dt;
+        }
+        let e = theta_cmd - theta;
+        let speed_sat = w_cmd.abs() >= lim.speed;
+        if !((speed_sat || saturated) && e * w_cmd > 0.0) {
+            self.int_position += g.ki_position * e * dt;
+        }
+    }
+}

@@ -1,0 +1,118 @@
+//! Motor electrics (eqs. 3-5..3-7) with an exact exponential update of the current, so the
+//! fast electrical pole (L_a/R_a ≈ 35 µs for the prototype) never limits the step size.
+
+/// Precomputed constants of the exact current update over one step of length `dt`, with the
+/// voltage and the back-EMF held constant over the step (zero-order hold, as a PWM motor
+/// controller updates its output once per sample).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Electrics {
+    /// Terminal resistance R_a (Ω).
+    pub resistance: f64,
+    /// Torque constant K_t (Nm/A), eq. 3-6.
+    pub torque_constant: f64,
+    /// Back-EMF constant K_m (V·s/rad), eq. 3-7.
+    pub back_emf: f64,
+    /// Decay over one step d = exp(−dt R/L) (–).
+    pub decay: f64,
+    /// Mean-value weight w = (1 − d) L/(R dt) (–): Ī = I_ss + (I₀ − I_ss) w.
+    pub mean_weight: f64,
+    /// Weights of the exact ∫I² dt: `cross` = τ(1 − d)/dt, `square` = τ(1 − d²)/(2 dt) (–).
+    pub sq_cross: f64,
+    /// See `sq_cross`.
+    pub sq_square: f64,
+}
+
+/// The result of one electrical step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ElectricStep {
+    /// Current at the end of the step (A).
+    pub current: f64,
+    /// Mean current over the step (A): the torque-producing current.
+    pub mean_current: f64,
+    /// Mean of I² over the step (A²), for the resistive loss.
+    pub mean_square: f64,
+    /// Voltage actually applied (V), after the current limit.
+    pub voltage: f64,
+    /// The current limit was active.
+    pub current_limited: bool,
+}
+
+impl Electrics {
+    /// Constants for resistance `r` (Ω), inductance `l` (H), K_t, K_m and step `dt` (s).
+    pub fn new(r: f64, l: f64, kt: f64, ke: f64, dt: f64) -> Self {
+        let tau = l / r;
+        let x = dt / tau;
+        let decay = (-x).exp();
+        Self {
+            resistance: r,
+            torque_constant: kt,
+            back_emf: ke,
+            decay,
+            mean_weight: (1.0 - decay) / x,
+            sq_cross: (1.0 - decay) / x,
+            sq_square: (1.0 - decay * decay) / (2.0 * x),
+        }
+    }
+
+    /// Advance the current over one step with applied voltage `v` at motor speed `omega`,
+    /// exactly solving L dI/dt = V − R I − K_m ω (eq. 3-5), then enforce the controller's
+    /// current limit |I| ≤ `limit` (sec. 3.3) by lowering the applied voltage.
+    #[inline]
+    pub fn step(&self, i0: f64, v: f64, omega: f64, limit: f64) -> ElectricStep {
+        let emf = self.back_emf * omega; // eq. 3-7
+        let mut v = v;
+        let mut i_ss = (v - emf) / self.resistance;
+        let mut i1 = i_ss + (i0 - i_ss) * self.decay;
+        let mut limited = false;
+        if i1.abs() > limit {
+            limited = true;
+            i1 = limit.copysign(i1);
+            i_ss = (i1 - i0 * self.decay) / (1.0 - self.decay);
+            v = self.resistance * i_ss + emf;
+        }
+        let a = i0 - i_ss;
+        let mean = i_ss + a * self.mean_weight;
+        let mean_square = i_ss * i_ss + 2.0 * i_ss * a * self.sq_cross + a * a * self.sq_square;
+        ElectricStep {
+            current: i1,
+            mean_current: mean,
+            mean_square,
+            voltage: v,
+            current_limited: limited,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn exact_update_matches_fine_explicit_integration() {
+        // 1e5 explicit Euler substeps of a 1e-4 s step: O(h) error ≈ 1e-5 relative.
+        let e = Electrics::new(12.4, 440e-6, 0.0314, 0.0314, 1e-4);
+        let s = e.step(0.2, 10.0, 100.0, 3.0);
+        let (mut i, mut int_i, mut int_i2) = (0.2_f64, 0.0, 0.0);
+        let n = 100_000;
+        let h = 1e-4 / f64::from(n);
+        for _ in 0..n {
+            int_i += i * h;
+            int_i2 += i * i * h;
+            i += h * (10.0 - 12.4 * i - 0.0314 * 100.0) / 440e-6;
+        }
+        assert_relative_eq!(s.current, i, max_relative = 1e-4);
+        assert_relative_eq!(s.mean_current, int_i / 1e-4, max_relative = 1e-4);
+        assert_relative_eq!(s.mean_square, int_i2 / 1e-4, max_relative = 1e-4);
+        assert!(!s.current_limited);
+    }
+
+    #[test]
+    fn current_limit_lowers_the_voltage() {
+        let e = Electrics::new(12.4, 440e-6, 0.0314, 0.0314, 1e-4);
+        let s = e.step(0.0, 28.0, 0.0, 1.0);
+        assert!(s.current_limited);
+        assert_relative_eq!(s.current, 1.0, max_relative = 1e-12);
+        assert!(s.voltage < 28.0 && s.voltage > 12.4);
+    }
+}

@@ -1,0 +1,36 @@
+//! Refeeding circuit: check valves and spring accumulator (Figs. 3-14, 3-15, eq. 3-36).
+//!
+//! A check valve opens when its side's pressure would fall below the accumulator pressure;
+//! the fluid needed to hold it there, ΔV = (P_ac − P) V/B, is taken from the accumulator,
+//! whose spring compression (and so its pressure P_ac = k_ac x_ac / A_ac) falls accordingly.
+//! External leakage (eq. 3-54) flows the other way and compresses the spring.
+
+/// Spring accumulator constants.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Accumulator {
+    /// Piston area A_ac (m²).
+    pub area: f64,
+    /// Spring stiffness k_ac (N/m).
+    pub spring: f64,
+}
+
+impl Accumulator {
+    /// Pressure at spring compression `x` (m), eq. 3-36.
+    #[inline]
+    pub fn pressure(&self, x: f64) -> f64 {
+        self.spring * x / self.area
+    }
+
+    /// Apply the check valve of one side: if `p` (Pa) is below `p_acc`, lift it to `p_acc`
+    /// and return the refeed volume (m³) for a side of volume `v` (m³) and bulk modulus `b`.
+    #[inline]
+    pub fn check_valve(p: &mut f64, p_acc: f64, v: f64, b: f64) -> f64 {
+        if *p < p_acc {
+            let dv = (p_acc - *p) * v / b;
+            *p = p_acc;
+            dv
+        } else {
+            0.0
+        }
+    }
+}

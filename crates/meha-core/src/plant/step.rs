@@ -1,0 +1,162 @@
+//! One fixed step of the closed-loop plant: a pure function of (&Plant, &mut State, command).
+//!
+//! Scheme (docs/MODEL.md): controller sample → exact electrical update (zero-order-hold
+//! voltage) → semi-implicit (symplectic) Euler of the two mechanical DOFs with Karnopp
+//! friction, forces from the pressures at the start of the step → pressures from the flows
+//! of the *new* velocities → check valves and accumulator. No allocation, no `dyn`.
+#![allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x < bound)` also catches NaN, on purpose
+
+use super::Plant;
+use super::chambers::channel_drop;
+use super::friction::{Stribeck, karnopp};
+use super::mode::Partner;
+use super::refeed::Accumulator;
+use super::state::{Power, State, StepOut};
+use crate::error::SimError;
+
+/// Pressure above which the state is declared diverged (Pa): far above any seal rating.
+pub const PRESSURE_BOUND: f64 = 1e9;
+
+/// Advance `s` by one step `plant.dt` towards motor-angle command `theta_cmd` (rad).
+#[inline]
+pub fn step(p: &Plant, s: &mut State, theta_cmd: f64) -> Result<StepOut, SimError> {
+    let dt = p.dt;
+    let c = &p.circuit;
+    let n_act = s.partner.active();
+    let n_p = s.partner.pistons();
+
+    // Controller (Fig. 3-10) and electrics (eqs. 3-5..3-7).
+    let (w_cmd, v_dem, v_sat) = s
+        .ctrl
+        .output(&p.gains, &p.limits, theta_cmd, s.theta, s.omega);
+    let el = p.electrics.step(s.current, v_dem, s.omega, p.current_limit);
+    let saturated = v_sat || el.current_limited;
+    s.ctrl.integrate(
+        &p.gains, &p.limits, theta_cmd, s.theta, s.omega, w_cmd, el.voltage, saturated, dt,
+    );
+
+    // Motor DOF (eqs. 3-8, 3-45..3-50): rotor + gear train + ballscrew + input pistons.
+    let v_nut = p.screw * s.omega; // eqs. 3-45, 3-47 (lead per radian)
+    let q_in = c.area_input * v_nut; // eq. 3-49
+    let drop_c = channel_drop(c.channel_r, c.channel_k, q_in);
+    let f_nut = c.area_input * (s.p_a - s.p_b + 2.0 * drop_c); // eq. 3-50 + channel drops
+    let t_motor = p.electrics.torque_constant * el.mean_current; // eq. 3-6
+    let drive_m = t_motor - p.screw * f_nut; // eqs. 3-46, 3-48
+    let (omega1, m_stuck, t_fr_in) = karnopp(
+        &p.friction_motor,
+        s.omega,
+        s.motor_stuck,
+        drive_m,
+        p.inertia_motor,
+        dt,
+    );
+
+    // Lever DOF (eqs. 3-57, 3-58 with the exact moment arm a = dx/dδ).
+    let (_, arm, arm_d) = p.lever.eval(s.delta);
+    let ld = &p.load;
+    let m_arm = n_p * ld.piston_mass * arm;
+    let j_lever = ld.inertia + m_arm * arm;
+    let v_out = arm * s.delta_rate;
+    let mut tau = n_act * c.area_output * (s.p_a - s.p_b) * arm // eq. 3-57
+        - ld.hinge_slope * s.delta
+        - m_arm * arm_d * s.delta_rate * s.delta_rate;
+    let mut dp_bypass = 0.0;
+    if s.partner == Partner::Damped {
+        // Eq. 3-61 with the CFD term, quasi-static (τ = V R_by/2B ≈ µs, docs/MODEL.md).
+        dp_bypass = channel_drop(p.bypass_r, p.bypass_k, c.area_output * v_out);
+        tau -= c.area_output * dp_bypass * arm;
+    }
+    let fr_lever = Stribeck {
+        fs: n_p * p.friction_output.fs * arm,
+        fc: n_p * p.friction_output.fc * arm,
+        inv_vs: p.friction_output.inv_vs * arm,
+    };
+    let (rate1, l_stuck, t_fr_out) =
+        karnopp(&fr_lever, s.delta_rate, s.lever_stuck, tau, j_lever, dt);
+
+    // Positions (symplectic: new velocities).
+    let omega_avg = 0.5 * (s.omega + omega1);
+    let rate_avg = 0.5 * (s.delta_rate + rate1);
+    let delta_old = s.delta;
+    s.theta += dt * omega1;
+    s.delta += dt * rate1;
+    s.omega = omega1;
+    s.motor_stuck = m_stuck;
+    s.delta_rate = rate1;
+    s.lever_stuck = l_stuck;
+    s.current = el.current;
+    if !(s.delta.abs() < p.lever.range) {
+        return Err(SimError::Diverged {
+            t: s.t,
+            state: "deflection_rad",
+            value: s.delta,
+        });
+    }
+
+    // Chambers (eqs. 3-52..3-56) with the new flows, then refeed (Figs. 3-14, 3-15).
+    let (x, _, _) = p.lever.eval(s.delta);
+    let (va, vb) = c.volumes(x, p.screw * s.theta);
+    let p_acc = p.accumulator.pressure(s.acc_compression);
+    let (mut pa, mut pb, fl) = c.advance(
+        s.p_a,
+        s.p_b,
+        p.screw * omega1,
+        arm * rate1,
+        va,
+        vb,
+        p_acc,
+        dt,
+    );
+    let refeed = Accumulator::check_valve(&mut pa, p_acc, va, c.bulk_modulus)
+        + Accumulator::check_valve(&mut pb, p_acc, vb, c.bulk_modulus);
+    s.acc_compression += (dt * (fl.external_a + fl.external_b) - refeed) / p.accumulator.area;
+    let throttling = 2.0 * drop_c * q_in
+        + fl.internal * (s.p_a - s.p_b)
+        + fl.external_a * (s.p_a - p_acc)
+        + fl.external_b * (s.p_b - p_acc)
+        + dp_bypass * c.area_output * arm * rate_avg / n_act;
+    s.p_a = pa;
+    s.p_b = pb;
+    s.t += dt;
+    if !(pa < PRESSURE_BOUND && pb < PRESSURE_BOUND) {
+        let (state, value) = if pa < PRESSURE_BOUND {
+            ("p_b_pa", pb)
+        } else {
+            ("p_a_pa", pa)
+        };
+        return Err(SimError::Diverged {
+            t: s.t,
+            state,
+            value,
+        });
+    }
+    if !(s.omega.abs() < p.omega_bound) {
+        return Err(SimError::Diverged {
+            t: s.t,
+            state: "motor_speed_rad_per_s",
+            value: s.omega,
+        });
+    }
+
+    let (hi, lo) = if s.partner == Partner::Damped {
+        (p_acc + dp_bypass.abs(), p_acc)
+    } else {
+        (pa.max(pb), pa.min(pb))
+    };
+    Ok(StepOut {
+        voltage: el.voltage,
+        mean_current: el.mean_current,
+        saturated,
+        p_acc,
+        partner_p_high: hi,
+        partner_p_low: lo,
+        power: Power {
+            electrical: el.voltage * el.mean_current,
+            resistive: p.electrics.resistance * el.mean_square,
+            friction_input: -t_fr_in * omega_avg,
+            friction_output: -t_fr_out * rate_avg / n_act,
+            throttling,
+            mechanical: ld.hinge_slope * 0.5 * (delta_old + s.delta) * rate_avg / n_act,
+        },
+    })
+}

@@ -1,0 +1,626 @@
+//! The general run: a [`Run`] (scenario, mode, step, gains, fault) → [`Metrics`] (+ an
+//! optional [`Trace`]). Allocation-free unless a trace is recorded.
+#![allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x < bound)` also catches NaN, on purpose
+
+use super::command::{CommandUnit, Scenario, SineStart, interpolate};
+use super::metrics::Metrics;
+use super::trace::Trace;
+use crate::error::{ParamError, SimError};
+use crate::params::{GainRule, Mode, Spec};
+use crate::plant::{self, Gains, INCREMENTS_PER_REV, Partner, Plant, State, stability};
+use crate::sizing::Sizing;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// Largest default step (s): the convergence study of docs/MODEL.md.
+pub const DT_MAX: f64 = 1e-4;
+/// Default step as a fraction of the stability limit 2/|λ|max (–): |λ| dt ≤ 0.2.
+pub const DT_SAFETY: f64 = 0.1;
+/// Transient before the scored window of a crest-started sine (s).
+pub const TRANSIENT_S: f64 = 0.1;
+/// Transient before the scored window of a rest-started sine (s): the start-up and the
+/// check-valve pump-up take about one period more.
+pub const TRANSIENT_REST_PERIODS: f64 = 2.0;
+/// Default simulated time after a step (s).
+pub const STEP_TAIL_S: f64 = 0.5;
+/// Settling band of a step: |error| ≤ this fraction of the step (–), docs/MODEL.md.
+pub const SETTLING_BAND: f64 = 0.01;
+
+/// How the gains are chosen for a run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum GainsChoice {
+    /// The `auto` rule of [`Gains::auto`].
+    Auto,
+    /// Explicit gains.
+    Explicit(Gains),
+}
+
+/// One simulation request (the API the CLI and Python wrap).
+///
+/// * `scenario` — step, sine or series ([`Scenario`]);
+/// * `mode` — single, active-active or active-damped;
+/// * `dt_s` — fixed step (s); `None`: min(1e-4 s, 0.1 × stability limit), and for a sine the
+///   next smaller step that divides the period exactly; an explicit step above the design's
+///   stability limit is [`SimError::StepTooLarge`];
+/// * `gains` — `None`: the spec's `[controller]` section;
+/// * `fault_at_s` — only with `mode = active-active`: the second MEHA's bypass opens at this
+///   time (it becomes damped); `Metrics::fault_deviation_deg` is the largest deviation from
+///   the fault-free response (simulated in lockstep) after it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Run {
+    /// What is commanded.
+    pub scenario: Scenario,
+    /// Redundancy mode.
+    pub mode: Mode,
+    /// Fixed step (s).
+    pub dt_s: Option<f64>,
+    /// Gains.
+    pub gains: Option<GainsChoice>,
+    /// Fault time (s).
+    pub fault_at_s: Option<f64>,
+}
+
+impl Run {
+    /// A run of `scenario` in `mode` with every other setting from the spec.
+    pub fn new(scenario: Scenario, mode: Mode) -> Self {
+        Self {
+            scenario,
+            mode,
+            dt_s: None,
+            gains: None,
+            fault_at_s: None,
+        }
+    }
+}
+
+fn bad(key: &'static str, value: f64, range: &str) -> SimError {
+    SimError::Param(ParamError::OutOfRange {
+        section: "scenario",
+        key,
+        value,
+        range: range.into(),
+    })
+}
+
+/// The gains of a run: explicit choice, else the spec's `[controller]` (explicit keys, or
+/// `auto`). Explicit gains must be finite and non-negative.
+pub fn resolve_gains(
+    spec: &Spec,
+    sizing: &Sizing,
+    mode: Mode,
+    choice: Option<&GainsChoice>,
+) -> Result<Gains, SimError> {
+    let c = &spec.controller;
+    let auto = || {
+        Gains::auto(
+            Plant::reflected_inertia(spec, sizing, Partner::of(mode)),
+            spec.motor.resistance_ohm,
+            spec.motor.torque_constant_nm_per_a,
+            spec.motor.back_emf_v_s_per_rad,
+        )
+    };
+    let g = match choice {
+        Some(GainsChoice::Auto) => auto(),
+        Some(GainsChoice::Explicit(g)) => *g,
+        None => {
+            let any = c.kp_position_per_s.is_some()
+                || c.kp_speed_v_s_per_rad.is_some()
+                || c.ki_speed_v_per_rad.is_some();
+            match c.gains {
+                Some(GainRule::Explicit) | None if any || c.gains.is_some() => {
+                    let need = |v: Option<f64>, key: &'static str| {
+                        v.ok_or(SimError::Param(ParamError::Inconsistent {
+                            section: "controller",
+                            key,
+                            value: f64::NAN,
+                            reason: "explicit gains need kp_position_per_s, kp_speed_v_s_per_rad and ki_speed_v_per_rad".into(),
+                        }))
+                    };
+                    Gains {
+                        kp_position: need(c.kp_position_per_s, "kp_position_per_s")?,
+                        ki_position: c.ki_position_per_s2.unwrap_or(0.0),
+                        kp_speed: need(c.kp_speed_v_s_per_rad, "kp_speed_v_s_per_rad")?,
+                        ki_speed: need(c.ki_speed_v_per_rad, "ki_speed_v_per_rad")?,
+                    }
+                }
+                _ => auto(),
+            }
+        }
+    };
+    for (key, v) in [
+        ("kp_position_per_s", g.kp_position),
+        ("ki_position_per_s2", g.ki_position),
+        ("kp_speed_v_s_per_rad", g.kp_speed),
+        ("ki_speed_v_per_rad", g.ki_speed),
+    ] {
+        if !(v.is_finite() && (0.0..=1e6).contains(&v)) {
+            return Err(SimError::Param(ParamError::OutOfRange {
+                section: "controller",
+                key,
+                value: v,
+                range: "[0, 1e6]".into(),
+            }));
+        }
+    }
+    Ok(g)
+}
+
+/// Online metric accumulators.
+#[derive(Debug, Clone, Copy)]
+struct Acc {
+    n: usize,
+    sum_e2: f64,
+    max_e: f64,
+    peak_i: f64,
+    peak_v: f64,
+    sat: usize,
+    p_max: f64,
+    p_min: f64,
+    energy: f64,
+    // Phasors Σ y e^{−iωt} of output and command.
+    yr: f64,
+    yi: f64,
+    cr: f64,
+    ci: f64,
+    fault_dev: f64,
+}
+
+impl Acc {
+    fn new() -> Self {
+        Self {
+            n: 0,
+            sum_e2: 0.0,
+            max_e: 0.0,
+            peak_i: 0.0,
+            peak_v: 0.0,
+            sat: 0,
+            p_max: f64::NEG_INFINITY,
+            p_min: f64::INFINITY,
+            energy: 0.0,
+            yr: 0.0,
+            yi: 0.0,
+            cr: 0.0,
+            ci: 0.0,
+            fault_dev: 0.0,
+        }
+    }
+}
+
+/// Step-response bookkeeping (on the commanded signal y).
+#[derive(Debug, Clone, Copy)]
+struct StepAcc {
+    target: f64,
+    y_prev: f64,
+    t_prev: f64,
+    t10: Option<f64>,
+    t90: Option<f64>,
+    peak: f64,
+    theta_peak: f64,
+    last_out: f64,
+    ever_in: bool,
+}
+
+/// Simulate `run` for the design (`spec`, `sizing`), recording into `trace` when given.
+pub fn simulate(
+    spec: &Spec,
+    sizing: &Sizing,
+    run: &Run,
+    mut trace: Option<&mut Trace>,
+) -> Result<Metrics, SimError> {
+    let gains = resolve_gains(spec, sizing, run.mode, run.gains.as_ref())?;
+    let partner = Partner::of(run.mode);
+    if run.fault_at_s.is_some() && run.mode != Mode::ActiveActive {
+        return Err(SimError::Param(ParamError::Inconsistent {
+            section: "scenario",
+            key: "fault_at_s",
+            value: run.fault_at_s.unwrap_or(f64::NAN),
+            reason: "a fault needs mode = active-active (it switches to active-damped)".into(),
+        }));
+    }
+    let unit = run.scenario.unit();
+    let n_nom = sizing.reduction_ratio_nominal;
+    let inc = 2.0 * PI / INCREMENTS_PER_REV;
+    // Amplitude in output radians (approximate for increments) for the lever range.
+    let to_rad = |a: f64| match unit {
+        CommandUnit::Deg => a.to_radians(),
+        CommandUnit::Increments => a * inc / n_nom,
+    };
+    let (span, period, t_end, window_start_t, _start) = match &run.scenario {
+        Scenario::Step {
+            amplitude,
+            at_s,
+            duration_s,
+            ..
+        } => {
+            if !(amplitude.is_finite()) {
+                return Err(bad("amplitude", *amplitude, "finite"));
+            }
+            if !(at_s.is_finite() && *at_s >= 0.0) {
+                return Err(bad("at_s", *at_s, "[0, ∞)"));
+            }
+            (
+                to_rad(*amplitude).abs(),
+                0.0,
+                duration_s.unwrap_or(at_s + STEP_TAIL_S),
+                0.0,
+                SineStart::Rest,
+            )
+        }
+        Scenario::Sine {
+            amplitude,
+            frequency_hz,
+            duration_s,
+            start,
+            ..
+        } => {
+            if !(amplitude.is_finite()) {
+                return Err(bad("amplitude", *amplitude, "finite"));
+            }
+            if !(frequency_hz.is_finite() && *frequency_hz > 0.0 && *frequency_hz <= 1000.0) {
+                return Err(bad("frequency_hz", *frequency_hz, "(0, 1000]"));
+            }
+            let p = 1.0 / frequency_hz;
+            let tr = match start {
+                SineStart::Crest => TRANSIENT_S,
+                SineStart::Rest => TRANSIENT_REST_PERIODS * p,
+            };
+            let d = duration_s.unwrap_or(tr + p);
+            let periods = ((d - tr) / p + 1e-9).floor();
+            if !(periods >= 1.0) {
+                return Err(bad(
+                    "duration_s",
+                    d,
+                    &format!("≥ transient {tr} s + one period {p} s"),
+                ));
+            }
+            (to_rad(*amplitude).abs(), p, tr + periods * p, tr, *start)
+        }
+        Scenario::Series { t_s, values, .. } => {
+            if t_s.len() != values.len() || t_s.is_empty() {
+                return Err(bad(
+                    "values",
+                    values.len() as f64,
+                    &format!("as many samples as t_s ({})", t_s.len()),
+                ));
+            }
+            if t_s.windows(2).any(|w| !(w[1] > w[0]))
+                || !t_s.iter().chain(values).all(|v| v.is_finite())
+            {
+                return Err(bad("t_s", f64::NAN, "finite, strictly increasing"));
+            }
+            let m = values.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+            (to_rad(m), 0.0, t_s[t_s.len() - 1], 0.0, SineStart::Rest)
+        }
+    };
+    if !(t_end.is_finite() && t_end > 0.0 && t_end <= 1e4) {
+        return Err(bad("duration_s", t_end, "(0, 10000]"));
+    }
+    let range = (1.5 * span + 0.1).min(1.4);
+
+    // Step size: stability limit from the linearised plant.
+    let probe = Plant::new(spec, sizing, gains, DT_MAX, range)?;
+    let (limit, lambda) = stability::step_limit(&probe, partner);
+    let lambda_fault = if run.fault_at_s.is_some() {
+        stability::step_limit(&probe, Partner::Damped).1
+    } else {
+        0.0
+    };
+    let (limit, lambda) = if lambda_fault > lambda {
+        (2.0 / lambda_fault, lambda_fault)
+    } else {
+        (limit, lambda)
+    };
+    let mut dt = match run.dt_s.or(spec.simulation.dt_s) {
+        Some(dt) => {
+            if !(dt.is_finite() && dt > 0.0) {
+                return Err(bad("dt_s", dt, "(0, stability limit]"));
+            }
+            if dt > limit {
+                return Err(SimError::StepTooLarge {
+                    dt,
+                    limit,
+                    eigenvalue: lambda,
+                });
+            }
+            dt
+        }
+        None => DT_MAX.min(DT_SAFETY * limit),
+    };
+    if period > 0.0 {
+        dt = period / (period / dt).ceil();
+    }
+    let plant = Plant {
+        dt,
+        electrics: plant::motor::Electrics::new(
+            spec.motor.resistance_ohm,
+            spec.motor.inductance_h,
+            spec.motor.torque_constant_nm_per_a,
+            spec.motor.back_emf_v_s_per_rad,
+            dt,
+        ),
+        ..probe
+    };
+    let n_steps = (t_end / dt).round() as usize;
+    let w0 = (window_start_t / dt).round() as usize;
+
+    // Command as (θ_cmd, y_cmd) with y in output deg (motor commands: θ/N).
+    let omega_c = if period > 0.0 { 2.0 * PI / period } else { 0.0 };
+    let (rot_c, rot_s) = ((omega_c * dt).cos(), (omega_c * dt).sin());
+    let to_theta = |a: f64| match unit {
+        CommandUnit::Deg => plant.motor_angle(a.to_radians()),
+        CommandUnit::Increments => a * inc,
+    };
+    let y_of = |theta: f64, delta: f64| match unit {
+        CommandUnit::Deg => delta.to_degrees(),
+        CommandUnit::Increments => (theta / n_nom).to_degrees(),
+    };
+    let y_cmd_of = |a: f64| match unit {
+        CommandUnit::Deg => a,
+        CommandUnit::Increments => (a * inc / n_nom).to_degrees(),
+    };
+
+    // Initial state.
+    let acc0 = sizing.accumulator_compression_m;
+    let n_p = partner.pistons();
+    let j_lever = sizing.load_inertia_kg_m2
+        + n_p * sizing.output_piston_mass_kg * sizing.lever_m * sizing.lever_m;
+    let (delta0, torque0) = match &run.scenario {
+        Scenario::Sine {
+            amplitude,
+            start: SineStart::Crest,
+            ..
+        } => {
+            let d0 = plant.deflection_of(to_theta(*amplitude));
+            (
+                d0,
+                (sizing.hinge_moment_slope_nm_per_rad - j_lever * omega_c * omega_c) * d0,
+            )
+        }
+        Scenario::Series { values, .. } => {
+            let d0 = plant.deflection_of(to_theta(values[0]));
+            (d0, sizing.hinge_moment_slope_nm_per_rad * d0)
+        }
+        _ => (0.0, 0.0),
+    };
+    let mut s = plant.state_at_rest(delta0, torque0, partner, acc0);
+    let mut reference: Option<State> = run.fault_at_s.map(|_| s);
+    let fault_k = run.fault_at_s.map(|t| (t / dt).round() as usize);
+
+    let mut cursor = 0usize;
+    let mut command = |k: usize, c: f64, sn: f64| -> f64 {
+        match &run.scenario {
+            Scenario::Step {
+                amplitude, at_s, ..
+            } => {
+                if (k as f64) * dt >= *at_s - 0.5 * dt {
+                    *amplitude
+                } else {
+                    0.0
+                }
+            }
+            Scenario::Sine {
+                amplitude, start, ..
+            } => match start {
+                SineStart::Crest => amplitude * c,
+                SineStart::Rest => amplitude * sn,
+            },
+            Scenario::Series { t_s, values, .. } => {
+                interpolate(t_s, values, &mut cursor, k as f64 * dt)
+            }
+        }
+    };
+
+    let mut acc = Acc::new();
+    let (mut ec, mut es) = (1.0_f64, 0.0_f64);
+    let mut a_cmd = command(0, ec, es);
+    let mut theta_cmd = to_theta(a_cmd);
+    let is_step = matches!(run.scenario, Scenario::Step { .. });
+    let step_target = if let Scenario::Step { amplitude, .. } = &run.scenario {
+        y_cmd_of(*amplitude)
+    } else {
+        0.0
+    };
+    let mut st = StepAcc {
+        target: step_target,
+        y_prev: 0.0,
+        t_prev: 0.0,
+        t10: None,
+        t90: None,
+        peak: 0.0,
+        theta_peak: 0.0,
+        last_out: 0.0,
+        ever_in: false,
+    };
+    let step_at = if let Scenario::Step { at_s, .. } = &run.scenario {
+        *at_s
+    } else {
+        0.0
+    };
+    let band = SETTLING_BAND * step_target.abs();
+    let sign = if step_target < 0.0 { -1.0 } else { 1.0 };
+
+    let mut every = 1usize;
+    if let Some(tr) = trace.as_deref_mut() {
+        every = if tr.every > 0 {
+            tr.every
+        } else {
+            n_steps.div_ceil(tr.max_points.max(1)).max(1)
+        };
+        tr.every = every;
+        record(
+            tr,
+            &plant,
+            &s,
+            unit,
+            a_cmd,
+            0.0,
+            0.0,
+            plant.accumulator.pressure(acc0),
+            inc,
+        );
+    }
+
+    for k in 0..n_steps {
+        if Some(k) == fault_k {
+            s.partner = Partner::Damped;
+        }
+        let out = plant::step(&plant, &mut s, theta_cmd)?;
+        if let Some(r) = reference.as_mut() {
+            plant::step(&plant, r, theta_cmd)?;
+        }
+        // Advance the command to t_{k+1}.
+        let (c1, s1) = (ec * rot_c - es * rot_s, es * rot_c + ec * rot_s);
+        ec = c1;
+        es = s1;
+        a_cmd = command(k + 1, ec, es);
+        theta_cmd = to_theta(a_cmd);
+        let t = (k + 1) as f64 * dt;
+        let y = y_of(s.theta, s.delta);
+        let y_cmd = y_cmd_of(a_cmd);
+
+        if let (Some(r), Some(kf)) = (reference.as_ref(), fault_k) {
+            if k >= kf {
+                acc.fault_dev = acc.fault_dev.max((y - y_of(r.theta, r.delta)).abs());
+            }
+        }
+        if k + 1 > w0 {
+            let e = y_cmd - y;
+            acc.n += 1;
+            acc.sum_e2 += e * e;
+            acc.max_e = acc.max_e.max(e.abs());
+            acc.peak_i = acc.peak_i.max(s.current.abs());
+            acc.peak_v = acc.peak_v.max(out.voltage.abs());
+            acc.sat += usize::from(out.saturated);
+            acc.p_max = acc.p_max.max(s.p_a.max(s.p_b).max(out.partner_p_high));
+            acc.p_min = acc.p_min.min(s.p_a.min(s.p_b).min(out.partner_p_low));
+            acc.energy += out.power.electrical * dt;
+            acc.yr += y * ec;
+            acc.yi -= y * es;
+            acc.cr += y_cmd * ec;
+            acc.ci -= y_cmd * es;
+            if let Some(tr) = trace.as_deref_mut() {
+                let e = &mut tr.energy;
+                let pw = &out.power;
+                e.electrical_j += pw.electrical * dt;
+                e.resistive_j += pw.resistive * dt;
+                e.friction_input_j += pw.friction_input * dt;
+                e.friction_output_j += pw.friction_output * dt;
+                e.throttling_j += pw.throttling * dt;
+                e.mechanical_j += pw.mechanical * dt;
+            }
+        }
+        if is_step && t >= step_at {
+            let ys = sign * y;
+            let tgt = sign * st.target;
+            let interp =
+                |level: f64| st.t_prev + (t - st.t_prev) * (level - st.y_prev) / (ys - st.y_prev);
+            if st.t10.is_none() && ys >= 0.1 * tgt {
+                st.t10 = Some(interp(0.1 * tgt));
+            }
+            if st.t90.is_none() && ys >= 0.9 * tgt {
+                st.t90 = Some(interp(0.9 * tgt));
+            }
+            st.peak = st.peak.max(ys);
+            st.theta_peak = st.theta_peak.max(sign * s.theta);
+            if (ys - tgt).abs() > band {
+                st.last_out = t;
+            } else {
+                st.ever_in = true;
+            }
+            st.y_prev = ys;
+            st.t_prev = t;
+        }
+        if let Some(tr) = trace.as_deref_mut() {
+            if (k + 1) % every == 0 {
+                record(
+                    tr,
+                    &plant,
+                    &s,
+                    unit,
+                    a_cmd,
+                    out.voltage,
+                    0.0,
+                    out.p_acc,
+                    inc,
+                );
+            }
+        }
+    }
+
+    let n = acc.n.max(1) as f64;
+    let mut m = Metrics {
+        rms_error_deg: (acc.sum_e2 / n).sqrt(),
+        max_error_deg: acc.max_e,
+        peak_current_a: acc.peak_i,
+        peak_voltage_v: acc.peak_v,
+        saturated_fraction: acc.sat as f64 / n,
+        peak_pressure_pa: acc.p_max,
+        min_pressure_pa: acc.p_min,
+        dt_s: dt,
+        ..Metrics::default()
+    };
+    if period > 0.0 {
+        let ay = acc.yr.hypot(acc.yi);
+        let ac = acc.cr.hypot(acc.ci);
+        m.amplitude_ratio = Some(if ac > 0.0 { ay / ac } else { 0.0 });
+        let mut lag = (acc.ci.atan2(acc.cr) - acc.yi.atan2(acc.yr)).to_degrees();
+        if lag > 180.0 {
+            lag -= 360.0;
+        } else if lag <= -180.0 {
+            lag += 360.0;
+        }
+        m.phase_lag_deg = Some(lag);
+        m.energy_per_period_j =
+            Some(acc.energy / ((n_steps - w0) as f64 * dt / period).round().max(1.0));
+    }
+    if is_step {
+        let target_theta = to_theta(match &run.scenario {
+            Scenario::Step { amplitude, .. } => *amplitude,
+            _ => 0.0,
+        });
+        let tgt = sign * st.target;
+        m.rise_time_s = match (st.t10, st.t90) {
+            (Some(a), Some(b)) => Some(b - a),
+            _ => None,
+        };
+        m.overshoot_deg = Some((st.peak - tgt).max(0.0));
+        m.overshoot_increments = Some(((st.theta_peak - sign * target_theta) / inc).max(0.0));
+        let settled_at_end = (st.y_prev - tgt).abs() <= band;
+        m.settling_time_s =
+            (settled_at_end && st.ever_in).then(|| (st.last_out - step_at).max(0.0));
+        m.steady_error_deg = Some(sign * (tgt - st.y_prev));
+    }
+    if reference.is_some() {
+        m.fault_deviation_deg = Some(acc.fault_dev);
+    }
+    Ok(m)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn record(
+    tr: &mut Trace,
+    plant: &Plant,
+    s: &State,
+    unit: CommandUnit,
+    a_cmd: f64,
+    v: f64,
+    _i: f64,
+    p_acc: f64,
+    inc: f64,
+) {
+    let cmd_deg = match unit {
+        CommandUnit::Deg => a_cmd,
+        CommandUnit::Increments => plant.deflection_of(a_cmd * inc).to_degrees(),
+    };
+    tr.t_s.push(s.t);
+    tr.command_deg.push(cmd_deg);
+    tr.deflection_deg.push(s.delta.to_degrees());
+    tr.motor_speed_rad_per_s.push(s.omega);
+    tr.current_a.push(s.current);
+    tr.voltage_v.push(v);
+    tr.p_a_pa.push(s.p_a);
+    tr.p_b_pa.push(s.p_b);
+    tr.p_acc_pa.push(p_acc);
+    tr.motor_angle_rad.push(s.theta);
+}
