@@ -23,10 +23,10 @@ use std::time::Instant;
 
 /// Designs per chunk: the unit of parallel work and of writing. Fixed (never derived from
 /// the thread count) so that nothing about the output depends on scheduling.
-pub const CHUNK: u64 = 1024;
+pub const CHUNK: u64 = 256;
 
 /// Chunks evaluated between two writes.
-const BATCH_CHUNKS: usize = 64;
+const BATCH_CHUNKS: usize = 256;
 
 /// Largest number of `ok` designs sampled for the plot's cloud.
 pub const CLOUD_POINTS: u64 = 20_000;
