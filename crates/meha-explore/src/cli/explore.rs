@@ -11,6 +11,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Evaluate every design of a grid and write designs.csv, pareto.csv, summary.json, pareto.svg.
 #[derive(Debug, Args)]
+#[allow(clippy::struct_excessive_bools)] // independent CLI flags
 pub struct ExploreArgs {
     /// Grid file (see examples/grid.toml).
     #[arg(value_name = "GRID.toml")]

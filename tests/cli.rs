@@ -1,0 +1,423 @@
+//! End-to-end tests of the `meha-explore` binary on `examples/small.toml`: the files, their
+//! headers and units, the prototype's row against `meha-explore size`, the front against the
+//! cloud, and one error with exit code 2 per class of bad input (nothing written).
+
+use meha_tests::{meha_explore_bin, workspace_root};
+use std::collections::HashSet;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn mx(args: &[&str], cwd: &Path) -> Output {
+    Command::new(meha_explore_bin())
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("run meha-explore")
+}
+
+fn small() -> String {
+    workspace_root()
+        .join("examples/small.toml")
+        .display()
+        .to_string()
+}
+
+struct Table {
+    header: Vec<String>,
+    rows: Vec<Vec<String>>,
+}
+
+impl Table {
+    fn read(path: &Path) -> Table {
+        let mut r = csv::Reader::from_path(path).expect("open csv");
+        let header = r.headers().unwrap().iter().map(str::to_owned).collect();
+        let rows = r
+            .records()
+            .map(|x| x.unwrap().iter().map(str::to_owned).collect())
+            .collect();
+        Table { header, rows }
+    }
+
+    fn col(&self, name: &str) -> usize {
+        self.header
+            .iter()
+            .position(|h| h == name)
+            .unwrap_or_else(|| panic!("no column {name}"))
+    }
+
+    fn num(&self, row: &[String], name: &str) -> f64 {
+        row[self.col(name)].parse().unwrap()
+    }
+}
+
+fn run_small(dir: &Path, extra: &[&str]) -> PathBuf {
+    let out = dir.join("out");
+    let o = out.display().to_string();
+    let mut args = vec![small(), "--out".into(), o, "-q".into()];
+    args.extend(extra.iter().map(|s| (*s).to_owned()));
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let r = mx(&args, dir);
+    assert!(
+        r.status.success(),
+        "meha-explore failed: {}",
+        String::from_utf8_lossy(&r.stderr)
+    );
+    out
+}
+
+/// Unit suffixes a numeric column may end with; the few dimensionless columns are listed.
+const UNITS: &[&str] = &[
+    "_mm",
+    "_m",
+    "_m2",
+    "_m3",
+    "_kg",
+    "_w",
+    "_nm",
+    "_pa",
+    "_hz",
+    "_s",
+    "_n",
+    "_a",
+    "_v",
+    "_j",
+    "_deg",
+    "_rad",
+    "_w_per_m3",
+    "_m3_per_s",
+    "_m_per_s",
+    "_rad_per_s",
+    "_kg_m2",
+];
+const DIMENSIONLESS: &[&str] = &[
+    "index",
+    "status",
+    "reasons",
+    "gear_ratio",
+    "reduction_ratio_nominal",
+    "reduction_ratio_min",
+    "amplitude_ratio",
+    "saturated_fraction",
+];
+
+#[test]
+fn small_grid_end_to_end() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = run_small(tmp.path(), &["--threads", "2"]);
+    for f in ["designs.csv", "pareto.csv", "summary.json", "pareto.svg"] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    let designs = Table::read(&out.join("designs.csv"));
+    let pareto = Table::read(&out.join("pareto.csv"));
+    assert_eq!(designs.header, pareto.header);
+
+    // Units in every header.
+    for h in &designs.header {
+        let base = ["active_active_", "active_damped_", "single_"]
+            .iter()
+            .find_map(|p| h.strip_prefix(p))
+            .unwrap_or(h);
+        assert!(
+            DIMENSIONLESS.contains(&base) || UNITS.iter().any(|u| base.ends_with(u)),
+            "column {h} has no unit"
+        );
+    }
+    for axis in [
+        "lead_mm",
+        "gear_ratio",
+        "input_piston_mm",
+        "output_piston_mm",
+        "shaft_mm",
+        "lever_mm",
+    ] {
+        designs.col(axis);
+    }
+
+    // One row per design, in index order; no NaN or inf anywhere.
+    assert_eq!(designs.rows.len(), 1024);
+    for (i, r) in designs.rows.iter().enumerate() {
+        assert_eq!(r[0], i.to_string());
+        for c in r {
+            let l = c.to_ascii_lowercase();
+            assert!(
+                !(l == "nan" || l.ends_with("inf") || l.contains("nan")),
+                "row {i}: {c}"
+            );
+        }
+    }
+    for f in ["summary.json", "pareto.svg", "pareto.csv"] {
+        let text = std::fs::read_to_string(out.join(f)).unwrap();
+        assert!(
+            !text.contains("NaN") && !text.contains("inf,"),
+            "{f} has a NaN/inf"
+        );
+    }
+
+    // Counts add up and match the CSV.
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["complete"], true);
+    let status = designs.col("status");
+    let mut sum = 0;
+    for k in ["ok", "infeasible", "rejected", "diverged", "error"] {
+        let n = s["counts"][k].as_u64().unwrap();
+        let in_csv = designs.rows.iter().filter(|r| r[status] == k).count() as u64;
+        assert_eq!(n, in_csv, "count of {k}");
+        sum += n;
+    }
+    assert_eq!(sum, 1024);
+    assert!(s["counts"]["ok"].as_u64().unwrap() > 0);
+    assert_eq!(s["pareto_size"].as_u64().unwrap(), pareto.rows.len() as u64);
+    // Every non-ok row has a reason; ok rows have none.
+    let reasons = designs.col("reasons");
+    for r in &designs.rows {
+        assert_eq!(r[status] == "ok", r[reasons].is_empty(), "{r:?}");
+    }
+
+    // The front: ok rows, sorted by the first objective, mutually non-dominated, and every
+    // ok design is on it or dominated by a front design.
+    let key = |t: &Table, r: &[String]| -> (f64, f64) {
+        (
+            -t.num(r, "power_density_w_per_m3"),
+            t.num(r, "rms_error_deg"),
+        )
+    };
+    let dom = |a: (f64, f64), b: (f64, f64)| a.0 <= b.0 && a.1 <= b.1 && (a.0 < b.0 || a.1 < b.1);
+    let front: Vec<(f64, f64)> = pareto.rows.iter().map(|r| key(&pareto, r)).collect();
+    assert!(!front.is_empty());
+    for w in pareto.rows.windows(2) {
+        assert!(
+            pareto.num(&w[0], "power_density_w_per_m3")
+                <= pareto.num(&w[1], "power_density_w_per_m3")
+        );
+    }
+    for (i, a) in front.iter().enumerate() {
+        assert_eq!(pareto.rows[i][pareto.col("status")], "ok");
+        assert!(
+            !front.iter().any(|b| dom(*b, *a)),
+            "front point {a:?} dominated"
+        );
+    }
+    let on_front: HashSet<&str> = pareto.rows.iter().map(|r| r[0].as_str()).collect();
+    for r in designs.rows.iter().filter(|r| r[status] == "ok") {
+        let p = key(&designs, r);
+        assert!(
+            on_front.contains(r[0].as_str()) || front.iter().any(|f| dom(*f, p)),
+            "ok design {} is neither on nor behind the front",
+            r[0]
+        );
+        // ...and a design behind no front point must be on it.
+        if !front.iter().any(|f| dom(*f, p)) {
+            assert!(
+                on_front.contains(r[0].as_str()),
+                "design {} missing from the front",
+                r[0]
+            );
+        }
+    }
+
+    // The prototype's row carries exactly the values of `meha-explore size --json`.
+    let proto = s["prototype_index"]
+        .as_u64()
+        .expect("prototype on the small grid") as usize;
+    let row = &designs.rows[proto];
+    assert_eq!(designs.num(row, "lead_mm").to_bits(), 1.0f64.to_bits());
+    assert_eq!(designs.num(row, "lever_mm").to_bits(), 23.33f64.to_bits());
+    let size = mx(
+        &[
+            "size",
+            &workspace_root()
+                .join("examples/prototype.toml")
+                .display()
+                .to_string(),
+            "--json",
+        ],
+        tmp.path(),
+    );
+    assert!(size.status.success());
+    let json: serde_json::Value = serde_json::from_slice(&size.stdout).unwrap();
+    let mut compared = 0;
+    for name in meha_explore::evaluate::SIZING_OUTPUTS
+        .iter()
+        .map(|(n, _)| *n)
+    {
+        let want = json[name]
+            .as_f64()
+            .unwrap_or_else(|| panic!("size --json lacks {name}"));
+        let got = designs.num(row, name);
+        // Both sides print the shortest round-trip form of the same f64; serde_json's
+        // default float parser may be off by an ulp, hence 1e-15 relative.
+        approx::assert_relative_eq!(got, want, max_relative = 1e-15);
+        compared += 1;
+    }
+    assert!(compared > 20);
+}
+
+#[test]
+fn pareto_only_refuses_other_runs_and_force() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = run_small(tmp.path(), &["--pareto-only"]);
+    assert!(!out.join("designs.csv").exists());
+    assert!(out.join("pareto.csv").exists());
+    // The same grid again: allowed (same run).
+    run_small(tmp.path(), &["--pareto-only"]);
+    // Another grid into the same directory: refused, exit 2, nothing touched.
+    let other = tmp.path().join("other.toml");
+    std::fs::write(&other, "[design]\nlead_mm = [1.0, 2.0]\n").unwrap();
+    let before = std::fs::read(out.join("summary.json")).unwrap();
+    let args = ["other.toml", "--out", "out", "-q"];
+    let r = mx(&args, tmp.path());
+    assert_eq!(r.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&r.stderr).contains("holds a different run"));
+    assert_eq!(std::fs::read(out.join("summary.json")).unwrap(), before);
+    let r = mx(&["other.toml", "--out", "out", "-q", "--force"], tmp.path());
+    assert!(r.status.success());
+    let s = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    assert!(s.contains("\"designs\": 2"), "{s}");
+}
+
+#[test]
+fn default_output_directory_is_meha_out_grid_name() {
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::write(
+        tmp.path().join("tiny.toml"),
+        "[design]\nlead_mm = [1.0, 2.0]\n",
+    )
+    .unwrap();
+    let r = mx(&["tiny.toml"], tmp.path());
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert!(tmp.path().join("meha-out/tiny/summary.json").exists());
+    let text = String::from_utf8_lossy(&r.stdout);
+    assert!(text.contains("2 designs"), "{text}");
+}
+
+/// Each class of bad input: its message, exit code 2, and no output directory created.
+#[test]
+fn bad_input_is_exit_2_with_its_message_and_nothing_written() {
+    let cases: &[(&str, &[&str], &[&str])] = &[
+        (
+            "[design]\nlead_m = 1\n",
+            &[],
+            &["bad.toml:2", "lead_m", "did you mean `lead_mm`"],
+        ),
+        (
+            "[desgn]\nlead_mm = 1\n",
+            &[],
+            &["bad.toml:1", "unknown section", "[design]"],
+        ),
+        (
+            "[design]\nlead_mm = true\n",
+            &[],
+            &["bad.toml:2", "lead_mm = true", "a boolean"],
+        ),
+        ("[design]\nlead_mm = 0\n", &[], &["lead_mm = 0", "(0, 50]"]),
+        (
+            "[design]\nshaft_mm = -1\n",
+            &[],
+            &["shaft_mm = -1", "[0, 100]"],
+        ),
+        (
+            "[design]\nlead_mm = [1, 60]\n",
+            &[],
+            &["lead_mm = 60", "(0, 50]"],
+        ),
+        ("[design]\nlead_mm = []\n", &[], &["at least one value"]),
+        (
+            "[design]\nlead_mm = { start = 2, stop = 1, step = 0.5 }\n",
+            &[],
+            &["reversed range"],
+        ),
+        (
+            "[design]\nlead_mm = { start = 1, stop = 2, step = 0 }\n",
+            &[],
+            &["step must be > 0"],
+        ),
+        (
+            "[design]\nlead_mm = { start = 1, stop = 1, n = 4 }\n",
+            &[],
+            &["empty range"],
+        ),
+        (
+            "[design]\nlead_mm = nan\n",
+            &[],
+            &["lead_mm = nan", "finite"],
+        ),
+        ("[design]\nlever_mm = -inf\n", &[], &["finite"]),
+        ("[design]\nlead_mm = 1\n[design\n", &[], &["syntax"]),
+        (
+            "[objectives]\npower_density = \"max\"\n",
+            &[],
+            &["unknown output", "power_density_w_per_m3"],
+        ),
+        (
+            "[objectives]\nmass_kg = \"down\"\n",
+            &[],
+            &["\"max\" or \"min\""],
+        ),
+        (
+            "[[constraint]]\noutput = \"mass_kg\"\nmin = 3\nmax = 1\n",
+            &[],
+            &["min is above max"],
+        ),
+        (
+            "[simulation]\nmodes = [\"active-passive\"]\n",
+            &[],
+            &["unknown mode"],
+        ),
+        ("[design]\nidler_count = 2.5\n", &[], &["whole number"]),
+        (
+            "[design]\nlead_mm = { start = 0.5, stop = 3, step = 0.001 }\nlever_mm = { start = 20, stop = 30, step = 0.001 }\n",
+            &[],
+            &["more than the cap", "--yes"],
+        ),
+        (
+            "[design]\nlead_mm = [1, 2]\n",
+            &["--shard", "3/2"],
+            &["K/N"],
+        ),
+        (
+            "[design]\nlead_mm = [1, 2]\n",
+            &["--max-designs", "1"],
+            &["cap of 1"],
+        ),
+    ];
+    for (text, extra, wants) in cases {
+        let tmp = tempfile::tempdir().unwrap();
+        std::fs::write(tmp.path().join("bad.toml"), text).unwrap();
+        let mut args = vec!["bad.toml", "--out", "out"];
+        args.extend_from_slice(extra);
+        let r = mx(&args, tmp.path());
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "{text:?}: {err}");
+        for w in *wants {
+            assert!(err.contains(w), "{text:?}: {err:?} lacks {w:?}");
+        }
+        assert!(!tmp.path().join("out").exists(), "{text:?}: output written");
+    }
+    // A missing grid file.
+    let tmp = tempfile::tempdir().unwrap();
+    let r = mx(&["missing.toml", "--out", "out"], tmp.path());
+    assert_eq!(r.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&r.stderr).contains("missing.toml: cannot read"));
+    assert!(!tmp.path().join("out").exists());
+    // A design file with an axis given to `size`.
+    std::fs::write(tmp.path().join("axis.toml"), "[design]\nlead_mm = [1, 2]\n").unwrap();
+    let r = mx(&["size", "axis.toml"], tmp.path());
+    assert_eq!(r.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&r.stderr).contains("single values"));
+    // An output path that cannot be a directory.
+    std::fs::write(tmp.path().join("g.toml"), "").unwrap();
+    std::fs::write(tmp.path().join("file"), "x").unwrap();
+    let r = mx(&["g.toml", "--out", "file/sub"], tmp.path());
+    assert_eq!(r.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&r.stderr).contains("cannot create output directory"));
+}
+
+#[test]
+fn size_still_reads_design_files() {
+    let tmp = tempfile::tempdir().unwrap();
+    let proto = workspace_root().join("examples/prototype.toml");
+    let r = mx(&["size", &proto.display().to_string()], tmp.path());
+    assert!(r.status.success());
+    assert!(String::from_utf8_lossy(&r.stdout).contains("power density"));
+}

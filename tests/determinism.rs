@@ -1,0 +1,116 @@
+//! The explorer's output is a function of the grid file alone: byte-identical for any thread
+//! count, and 4 shards merged are byte-identical to one run (`summary.json` aside from its
+//! `run` timing object).
+
+use meha_explore::Grid;
+use meha_tests::{meha_explore_bin, workspace_root};
+use std::path::Path;
+use std::process::Command;
+
+fn mx(args: &[&str], cwd: &Path) {
+    let r = Command::new(meha_explore_bin())
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("run meha-explore");
+    assert!(
+        r.status.success(),
+        "meha-explore {args:?}: {}",
+        String::from_utf8_lossy(&r.stderr)
+    );
+}
+
+fn small() -> String {
+    workspace_root()
+        .join("examples/small.toml")
+        .display()
+        .to_string()
+}
+
+/// summary.json without its `run` object.
+fn summary_sans_run(dir: &Path) -> serde_json::Value {
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    v.as_object_mut().unwrap().remove("run");
+    v
+}
+
+fn assert_same_run(a: &Path, b: &Path) {
+    for f in ["designs.csv", "pareto.csv", "pareto.svg"] {
+        let x = std::fs::read(a.join(f)).unwrap();
+        let y = std::fs::read(b.join(f)).unwrap();
+        assert!(
+            x == y,
+            "{f} differs between {} and {}",
+            a.display(),
+            b.display()
+        );
+    }
+    assert_eq!(summary_sans_run(a), summary_sans_run(b));
+}
+
+#[test]
+fn any_thread_count_writes_the_same_bytes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let g = small();
+    for t in ["1", "2", "3"] {
+        mx(
+            &[&g, "--out", &format!("t{t}"), "--threads", t, "-q"],
+            tmp.path(),
+        );
+    }
+    assert_same_run(&tmp.path().join("t1"), &tmp.path().join("t2"));
+    assert_same_run(&tmp.path().join("t1"), &tmp.path().join("t3"));
+}
+
+#[test]
+fn four_shards_merged_equal_one_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let g = small();
+    mx(&[&g, "--out", "single", "-q"], tmp.path());
+    // Out of order on purpose, and with different thread counts.
+    for (k, t) in [(3, "1"), (1, "2"), (4, "2"), (2, "1")] {
+        mx(
+            &[
+                &g,
+                "--shard",
+                &format!("{k}/4"),
+                "--out",
+                &format!("s{k}"),
+                "--threads",
+                t,
+                "-q",
+            ],
+            tmp.path(),
+        );
+    }
+    mx(
+        &["merge", "s2", "s4", "s1", "s3", "--out", "merged", "-q"],
+        tmp.path(),
+    );
+    assert_same_run(&tmp.path().join("single"), &tmp.path().join("merged"));
+    assert!(!tmp.path().join("merged/shard.json").exists());
+}
+
+#[test]
+fn in_memory_rows_do_not_depend_on_threads() {
+    let grid = Grid::from_path(&workspace_root().join("examples/small.toml")).unwrap();
+    let one = meha_explore::evaluate_range(&grid, 0..grid.len(), 1).unwrap();
+    let two = meha_explore::evaluate_range(&grid, 0..grid.len(), 2).unwrap();
+    assert_eq!(one.len() as u64, grid.len());
+    // Bitwise: compare the formatted CSV rows (shortest round-trip floats).
+    let fmt = |rows: &[meha_explore::Row]| {
+        let mut b = Vec::new();
+        for r in rows {
+            meha_explore::output::csv::write_row(&grid, r, &mut b);
+        }
+        b
+    };
+    assert!(fmt(&one) == fmt(&two));
+    for i in [0, 17, grid.len() - 1] {
+        assert_eq!(one[i as usize], meha_explore::evaluate(&grid, i).unwrap());
+    }
+    let part = meha_explore::evaluate_range(&grid, 100..300, 2).unwrap();
+    assert_eq!(part[..], one[100..300]);
+    assert!(meha_explore::evaluate_range(&grid, 0..grid.len() + 1, 1).is_err());
+}
