@@ -30,6 +30,8 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 
 /// Accessor of one sizing output.
 pub type SizingGetter = fn(&Sizing) -> f64;
+/// The closed-loop run of one design in one mode (default [`tracking`]).
+pub type Simulator = fn(&meha_core::Spec, &Sizing, Mode) -> Result<Metrics, meha_core::SimError>;
 /// Accessor of one metric.
 pub type MetricGetter = fn(&Metrics) -> Option<f64>;
 
@@ -263,6 +265,7 @@ impl Row {
 #[derive(Debug, Clone)]
 pub struct Evaluator<'g> {
     grid: &'g Grid,
+    simulate: Simulator,
     objectives: Vec<(OutputRef, Direction)>,
     constraints: Vec<(OutputRef, Constraint)>,
 }
@@ -274,6 +277,7 @@ impl<'g> Evaluator<'g> {
         let resolve = |n: &str| OutputRef::resolve(n, modes).unwrap_or(OutputRef::Sizing(0));
         Evaluator {
             grid,
+            simulate: tracking,
             objectives: grid
                 .objectives()
                 .iter()
@@ -287,12 +291,27 @@ impl<'g> Evaluator<'g> {
         }
     }
 
+    /// Use another closed-loop run than [`tracking`] (a test seam: a simulator that fails,
+    /// panics or returns NaN exercises the `diverged` and `error` paths).
+    #[must_use]
+    pub fn with_simulator(mut self, simulate: Simulator) -> Evaluator<'g> {
+        self.simulate = simulate;
+        self
+    }
+
     /// Evaluate the design at `index` (must be `< grid.len()`). Never panics: a panic inside
     /// the model is caught and recorded as status `error`.
     pub fn evaluate(&self, index: u64) -> Row {
         let n_modes = self.grid.modes().len();
         match catch_unwind(AssertUnwindSafe(|| self.evaluate_inner(index))) {
-            Ok(row) => row,
+            Ok(mut row) => {
+                for r in &mut row.reasons {
+                    if r.contains("NaN") || r.contains("inf") {
+                        *r = finite_text(r);
+                    }
+                }
+                row
+            }
             Err(payload) => {
                 let msg = payload
                     .downcast_ref::<&str>()
@@ -373,7 +392,7 @@ impl<'g> Evaluator<'g> {
             return row;
         }
         for (slot, &mode) in row.metrics.iter_mut().zip(modes) {
-            match tracking(&spec, &sizing, mode) {
+            match (self.simulate)(&spec, &sizing, mode) {
                 Ok(m) => *slot = Some(m),
                 Err(e) => {
                     row.status = Status::Diverged;
@@ -482,6 +501,32 @@ pub fn evaluate(grid: &Grid, index: u64) -> Result<Row, ExploreError> {
     Ok(Evaluator::new(grid).evaluate(index))
 }
 
+/// Replace the words `NaN`, `inf`, `-inf` in a message (e.g. a simulation error's value)
+/// by `non-finite`: no output file ever holds a NaN or inf.
+pub fn finite_text(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    let mut word = String::new();
+    let flush = |word: &mut String, out: &mut String| {
+        let w = word.trim_start_matches(['-', '+']);
+        if w.eq_ignore_ascii_case("nan") || w.eq_ignore_ascii_case("inf") {
+            out.push_str("non-finite");
+        } else {
+            out.push_str(word);
+        }
+        word.clear();
+    };
+    for c in s.chars() {
+        if c.is_alphanumeric() || c == '-' || c == '+' || c == '_' {
+            word.push(c);
+        } else {
+            flush(&mut word, &mut out);
+            out.push(c);
+        }
+    }
+    flush(&mut word, &mut out);
+    out
+}
+
 /// A value in a reason: 6 significant digits, `undefined` when not finite.
 pub fn short(v: f64) -> String {
     if v.is_finite() {
@@ -547,6 +592,56 @@ mod tests {
         let row = evaluate(&g, 0).unwrap();
         assert_eq!(row.status, Status::Rejected);
         assert!(row.metrics.iter().all(Option::is_none));
+    }
+
+    #[test]
+    fn failures_panics_and_nan_become_statuses_with_reasons() {
+        let g = Grid::parse("[design]\nlead_mm = [1, 2]\n", Path::new("p.toml")).unwrap();
+        let diverge: Simulator = |_, _, _| {
+            Err(meha_core::SimError::Diverged {
+                t: 0.5,
+                state: "pressure",
+                value: f64::INFINITY,
+            })
+        };
+        let panic: Simulator = |_, _, _| panic!("injected failure");
+        let nan: Simulator = |s, z, m| {
+            let mut x = tracking(s, z, m)?;
+            x.rms_error_deg = f64::NAN;
+            Ok(x)
+        };
+        for (sim, status, want) in [
+            (
+                diverge,
+                Status::Diverged,
+                "active-active: simulation diverged",
+            ),
+            (
+                panic,
+                Status::Error,
+                "panic while evaluating: injected failure",
+            ),
+            (
+                nan,
+                Status::Error,
+                "active_active_rms_error_deg is not finite",
+            ),
+        ] {
+            let ev = Evaluator::new(&g).with_simulator(sim);
+            for i in 0..g.len() {
+                let row = ev.evaluate(i);
+                if row.status == Status::Infeasible {
+                    continue;
+                }
+                assert_eq!(row.status, status, "{row:?}");
+                assert!(row.reasons.iter().any(|r| r.contains(want)), "{row:?}");
+                assert!(row.objectives.is_none());
+                let mut line = Vec::new();
+                crate::output::csv::write_row(&g, &row, &mut line);
+                let line = String::from_utf8(line).unwrap();
+                assert!(!line.contains("NaN") && !line.contains("inf"), "{line}");
+            }
+        }
     }
 
     #[test]
