@@ -35,9 +35,13 @@ fn pareto(c: &mut Criterion) {
             let p = points(n, m);
             let dirs = vec![false; m];
             g.throughput(Throughput::Elements(n as u64));
-            g.bench_with_input(BenchmarkId::new(format!("{m} objectives"), n), &p, |b, p| {
-                b.iter(|| black_box(meha_explore::pareto::front(p, &dirs)));
-            });
+            g.bench_with_input(
+                BenchmarkId::new(format!("{m} objectives"), n),
+                &p,
+                |b, p| {
+                    b.iter(|| black_box(meha_explore::pareto::front(p, &dirs)));
+                },
+            );
         }
     }
     g.finish();
