@@ -28,8 +28,19 @@ impl FieldSpec {
         format!("{open}{}, {}]{int}", self.lo, self.hi)
     }
 
+    /// Whether `value` is allowed (the hot-path test; [`Self::check`] builds the error).
+    #[inline]
+    pub fn allows(&self, value: f64) -> bool {
+        let above = if self.lo_open { value > self.lo } else { value >= self.lo };
+        // NaN fails `above`; +inf fails `<= hi` (hi is finite).
+        above && value <= self.hi && (!self.integer || value.fract() == 0.0)
+    }
+
     /// Check one value against this field's range.
     pub fn check(&self, section: &'static str, value: f64) -> Result<(), ParamError> {
+        if self.allows(value) {
+            return Ok(());
+        }
         let range = || self.range_text();
         if !value.is_finite() {
             return Err(ParamError::NotFinite {
@@ -172,9 +183,9 @@ macro_rules! param_struct {
             /// Check every field against its allowed range; the first violation is returned
             /// with the section, key, value and range.
             pub fn validate(&self) -> Result<(), $crate::error::ParamError> {
-                for spec in Self::FIELDS {
-                    // Every key of FIELDS is a field of Self: get() cannot miss.
-                    let v = self.get(spec.key).unwrap_or(f64::NAN);
+                // FIELDS and this array list the fields in the same (declaration) order.
+                let values = [$( self.$field, )*];
+                for (spec, v) in Self::FIELDS.iter().zip(values) {
                     spec.check(Self::SECTION, v)?;
                 }
                 Ok(())
