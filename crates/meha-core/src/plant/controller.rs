@@ -16,25 +16,44 @@ pub struct Gains {
     pub ki_speed: f64,
 }
 
-/// Closed speed-loop bandwidth of the `auto` rule (rad/s): matches the prototype's no-load
-/// gains of SEED-NOTES (0.04 V·s/rad), which reproduce Table 6-7.
+/// Reference closed speed-loop bandwidth of the `auto` rule (rad/s): with the prototype's
+/// no-load inertia it gives the SEED-NOTES gains (0.04 V·s/rad) that reproduce Table 6-7.
 pub const AUTO_SPEED_BANDWIDTH: f64 = 300.0;
-/// Position-loop bandwidth over speed-loop bandwidth of the `auto` rule (–).
-pub const AUTO_POSITION_RATIO: f64 = 1.0 / 3.0;
+/// Position-loop gain of the `auto` rule (1/s): the SEED-NOTES value, 5.3× the 3 Hz
+/// requirement's 18.8 rad/s (raised to 5 × 2πf for faster requirements by the caller).
+pub const AUTO_POSITION_GAIN: f64 = 100.0;
 /// PI zero of the speed loop over its bandwidth (–).
 pub const AUTO_INTEGRAL_RATIO: f64 = 0.5;
 
 impl Gains {
-    /// The `auto` rule (docs/MODEL.md): place the closed speed-loop pole of the rigid
-    /// motor + reflected load (J ω̇ = K_t (V − K_m ω)/R) at ω_s = 300 rad/s:
-    /// K_p,ω = ω_s J R / K_t − K_m (≥ 0), K_i,ω = K_p,ω ω_s / 2, K_p,pos = ω_s / 3, K_i,pos = 0.
-    /// `inertia` is the total inertia at one motor (kg·m²): rotor + transmission + its share
-    /// of the load and output pistons over N².
+    /// The `auto` rule at the reference bandwidths; see [`Gains::auto_with`].
     pub fn auto(inertia: f64, resistance: f64, kt: f64, ke: f64) -> Self {
-        let w = AUTO_SPEED_BANDWIDTH;
+        Self::auto_with(
+            AUTO_SPEED_BANDWIDTH,
+            AUTO_POSITION_GAIN,
+            inertia,
+            resistance,
+            kt,
+            ke,
+        )
+    }
+
+    /// Place the closed speed-loop pole of the rigid motor + reflected load
+    /// (J ω̇ = K_t (V − K_m ω)/R) at `w` (rad/s): K_p,ω = w J R / K_t − K_m (at least 0.1 K_m),
+    /// K_i,ω = K_p,ω w / 2; K_p,pos = `kp_position` (1/s), K_i,pos = 0. `inertia` is the total
+    /// inertia at one motor (kg·m²): rotor + transmission + its share of the load and output
+    /// pistons over N².
+    pub fn auto_with(
+        w: f64,
+        kp_position: f64,
+        inertia: f64,
+        resistance: f64,
+        kt: f64,
+        ke: f64,
+    ) -> Self {
         let kp = (w * inertia * resistance / kt - ke).max(0.1 * ke);
         Self {
-            kp_position: w * AUTO_POSITION_RATIO,
+            kp_position,
             ki_position: 0.0,
             kp_speed: kp,
             ki_speed: kp * w * AUTO_INTEGRAL_RATIO,

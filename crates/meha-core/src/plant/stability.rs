@@ -7,6 +7,15 @@ use nalgebra::SMatrix;
 /// without friction (a constant force in slip) and with the current quasi-static (the
 /// electrical pole is integrated exactly and excluded). States: θ, ω, P_A, P_B, δ, δ̇, ∫e_ω.
 pub fn fastest_eigenvalue(p: &Plant, partner: Partner) -> f64 {
+    matrix(p, partner)
+        .complex_eigenvalues()
+        .iter()
+        .map(|l| l.norm())
+        .fold(0.0, f64::max)
+}
+
+/// The linearised closed-loop system matrix (see [`fastest_eigenvalue`]).
+pub fn matrix(p: &Plant, partner: Partner) -> SMatrix<f64, 7, 7> {
     let c = &p.circuit;
     let e = &p.electrics;
     let g = &p.gains;
@@ -47,10 +56,7 @@ pub fn fastest_eigenvalue(p: &Plant, partner: Partner) -> f64 {
     // ż = K_iω (−K_pθ θ − ω)
     m[(6, 0)] = -g.ki_speed * g.kp_position;
     m[(6, 1)] = -g.ki_speed;
-    m.complex_eigenvalues()
-        .iter()
-        .map(|l| l.norm())
-        .fold(0.0, f64::max)
+    m
 }
 
 /// Largest stable step (s) of the semi-implicit Euler scheme: 2/|λ|max (explicit Euler on a

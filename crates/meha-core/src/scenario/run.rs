@@ -92,14 +92,7 @@ pub fn resolve_gains(
     choice: Option<&GainsChoice>,
 ) -> Result<Gains, SimError> {
     let c = &spec.controller;
-    let auto = || {
-        Gains::auto(
-            Plant::reflected_inertia(spec, sizing, Partner::of(mode)),
-            spec.motor.resistance_ohm,
-            spec.motor.torque_constant_nm_per_a,
-            spec.motor.back_emf_v_s_per_rad,
-        )
-    };
+    let auto = || auto_gains(spec, sizing, mode);
     let g = match choice {
         Some(GainsChoice::Auto) => auto(),
         Some(GainsChoice::Explicit(g)) => *g,
@@ -144,6 +137,51 @@ pub fn resolve_gains(
         }
     }
     Ok(g)
+}
+
+/// Candidate speed-loop bandwidths of the `auto` rule (rad/s).
+pub const AUTO_CANDIDATES: [f64; 4] = [150.0, 220.0, 300.0, 450.0];
+
+/// The `auto` gain rule: [`Gains::auto_with`] (pole placement of the rigid speed loop on the
+/// reflected inertia with the motor constants) for each candidate bandwidth of
+/// [`AUTO_CANDIDATES`]; the one whose linearised closed loop (hydraulic stiffness, load,
+/// mode) has the largest minimum damping ratio wins (modes faster than 5× the candidate,
+/// which the loop cannot influence, are ignored; near-ties within 0.02 go to the candidate
+/// closest to 300 rad/s, the prototype's reference).
+pub fn auto_gains(spec: &Spec, sizing: &Sizing, mode: Mode) -> Gains {
+    let partner = Partner::of(mode);
+    let j = Plant::reflected_inertia(spec, sizing, partner);
+    let m = &spec.motor;
+    let kp_pos =
+        plant::controller::AUTO_POSITION_GAIN.max(5.0 * 2.0 * PI * spec.requirement.frequency_hz);
+    let make = |w: f64| {
+        Gains::auto_with(
+            w,
+            kp_pos,
+            j,
+            m.resistance_ohm,
+            m.torque_constant_nm_per_a,
+            m.back_emf_v_s_per_rad,
+        )
+    };
+    let Ok(mut plant) = Plant::new(spec, sizing, make(300.0), DT_MAX, 0.5) else {
+        return make(300.0);
+    };
+    let mut best: (f64, f64) = (f64::NEG_INFINITY, 300.0);
+    for w in AUTO_CANDIDATES {
+        plant.gains = make(w);
+        let ev = stability::matrix(&plant, partner).complex_eigenvalues();
+        let zeta = ev
+            .iter()
+            .filter(|l| l.norm() > 1e-2 && l.norm() < 5.0 * w)
+            .map(|l| -l.re / l.norm())
+            .fold(1.0, f64::min);
+        let closer = (w.ln() - 300f64.ln()).abs() < (best.1.ln() - 300f64.ln()).abs();
+        if zeta > best.0 + 0.02 || ((zeta - best.0).abs() <= 0.02 && closer) {
+            best = (zeta.max(best.0), w);
+        }
+    }
+    make(best.1)
 }
 
 /// Online metric accumulators.
@@ -365,13 +403,22 @@ pub fn simulate(
     let n_p = partner.pistons();
     let j_lever = sizing.load_inertia_kg_m2
         + n_p * sizing.output_piston_mass_kg * sizing.lever_m * sizing.lever_m;
+    // Crest start: the plant at rest at its own crest, where (P position loop) the command
+    // crosses it, the command's phase being the loop's lag φ₀ = atan(ω/K_p,pos) past its crest.
+    let phi0 = match &run.scenario {
+        Scenario::Sine {
+            start: SineStart::Crest,
+            ..
+        } => (omega_c / gains.kp_position.max(1e-9)).atan(),
+        _ => 0.0,
+    };
     let (delta0, torque0) = match &run.scenario {
         Scenario::Sine {
             amplitude,
             start: SineStart::Crest,
             ..
         } => {
-            let d0 = plant.deflection_of(to_theta(*amplitude));
+            let d0 = plant.deflection_of(to_theta(*amplitude * phi0.cos()));
             (
                 d0,
                 (sizing.hinge_moment_slope_nm_per_rad - j_lever * omega_c * omega_c) * d0,
@@ -384,6 +431,12 @@ pub fn simulate(
         _ => (0.0, 0.0),
     };
     let mut s = plant.state_at_rest(delta0, torque0, partner, acc0);
+    if phi0 > 0.0 {
+        // The motor's own crest acceleration −ω² θ₀ is provided by the preset current too.
+        s.current -=
+            plant.inertia_motor * omega_c * omega_c * s.theta / plant.electrics.torque_constant;
+        s.ctrl.int_speed = plant.electrics.resistance * s.current;
+    }
     let mut reference: Option<State> = run.fault_at_s.map(|_| s);
     let fault_k = run.fault_at_s.map(|t| (t / dt).round() as usize);
 
@@ -412,7 +465,7 @@ pub fn simulate(
     };
 
     let mut acc = Acc::new();
-    let (mut ec, mut es) = (1.0_f64, 0.0_f64);
+    let (mut ec, mut es) = (phi0.cos(), phi0.sin());
     let mut a_cmd = command(0, ec, es);
     let mut theta_cmd = to_theta(a_cmd);
     let is_step = matches!(run.scenario, Scenario::Step { .. });
