@@ -2,9 +2,11 @@
 //!
 //! ```text
 //! MehaError                 base of everything meha raises on purpose
-//! ├── ConfigError           unusable input: files, TOML, unknown keys, wrong types,
-//! │                         simulation / controller / grid settings
-//! ├── DesignError           a design parameter outside its range or contradicting another
+//! ├── ConfigError           unusable input: anything wrong in a design or grid file
+//! │                         (it names file and line), unknown keys, wrong types,
+//! │                         simulation / controller / scenario settings
+//! ├── DesignError           a design parameter given from Python outside its range or
+//! │                         contradicting another; a grid design that contradicts itself
 //! └── SimulationError       the simulation failed (diverged, dt above the stability limit)
 //! ```
 //!
@@ -12,7 +14,8 @@
 //! and raises `MehaError` with the panic message (that is a bug to report, not a user error).
 
 use meha_core::{ParamError, SimError};
-use pyo3::exceptions::PyException;
+use meha_explore::ExploreError;
+use pyo3::exceptions::{PyException, PyKeyboardInterrupt, PyOSError};
 use pyo3::prelude::*;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
@@ -67,6 +70,8 @@ pub enum Error {
     Sim(SimError),
     /// A design or grid file that cannot be used.
     Config(meha_explore::ConfigError),
+    /// An explorer failure (grid, design index, simulation, I/O, interruption).
+    Explore(ExploreError),
     /// A bad argument detected in the bindings (wrong key, wrong type): a `ConfigError`.
     Invalid(String),
     /// A Rust panic caught at the boundary (a bug): a `MehaError`.
@@ -90,6 +95,12 @@ impl From<SimError> for Error {
 impl From<meha_explore::ConfigError> for Error {
     fn from(e: meha_explore::ConfigError) -> Self {
         Error::Config(e)
+    }
+}
+
+impl From<ExploreError> for Error {
+    fn from(e: ExploreError) -> Self {
+        Error::Explore(e)
     }
 }
 
@@ -127,14 +138,22 @@ impl From<Error> for PyErr {
         match e {
             Error::Param(p) | Error::Sim(SimError::Param(p)) => param_to_py(&p),
             Error::Sim(s) => SimulationError::new_err(s.to_string()),
-            // A file that parsed but holds an out-of-range design value is a design problem;
-            // the message keeps the file name.
-            Error::Config(meha_explore::ConfigError::Param { path, source })
-                if is_design_param(&source) =>
-            {
-                DesignError::new_err(format!("{}: {source}", path.display()))
-            }
+            // Everything wrong in a file (syntax, keys, ranges) carries file and line: a
+            // ConfigError, whatever the section.
             Error::Config(c) => ConfigError::new_err(c.to_string()),
+            Error::Explore(e) => match e {
+                ExploreError::Config(c) => Error::Config(c).into(),
+                ExploreError::Design { ref source, .. } if !is_design_param(source) => {
+                    ConfigError::new_err(e.to_string())
+                }
+                ExploreError::Design { .. } | ExploreError::IndexOutOfRange { .. } => {
+                    DesignError::new_err(e.to_string())
+                }
+                ExploreError::Simulation(s) => Error::Sim(s).into(),
+                ExploreError::Interrupted { .. } => PyKeyboardInterrupt::new_err(e.to_string()),
+                // Io, Refused, and any future variant.
+                _ => PyOSError::new_err(e.to_string()),
+            },
             Error::Invalid(msg) => ConfigError::new_err(msg),
             Error::Panic(msg) => MehaError::new_err(format!(
                 "internal error in meha (a bug, please report it): {msg}"

@@ -9,7 +9,9 @@
 
 pub mod convert;
 pub mod errors;
+pub mod explore;
 pub mod params;
+pub mod pareto;
 pub mod sizing;
 pub mod spec;
 
@@ -21,7 +23,11 @@ mod meha_native {
     #[pymodule_export]
     use crate::errors::{ConfigError, DesignError, MehaError, SimulationError};
     #[pymodule_export]
+    use crate::explore::PyGrid;
+    #[pymodule_export]
     use crate::params::{PyAero, PyDesign, PyFluid, PyLimits, PyLoad, PyMotor, PyRequirement};
+    #[pymodule_export]
+    use crate::pareto::pareto_front;
     #[pymodule_export]
     use crate::sizing::{size, size_many};
 

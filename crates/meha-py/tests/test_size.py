@@ -81,7 +81,8 @@ def test_bad_design_files(tmp_path: Path) -> None:
         meha.size(bad_syntax)
     bad_value = tmp_path / "v.toml"
     bad_value.write_text("[design]\nlead_mm = -1.0\n")
-    with pytest.raises(meha.DesignError, match=r"lead_mm = -1.*\(0, 50\]"):
+    # Anything wrong in a file is a ConfigError (with file and line), ranges included.
+    with pytest.raises(meha.ConfigError, match=r"v.toml:2: .*lead_mm = -1.*\(0, 50\]"):
         meha.size(bad_value)
 
 

@@ -6,7 +6,7 @@ every parameter class's field list must match.
 
 import os
 from collections.abc import Iterable, Mapping
-from typing import Any, ClassVar, TypedDict, final
+from typing import Any, ClassVar, Sequence, TypedDict, final
 
 import numpy as np
 import numpy.typing as npt
@@ -23,6 +23,8 @@ __all__ = [
     "Load",
     "Motor",
     "Requirement",
+    "Grid",
+    "pareto_front",
     "size",
     "size_many",
     "__version__",
@@ -321,3 +323,61 @@ def size_many(
     limits: Limits | None = None,
 ) -> dict[str, Any]:
     """Size many designs: numpy columns of every ``size()`` key, ``feasible``, ``violations``."""
+
+def pareto_front(objectives: npt.ArrayLike, maximize: Sequence[bool]) -> npt.NDArray[np.int64]:
+    """Row indices (ascending) of the non-dominated rows of an ``(n, m)`` objectives array."""
+
+_GridSource = str | os.PathLike[str] | Mapping[str, Any] | Grid
+
+@final
+class Grid:
+    """A design grid (file, dict or TOML text): axes, modes, objectives, constraints."""
+
+    def __new__(
+        cls,
+        source: _GridSource | None = None,
+        *,
+        text: str | None = None,
+        path: str | os.PathLike[str] | None = None,
+    ) -> Grid: ...
+    def __len__(self) -> int: ...
+    @property
+    def name(self) -> str:
+        """Grid name (``[grid] name``, default the file stem)."""
+    @property
+    def path(self) -> str:
+        """The file it was read from (or ``<dict>``, ``<text>``)."""
+    @property
+    def text(self) -> str:
+        """The grid's TOML text."""
+    @property
+    def sha256(self) -> str:
+        """SHA-256 of the grid text."""
+    @property
+    def axes(self) -> list[tuple[str, npt.NDArray[np.float64]]]:
+        """Axes in index order (the last varies fastest): ``[("section.key", values)]``."""
+    @property
+    def objectives(self) -> list[tuple[str, str]]:
+        """``[(output name, "min" | "max")]``."""
+    @property
+    def modes(self) -> list[str]:
+        """Simulated modes."""
+    @property
+    def columns(self) -> list[str]:
+        """Column names of ``designs.csv`` / ``pareto.csv``."""
+    @property
+    def prototype_index(self) -> int | None:
+        """Index of the thesis prototype in the grid, if it is on it."""
+    def summary(self) -> dict[str, Any]:
+        """The skeleton of ``summary.json`` for a whole run of this grid."""
+    def evaluate(
+        self,
+        start: int = 0,
+        stop: int | None = None,
+        *,
+        threads: int | None = None,
+        progress: bool = False,
+    ) -> tuple[dict[str, np.ndarray], int]:
+        """Evaluate designs ``start..stop``: CSV columns as numpy arrays, and the number
+        of designs simulated."""
+    def __getnewargs_ex__(self) -> tuple[tuple[()], dict[str, str]]: ...

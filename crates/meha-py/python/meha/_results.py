@@ -1,0 +1,135 @@
+"""Result classes (`Simulation`, `Exploration`) and the assembly of an exploration from
+evaluated columns, shared by `meha.explore` and `meha.distributed.explore_dask`."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from . import _meha
+
+if TYPE_CHECKING:  # pandas is optional
+    import pandas as pd
+
+Columns = dict[str, np.ndarray]
+
+
+@dataclass(frozen=True)
+class Simulation:
+    """One simulated run.
+
+    ``metrics``: the metrics dict, the same keys as ``meha-explore simulate --json``
+    (``None`` where a metric does not apply to the scenario). ``trace``: the decimated trace
+    as numpy columns with the trace CSV's names (``t_s``, ``command_deg``,
+    ``deflection_deg``, ``motor_speed_rad_per_s``, ``current_a``, ``voltage_v``, ``p_a_pa``,
+    ``p_b_pa``, ``p_acc_pa``), empty arrays when ``trace=False``. ``energy``: the energy
+    budget of one active MEHA over the scored window (J).
+    """
+
+    metrics: dict[str, float | None]
+    trace: Columns
+    energy: dict[str, float] = field(default_factory=dict)
+
+    def to_pandas(self) -> pd.DataFrame:
+        """The trace as a DataFrame (one row per recorded step, the columns of ``trace``)."""
+        import pandas as pd
+
+        return pd.DataFrame(self.trace)
+
+
+@dataclass(frozen=True)
+class Exploration:
+    """The result of exploring a grid.
+
+    ``designs``: every design in index order, ``{column: numpy array}`` with exactly the
+    columns of ``designs.csv`` (NaN where the CSV cell is empty; ``status`` and ``reasons``
+    are object arrays of str). ``pareto``: the non-dominated ``ok`` designs, same columns,
+    sorted by the first objective (then index) as in ``pareto.csv``. ``summary``: the
+    content of ``summary.json`` (counts by status, front size, objectives, timing …).
+    """
+
+    designs: Columns
+    pareto: Columns
+    summary: dict[str, Any]
+
+    def to_pandas(self, which: str = "designs") -> pd.DataFrame:
+        """``designs`` (default) or ``pareto`` as a DataFrame with the CSV's columns."""
+        import pandas as pd
+
+        if which not in ("designs", "pareto"):
+            raise ValueError(f"which must be 'designs' or 'pareto', not {which!r}")
+        return pd.DataFrame(self.designs if which == "designs" else self.pareto)
+
+    def __len__(self) -> int:
+        return len(self.designs["index"]) if "index" in self.designs else 0
+
+
+def front_positions(grid: _meha.Grid, designs: Mapping[str, np.ndarray]) -> np.ndarray:
+    """Positions (into the columns) of the non-dominated ``ok`` rows, ascending."""
+    names = [n for n, _ in grid.objectives]
+    maximize = [d == "max" for _, d in grid.objectives]
+    ok = np.flatnonzero(np.asarray(designs["status"]) == "ok")
+    if ok.size == 0:
+        return ok
+    objectives = np.column_stack([np.asarray(designs[n], dtype=np.float64)[ok] for n in names])
+    return ok[_meha.pareto_front(objectives, maximize)]
+
+
+def sort_front(grid: _meha.Grid, designs: Mapping[str, np.ndarray], pos: np.ndarray) -> np.ndarray:
+    """``pos`` ordered as ``pareto.csv``: by the first objective, then by index."""
+    first = np.asarray(designs[grid.objectives[0][0]])[pos]
+    index = np.asarray(designs["index"])[pos]
+    return pos[np.lexsort((index, first))]
+
+
+def take(designs: Mapping[str, np.ndarray], pos: np.ndarray) -> Columns:
+    return {k: np.asarray(v)[pos] for k, v in designs.items()}
+
+
+def concat(parts: Sequence[Mapping[str, np.ndarray]], grid: _meha.Grid) -> Columns:
+    """Columns of consecutive chunks joined in order (an empty grid gives empty columns)."""
+    if not parts:
+        empty, _ = grid.evaluate(0, 0)
+        return dict(empty)
+    return {k: np.concatenate([np.asarray(p[k]) for p in parts]) for k in parts[0]}
+
+
+def assemble(
+    grid: _meha.Grid,
+    designs: Columns,
+    simulated: int,
+    *,
+    wall_time_s: float,
+    threads: int | None,
+    front: np.ndarray | None = None,
+) -> Exploration:
+    """An Exploration from every design's columns; ``front``: positions of a superset of
+    the front (the union of chunk fronts), default every ``ok`` row."""
+    if front is None:
+        front = front_positions(grid, designs)
+    else:
+        sub = take(designs, np.sort(front))
+        front = np.sort(front)[front_positions(grid, sub)]
+    order = sort_front(grid, designs, front)
+    pareto = take(designs, order)
+    summary = grid.summary()
+    status = np.asarray(designs["status"])
+    for name in summary["counts"]:
+        summary["counts"][name] = int(np.count_nonzero(status == name))
+    n = len(status)
+    summary["complete"] = True
+    summary["simulated"] = int(simulated)
+    summary["pareto_size"] = len(order)
+    wall = max(wall_time_s, 1e-9)
+    summary["run"].update(
+        threads=threads if threads else os.cpu_count(),
+        wall_time_s=wall_time_s,
+        designs_per_s=n / wall,
+        simulated_designs_per_s=simulated / wall,
+        merged_shards=0,
+    )
+    return Exploration(designs=designs, pareto=pareto, summary=summary)
