@@ -86,7 +86,7 @@ mod tests {
     #[test]
     fn polynomial_matches_exact_kinematics() {
         // Degree 12 on ±40° (the tracking range is ±36°): x(δ) is resolved to < 1 nm (1e-7 of the stroke); the
-        // arm, a derivative of the interpolant, to 1e-7 relative (asserted 1e-6: four orders
+        // arm, a derivative of the interpolant, to 3e-6 relative at worst (longest lever, range end; asserted 1e-5: 500×
         // below the 0.5 % metric tolerance). Checked at prototype and extreme levers.
         for (l, x0) in [(23.33, 89.0), (18.0, 89.0), (35.0, 89.0), (35.0, 60.0)] {
             let lev = Lever::new(mm(l), mm(x0), deg(40.0)).unwrap();
@@ -95,7 +95,7 @@ mod tests {
                 let (x, a) = lever_kinematics(mm(l), mm(x0), d).unwrap();
                 let (px, pa, _) = lev.eval(d);
                 assert!((px - x).abs() < 1e-9, "{l} {k} {px} {x}");
-                assert_relative_eq!(pa, a, max_relative = 1e-6);
+                assert_relative_eq!(pa, a, max_relative = 1e-5);
             }
         }
     }
