@@ -28,6 +28,8 @@ enum Command {
     Size(cli::size::SizeArgs),
     /// Combine `--shard K/N` output directories into the files of a single run.
     Merge(cli::merge::MergeArgs),
+    /// Simulate one design in closed loop (step or sine): metrics and an optional trace CSV.
+    Simulate(cli::simulate::SimulateArgs),
 }
 
 fn main() -> ExitCode {
@@ -35,6 +37,7 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Some(Command::Size(a)) => cli::size::run(a),
         Some(Command::Merge(a)) => cli::merge::run(a),
+        Some(Command::Simulate(a)) => cli::simulate::run(a),
         None => cli::explore::run(&cli.explore),
     };
     match result {
