@@ -114,3 +114,48 @@ fn in_memory_rows_do_not_depend_on_threads() {
     assert_eq!(part[..], one[100..300]);
     assert!(meha_explore::evaluate_range(&grid, 0..grid.len() + 1, 1).is_err());
 }
+
+fn options(dir: &Path) -> meha_explore::RunOptions {
+    let mut o = meha_explore::RunOptions::new(dir);
+    o.batch_designs = 256; // 4 batches on the small grid
+    o.threads = 2;
+    o
+}
+
+#[test]
+fn interrupted_then_resumed_equals_one_run() {
+    let grid = Grid::from_path(&workspace_root().join("examples/small.toml")).unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let whole = tmp.path().join("whole");
+    meha_explore::run(&grid, &options(&whole)).unwrap();
+    for stop in [0u64, 1, 3] {
+        let dir = tmp.path().join(format!("stop{stop}"));
+        let mut o = options(&dir);
+        o.stop_after_batches = Some(stop);
+        let err = meha_explore::run(&grid, &o).unwrap_err();
+        assert!(
+            matches!(err, meha_explore::ExploreError::Interrupted { done, .. } if done == stop * 256),
+            "{err}"
+        );
+        let s = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+        assert!(s.contains("\"complete\": false"));
+        // A killed process may leave half a batch after the checkpoint: resume drops it.
+        if stop == 1 {
+            use std::io::Write as _;
+            let mut f = std::fs::OpenOptions::new()
+                .append(true)
+                .open(dir.join("designs.csv"))
+                .unwrap();
+            f.write_all(b"300,1.0,2.0,trunc").unwrap();
+        }
+        let mut o = options(&dir);
+        o.resume = true;
+        o.threads = 1;
+        meha_explore::run(&grid, &o).unwrap();
+        assert_same_run(&whole, &dir);
+        assert!(!dir.join(".checkpoint.json").exists());
+        // Nothing left to resume.
+        let err = meha_explore::run(&grid, &o).unwrap_err();
+        assert!(err.to_string().contains("nothing to resume"), "{err}");
+    }
+}

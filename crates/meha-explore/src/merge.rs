@@ -213,9 +213,9 @@ pub fn merge(dirs: &[PathBuf], out: &Path, force: bool) -> Result<Summary, Explo
         let text = std::fs::read_to_string(&src).map_err(ExploreError::io(&src))?;
         let data: ShardData =
             serde_json::from_str(&text).map_err(|e| refused(format!("{}: {e}", src.display())))?;
-        plot.cloud.extend(data.cloud);
+        plot.cloud.extend(data.cloud());
         if data.prototype.is_some() {
-            plot.prototype = data.prototype;
+            plot.prototype = data.prototype();
         }
     }
     plot.front = front

@@ -25,8 +25,11 @@ use std::time::Instant;
 /// the thread count) so that nothing about the output depends on scheduling.
 pub const CHUNK: u64 = 256;
 
-/// Chunks evaluated between two writes.
-const BATCH_CHUNKS: usize = 256;
+/// Default designs per batch: evaluated in parallel between two writes and checkpoints.
+pub const DEFAULT_BATCH_DESIGNS: u64 = 65_536;
+
+/// The checkpoint of an unfinished run (removed when the run completes).
+pub const CHECKPOINT_JSON: &str = ".checkpoint.json";
 
 /// Largest number of `ok` designs sampled for the plot's cloud.
 pub const CLOUD_POINTS: u64 = 20_000;
@@ -59,6 +62,15 @@ pub struct RunOptions {
     /// Set to stop after the batch in flight (Ctrl-C): the outputs are flushed, the summary
     /// is marked incomplete and [`ExploreError::Interrupted`] is returned.
     pub cancel: Option<Arc<AtomicBool>>,
+    /// Continue an interrupted run in `out_dir` from its checkpoint instead of starting over;
+    /// the final files are byte-identical to an uninterrupted run's.
+    pub resume: bool,
+    /// Designs per batch (rounded up to whole chunks): the unit of writing and
+    /// checkpointing. Does not change any output.
+    pub batch_designs: u64,
+    /// Stop as if interrupted after this many batches of this session (time-boxed runs on a
+    /// shared machine, and tests of resume).
+    pub stop_after_batches: Option<u64>,
 }
 
 impl RunOptions {
@@ -74,6 +86,9 @@ impl RunOptions {
             yes: false,
             shard: None,
             cancel: None,
+            resume: false,
+            batch_designs: DEFAULT_BATCH_DESIGNS,
+            stop_after_batches: None,
         }
     }
 }
@@ -264,6 +279,7 @@ fn prepare_dir(
         output::SUMMARY_JSON,
         output::PARETO_SVG,
         output::SHARD_JSON,
+        CHECKPOINT_JSON,
     ];
     if dir.exists() && !opts.force {
         if !dir.is_dir() {
@@ -311,10 +327,133 @@ fn prepare_dir(
 }
 
 /// Shard-local plot data, stored as `shard.json` so that `merge` can redraw the plot.
+/// Floats are stored as their IEEE bits: a JSON round trip must not move them by an ulp.
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub(crate) struct ShardData {
-    pub(crate) cloud: Vec<(u64, f64, f64)>,
-    pub(crate) prototype: Option<(f64, f64)>,
+    pub(crate) cloud: Vec<(u64, u64, u64)>,
+    pub(crate) prototype: Option<(u64, u64)>,
+}
+
+impl ShardData {
+    pub(crate) fn from_plot(p: &PlotData) -> ShardData {
+        ShardData {
+            cloud: p
+                .cloud
+                .iter()
+                .map(|&(i, x, y)| (i, x.to_bits(), y.to_bits()))
+                .collect(),
+            prototype: p.prototype.map(|(x, y)| (x.to_bits(), y.to_bits())),
+        }
+    }
+
+    pub(crate) fn cloud(&self) -> impl Iterator<Item = (u64, f64, f64)> + '_ {
+        self.cloud
+            .iter()
+            .map(|&(i, x, y)| (i, f64::from_bits(x), f64::from_bits(y)))
+    }
+
+    pub(crate) fn prototype(&self) -> Option<(f64, f64)> {
+        self.prototype
+            .map(|(x, y)| (f64::from_bits(x), f64::from_bits(y)))
+    }
+}
+
+/// Everything needed to continue a run after its last whole batch.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+struct Checkpoint {
+    sha256: String,
+    shard: Option<(u64, u64)>,
+    range: (u64, u64),
+    chunk: u64,
+    designs_csv: bool,
+    /// First index not yet evaluated (a chunk boundary).
+    next_index: u64,
+    /// Length of `designs.csv` up to `next_index`.
+    designs_bytes: u64,
+    counts: Counts,
+    simulated: u64,
+    /// Front so far: index, objective bits, CSV line.
+    front: Vec<(u64, Vec<u64>, String)>,
+    plot: ShardData,
+}
+
+impl Checkpoint {
+    fn write(&self, dir: &Path) -> Result<(), ExploreError> {
+        let p = dir.join(CHECKPOINT_JSON);
+        let tmp = dir.join(".checkpoint.json.tmp");
+        std::fs::write(&tmp, serde_json::to_string(self).unwrap_or_default())
+            .map_err(ExploreError::io(&tmp))?;
+        std::fs::rename(&tmp, &p).map_err(ExploreError::io(&p))
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn checkpoint_now(
+    grid: &Grid,
+    opts: &RunOptions,
+    range: &Range<u64>,
+    designs_csv: bool,
+    next_index: u64,
+    designs_bytes: u64,
+    summary: &Summary,
+    front: &[FrontEntry],
+    plot: &PlotData,
+) -> Checkpoint {
+    Checkpoint {
+        sha256: grid.sha256().to_owned(),
+        shard: opts.shard,
+        range: (range.start, range.end),
+        chunk: CHUNK,
+        designs_csv,
+        next_index,
+        designs_bytes,
+        counts: summary.counts,
+        simulated: summary.simulated,
+        front: front
+            .iter()
+            .map(|e| {
+                (
+                    e.index,
+                    e.objectives.iter().map(|v| v.to_bits()).collect(),
+                    String::from_utf8_lossy(&e.line).into_owned(),
+                )
+            })
+            .collect(),
+        plot: ShardData::from_plot(plot),
+    }
+}
+
+/// Load the checkpoint of an interrupted run of this grid, shard and range in `dir`.
+fn load_checkpoint(
+    dir: &Path,
+    grid: &Grid,
+    opts: &RunOptions,
+    range: &Range<u64>,
+    designs_csv: bool,
+) -> Result<Checkpoint, ExploreError> {
+    let refuse =
+        |why: &str| ExploreError::Refused(format!("cannot resume in {}: {why}", dir.display()));
+    let s = Summary::read(dir).map_err(|_| refuse("no summary.json of a run there"))?;
+    if s.grid.sha256 != grid.sha256()
+        || s.shard != opts.shard
+        || s.range != (range.start, range.end)
+    {
+        return Err(refuse(
+            "it holds a run of another grid file, shard or range",
+        ));
+    }
+    if s.complete {
+        return Err(refuse("that run is complete (nothing to resume)"));
+    }
+    let p = dir.join(CHECKPOINT_JSON);
+    let text = std::fs::read_to_string(&p).map_err(|_| refuse("no checkpoint"))?;
+    let c: Checkpoint = serde_json::from_str(&text).map_err(|_| refuse("damaged checkpoint"))?;
+    if c.chunk != CHUNK || c.designs_csv != designs_csv || c.sha256 != grid.sha256() {
+        return Err(refuse(
+            "the checkpoint was written with other settings (--pareto-only or version)",
+        ));
+    }
+    Ok(c)
 }
 
 /// Evaluate a grid (or one shard of it) to disk: `designs.csv` (unless turned off),
@@ -337,7 +476,13 @@ pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
     }
     let pool = pool(opts.threads)?;
     let dir = &opts.out_dir;
-    prepare_dir(dir, grid, opts, &range)?;
+    let designs_csv = opts.designs_csv && grid.output().designs_csv;
+    let checkpoint = if opts.resume {
+        Some(load_checkpoint(dir, grid, opts, &range, designs_csv)?)
+    } else {
+        prepare_dir(dir, grid, opts, &range)?;
+        None
+    };
     let mut summary = Summary::new(grid, opts.shard, (range.start, range.end));
     summary.write(dir).map_err(|e| {
         ExploreError::Refused(format!(
@@ -358,7 +503,6 @@ pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
         };
         (r(0), r(1))
     });
-    let designs_csv = opts.designs_csv && grid.output().designs_csv;
     let ctx = Ctx {
         grid,
         ev: Evaluator::new(grid),
@@ -370,11 +514,31 @@ pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
     };
 
     let designs_path = dir.join(output::DESIGNS_CSV);
+    let mut designs_bytes: u64 = 0;
     let mut designs = if designs_csv {
-        let f = std::fs::File::create(&designs_path).map_err(ExploreError::io(&designs_path))?;
-        let mut w = std::io::BufWriter::with_capacity(1 << 20, f);
-        w.write_all(&out_csv::header_line(grid))
-            .map_err(ExploreError::io(&designs_path))?;
+        let mut w = if let Some(c) = &checkpoint {
+            // Drop whatever was written after the last checkpoint (a killed run).
+            let f = std::fs::OpenOptions::new()
+                .write(true)
+                .open(&designs_path)
+                .map_err(ExploreError::io(&designs_path))?;
+            f.set_len(c.designs_bytes)
+                .map_err(ExploreError::io(&designs_path))?;
+            let mut w = std::io::BufWriter::with_capacity(1 << 20, f);
+            std::io::Seek::seek(&mut w, std::io::SeekFrom::End(0))
+                .map_err(ExploreError::io(&designs_path))?;
+            designs_bytes = c.designs_bytes;
+            w
+        } else {
+            let f =
+                std::fs::File::create(&designs_path).map_err(ExploreError::io(&designs_path))?;
+            let mut w = std::io::BufWriter::with_capacity(1 << 20, f);
+            let h = out_csv::header_line(grid);
+            w.write_all(&h).map_err(ExploreError::io(&designs_path))?;
+            designs_bytes = h.len() as u64;
+            w
+        };
+        w.flush().map_err(ExploreError::io(&designs_path))?;
         Some(w)
     } else {
         None
@@ -393,7 +557,8 @@ pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
         b
     });
 
-    let all = chunks(&range);
+    let start = checkpoint.as_ref().map_or(range.start, |c| c.next_index);
+    let all = chunks(&(start..range.end));
     let mut front: Vec<FrontEntry> = Vec::new();
     let mut plot = PlotData {
         x_name: grid
@@ -408,12 +573,46 @@ pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
             .unwrap_or_default(),
         ..PlotData::default()
     };
+    if let Some(c) = checkpoint {
+        summary.counts = c.counts;
+        summary.simulated = c.simulated;
+        front = c
+            .front
+            .into_iter()
+            .map(|(index, obj, line)| FrontEntry {
+                index,
+                objectives: obj.into_iter().map(f64::from_bits).collect(),
+                line: line.into_bytes(),
+            })
+            .collect();
+        plot.cloud = c.plot.cloud().collect();
+        plot.prototype = c.plot.prototype();
+        if let Some(b) = &bar {
+            b.set_position(summary.counts.total());
+        }
+    }
+    if start == range.start {
+        checkpoint_now(
+            grid,
+            opts,
+            &range,
+            designs_csv,
+            start,
+            designs_bytes,
+            &summary,
+            &front,
+            &plot,
+        )
+        .write(dir)?;
+    }
+    let batch_chunks = opts.batch_designs.div_ceil(CHUNK).max(1) as usize;
     let mut interrupted = false;
-    for batch in all.chunks(BATCH_CHUNKS) {
+    for (b, batch) in all.chunks(batch_chunks).enumerate() {
         if opts
             .cancel
             .as_ref()
             .is_some_and(|c| c.load(Ordering::SeqCst))
+            || opts.stop_after_batches.is_some_and(|n| b as u64 >= n)
         {
             interrupted = true;
             break;
@@ -425,6 +624,7 @@ pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
             if let Some(w) = designs.as_mut() {
                 w.write_all(&o.bytes)
                     .map_err(ExploreError::io(&designs_path))?;
+                designs_bytes += o.bytes.len() as u64;
             }
             summary.counts.merge(&o.counts);
             summary.simulated += o.simulated;
@@ -438,6 +638,23 @@ pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
             }
         }
         front = reduce_front(candidates, &maximize);
+        // Whole batch on disk, then the checkpoint that points just past it.
+        if let Some(w) = designs.as_mut() {
+            w.flush().map_err(ExploreError::io(&designs_path))?;
+        }
+        let next = batch.last().map_or(start, |c| c.end);
+        checkpoint_now(
+            grid,
+            opts,
+            &range,
+            designs_csv,
+            next,
+            designs_bytes,
+            &summary,
+            &front,
+            &plot,
+        )
+        .write(dir)?;
     }
     if let Some(mut w) = designs.take() {
         w.flush().map_err(ExploreError::io(&designs_path))?;
@@ -457,10 +674,7 @@ pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
         .filter_map(|e| Some((*e.objectives.first()?, *e.objectives.get(1)?)))
         .collect();
     if opts.shard.is_some() {
-        let data = ShardData {
-            cloud: plot.cloud.clone(),
-            prototype: plot.prototype,
-        };
+        let data = ShardData::from_plot(&plot);
         let p = dir.join(output::SHARD_JSON);
         std::fs::write(&p, serde_json::to_string(&data).unwrap_or_default() + "\n")
             .map_err(ExploreError::io(&p))?;
@@ -484,6 +698,12 @@ pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
         merged_shards: 0,
     };
     summary.write(dir)?;
+    if !interrupted {
+        let p = dir.join(CHECKPOINT_JSON);
+        if p.exists() {
+            std::fs::remove_file(&p).map_err(ExploreError::io(&p))?;
+        }
+    }
     if interrupted {
         return Err(ExploreError::Interrupted {
             done: summary.counts.total(),

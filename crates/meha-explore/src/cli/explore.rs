@@ -36,6 +36,10 @@ pub struct ExploreArgs {
     /// Overwrite an output directory that holds a different run.
     #[arg(long)]
     pub force: bool,
+    /// Continue an interrupted run in its output directory (same grid file and flags) from
+    /// its last checkpoint; the final files equal an uninterrupted run's.
+    #[arg(long, conflicts_with = "force")]
+    pub resume: bool,
     /// Run grids larger than --max-designs.
     #[arg(long)]
     pub yes: bool,
@@ -90,6 +94,9 @@ pub fn run(args: &ExploreArgs) -> anyhow::Result<()> {
         yes: args.yes,
         shard: args.shard,
         cancel: Some(cancel),
+        resume: args.resume,
+        batch_designs: run::DEFAULT_BATCH_DESIGNS,
+        stop_after_batches: None,
     };
     let s = run::run(&grid, &opts)?;
     if !args.quiet {
