@@ -199,7 +199,7 @@ pub fn grid_dict_to_toml(dict: &Bound<'_, PyDict>) -> Result<String, Error> {
         } else {
             Vec::new()
         };
-        if !items.is_empty() && items.iter().all(|i| i.is_instance_of::<PyDict>()) {
+        if !items.is_empty() && items.iter().all(PyAnyMethods::is_instance_of::<PyDict>) {
             for (i, item) in items.iter().enumerate() {
                 let _ = writeln!(tables, "\n[[{}]]", toml_key(&key));
                 for (k2, v2) in item.cast::<PyDict>().map_err(PyErr::from)?.iter() {

@@ -12,6 +12,7 @@ pub mod errors;
 pub mod explore;
 pub mod params;
 pub mod pareto;
+pub mod simulate;
 pub mod sizing;
 pub mod spec;
 
@@ -28,6 +29,8 @@ mod meha_native {
     use crate::params::{PyAero, PyDesign, PyFluid, PyLimits, PyLoad, PyMotor, PyRequirement};
     #[pymodule_export]
     use crate::pareto::pareto_front;
+    #[pymodule_export]
+    use crate::simulate::simulate_run;
     #[pymodule_export]
     use crate::sizing::{size, size_many};
 

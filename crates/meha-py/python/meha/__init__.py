@@ -23,7 +23,7 @@ from __future__ import annotations
 import os
 import time
 from collections.abc import Mapping
-from typing import Any, Union
+from typing import TYPE_CHECKING, Any, Union
 
 from . import _meha
 from ._meha import (
@@ -45,7 +45,84 @@ from ._meha import (
 )
 from ._results import Exploration, Simulation, assemble
 
+if TYPE_CHECKING:
+    import numpy.typing as npt
+
 GridSource = Union[str, "os.PathLike[str]", Mapping[str, Any], Grid]
+DesignSource = Union[Design, str, "os.PathLike[str]", None]
+
+
+def simulate(
+    design: DesignSource = None,
+    scenario: str = "sine",
+    *,
+    mode: str = "single",
+    dt: float | None = None,
+    gains: str | tuple[float, ...] | Mapping[str, float] | None = None,
+    fault_at: float | None = None,
+    amplitude_deg: float | None = None,
+    amplitude_increments: float | None = None,
+    frequency_hz: float | None = None,
+    duration_s: float | None = None,
+    step_at_s: float = 0.0,
+    start: str = "crest",
+    t_s: npt.ArrayLike | None = None,
+    command: npt.ArrayLike | None = None,
+    trace: bool = True,
+    max_points: int = 5000,
+    motor: Motor | None = None,
+    fluid: Fluid | None = None,
+    load: Load | None = None,
+    aero: Aero | None = None,
+    requirement: Requirement | None = None,
+    limits: Limits | None = None,
+) -> Simulation:
+    """Simulate one closed-loop run of the nonlinear plant (thesis section 3.12).
+
+    ``design``: a :class:`Design`, a design-file path (its ``[controller]`` and
+    ``[simulation]`` sections apply too) or ``None`` (the prototype); ``motor=`` … replace
+    sections. ``scenario``: ``"sine"`` (``amplitude_deg`` / ``amplitude_increments``,
+    default the requirement's ±20°; ``frequency_hz``, default the requirement's 3 Hz;
+    ``start="crest"`` (at rest on the crest, the explorer's run) or ``"rest"`` (from
+    neutral, the thesis's runs); scored over whole periods after the transient),
+    ``"step"`` (``amplitude_*`` at ``step_at_s``) or ``"series"`` (``t_s`` and ``command``
+    arrays, in degrees or, with ``amplitude_increments=…`` set, encoder increments).
+    ``mode``: ``"single"``, ``"active-active"`` or ``"active-damped"``; ``fault_at``
+    (active-active only) opens the second MEHA's bypass at that time. ``dt``: fixed step (s,
+    default chosen per design; above the stability limit: :class:`SimulationError`).
+    ``gains``: ``None`` (the design file's ``[controller]``, else ``auto``), ``"auto"``,
+    ``(kp_position_per_s, kp_speed_v_s_per_rad, ki_speed_v_per_rad)`` or a dict of the
+    ``[controller]`` keys. ``trace``/``max_points``: record a decimated trace.
+
+    Returns a :class:`Simulation` (``.metrics``, ``.trace``, ``.energy``,
+    ``.to_pandas()``). The GIL is released during the run.
+    """
+    metrics, trace_cols, energy = _meha.simulate_run(
+        design,
+        scenario,
+        mode=mode,
+        dt=dt,
+        gains=gains,
+        fault_at=fault_at,
+        amplitude_deg=amplitude_deg,
+        amplitude_increments=amplitude_increments,
+        frequency_hz=frequency_hz,
+        duration_s=duration_s,
+        step_at_s=step_at_s,
+        start=start,
+        t_s=t_s,
+        command=command,
+        trace=trace,
+        max_points=max_points,
+        motor=motor,
+        fluid=fluid,
+        load=load,
+        aero=aero,
+        requirement=requirement,
+        limits=limits,
+    )
+    return Simulation(metrics=metrics, trace=trace_cols, energy=energy)
+
 
 
 def explore(grid: GridSource, threads: int | None = None, progress: bool = False) -> Exploration:
@@ -86,6 +163,7 @@ __all__ = [
     "SimulationError",
     "explore",
     "pareto_front",
+    "simulate",
     "size",
     "size_many",
 ]

@@ -25,6 +25,7 @@ __all__ = [
     "Requirement",
     "Grid",
     "pareto_front",
+    "simulate_run",
     "size",
     "size_many",
     "__version__",
@@ -381,3 +382,30 @@ class Grid:
         """Evaluate designs ``start..stop``: CSV columns as numpy arrays, and the number
         of designs simulated."""
     def __getnewargs_ex__(self) -> tuple[tuple[()], dict[str, str]]: ...
+
+def simulate_run(
+    design: _DesignArg = None,
+    scenario: str = "sine",
+    *,
+    mode: str = "single",
+    dt: float | None = None,
+    gains: str | Sequence[float] | Mapping[str, float] | None = None,
+    fault_at: float | None = None,
+    amplitude_deg: float | None = None,
+    amplitude_increments: float | None = None,
+    frequency_hz: float | None = None,
+    duration_s: float | None = None,
+    step_at_s: float = 0.0,
+    start: str = "crest",
+    t_s: npt.ArrayLike | None = None,
+    command: npt.ArrayLike | None = None,
+    trace: bool = True,
+    max_points: int = 5000,
+    motor: Motor | None = None,
+    fluid: Fluid | None = None,
+    load: Load | None = None,
+    aero: Aero | None = None,
+    requirement: Requirement | None = None,
+    limits: Limits | None = None,
+) -> tuple[dict[str, float | None], dict[str, npt.NDArray[np.float64]], dict[str, float]]:
+    """One closed-loop run: ``(metrics, trace columns, energy)``; see ``meha.simulate``."""

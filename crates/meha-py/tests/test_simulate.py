@@ -1,0 +1,156 @@
+"""`simulate`: metrics, traces, scenarios, errors; the explorer's standard run agrees."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import meha
+
+from conftest import EXAMPLES
+
+TRACE_COLUMNS = [
+    "t_s",
+    "command_deg",
+    "deflection_deg",
+    "motor_speed_rad_per_s",
+    "current_a",
+    "voltage_v",
+    "p_a_pa",
+    "p_b_pa",
+    "p_acc_pa",
+    "motor_angle_rad",
+]
+METRIC_KEYS = {
+    "rise_time_s",
+    "overshoot_deg",
+    "overshoot_increments",
+    "settling_time_s",
+    "steady_error_deg",
+    "amplitude_ratio",
+    "phase_lag_deg",
+    "rms_error_deg",
+    "max_error_deg",
+    "peak_current_a",
+    "peak_voltage_v",
+    "saturated_fraction",
+    "peak_pressure_pa",
+    "min_pressure_pa",
+    "energy_per_period_j",
+    "fault_deviation_deg",
+}
+
+
+def test_sine_metrics_and_trace() -> None:
+    sim = meha.simulate()
+    assert METRIC_KEYS <= set(sim.metrics)
+    m = sim.metrics
+    assert m["rise_time_s"] is None and m["amplitude_ratio"] is not None
+    assert 0.7 < m["amplitude_ratio"] < 1.3 and m["rms_error_deg"] > 0
+    assert list(sim.trace) == TRACE_COLUMNS
+    n = len(sim.trace["t_s"])
+    assert 0 < n <= 5001
+    assert all(len(v) == n and v.dtype == np.float64 for v in sim.trace.values())
+    assert np.all(np.diff(sim.trace["t_s"]) > 0)
+    # The command is the requirement's ±20° sine.
+    assert np.max(np.abs(sim.trace["command_deg"])) == pytest.approx(20.0, rel=1e-3)
+    df = sim.to_pandas()
+    assert list(df.columns) == TRACE_COLUMNS and len(df) == n
+    assert sim.energy["electrical_j"] > 0
+
+
+def test_same_inputs_same_metrics_and_no_trace() -> None:
+    a = meha.simulate(meha.Design(lever_mm=25.0), mode="active-damped")
+    b = meha.simulate(meha.Design(lever_mm=25.0), mode="active_damped", trace=False)
+    assert a.metrics == b.metrics
+    assert all(len(v) == 0 for v in b.trace.values())
+    assert len(meha.simulate(max_points=100).trace["t_s"]) <= 101
+
+
+def test_matches_the_explorers_standard_run(tmp_path: Path) -> None:
+    """The explorer scores each mode on a crest-started sine at the requirement: the same
+    run through `simulate` gives the same metrics as the grid's prototype row."""
+    res = meha.explore(EXAMPLES / "small.toml")
+    g = meha.Grid(EXAMPLES / "small.toml")
+    i = g.prototype_index
+    assert i is not None
+    for mode, col in (("active-active", "active_active"), ("active-damped", "active_damped")):
+        m = meha.simulate(mode=mode, trace=False).metrics
+        for key in ("rms_error_deg", "amplitude_ratio", "phase_lag_deg", "peak_current_a"):
+            assert res.designs[f"{col}_{key}"][i] == m[key], (mode, key)
+
+
+def test_step_in_increments_and_degrees() -> None:
+    inc = meha.simulate(scenario="step", amplitude_increments=18333).metrics
+    assert inc["rise_time_s"] is not None and inc["rise_time_s"] > 0
+    assert inc["amplitude_ratio"] is None
+    deg = meha.simulate(scenario="step", amplitude_deg=5.0, step_at_s=0.01).metrics
+    assert deg["rise_time_s"] is not None and deg["steady_error_deg"] is not None
+    assert deg["max_error_deg"] == pytest.approx(5.0)
+
+
+def test_series_scenario() -> None:
+    t = np.linspace(0.0, 0.2, 21)
+    cmd = 5.0 * np.sin(2 * np.pi * 5 * t)
+    sim = meha.simulate(scenario="series", t_s=t, command=cmd)
+    assert sim.trace["t_s"][-1] == pytest.approx(0.2, abs=1e-3)
+    with pytest.raises(ValueError, match="21 samples but command has 3"):
+        meha.simulate(scenario="series", t_s=t, command=[1.0, 2.0, 3.0])
+    with pytest.raises(meha.ConfigError, match="needs t_s"):
+        meha.simulate(scenario="series")
+
+
+def test_fault_scenario() -> None:
+    m = meha.simulate(mode="active-active", fault_at=0.2).metrics
+    assert m["fault_deviation_deg"] is not None and m["fault_deviation_deg"] >= 0
+    with pytest.raises(meha.ConfigError, match="active-active"):
+        meha.simulate(mode="single", fault_at=0.2)
+
+
+def test_gains() -> None:
+    auto = meha.simulate(gains="auto").metrics
+    assert auto == meha.simulate().metrics
+    explicit = meha.simulate(gains=(30.0, 0.04, 4.0)).metrics
+    as_dict = meha.simulate(
+        gains={"kp_position_per_s": 30.0, "kp_speed_v_s_per_rad": 0.04, "ki_speed_v_per_rad": 4.0}
+    ).metrics
+    assert explicit == as_dict and explicit != auto
+    with pytest.raises(meha.ConfigError, match="auto"):
+        meha.simulate(gains="manual")
+    with pytest.raises(meha.ConfigError, match="got 2"):
+        meha.simulate(gains=(1.0, 2.0))
+    with pytest.raises(meha.ConfigError, match="unknown key `kp_position`"):
+        meha.simulate(gains={"kp_position": 1.0})
+    with pytest.raises(meha.ConfigError, match="kp_speed_v_s_per_rad"):
+        meha.simulate(gains=(30.0, -1.0, 4.0))
+
+
+def test_bad_settings_raise_the_right_class() -> None:
+    with pytest.raises(meha.SimulationError, match="stability limit"):
+        meha.simulate(dt=0.5)
+    with pytest.raises(meha.ConfigError, match="mode `sideways`"):
+        meha.simulate(mode="sideways")
+    with pytest.raises(meha.ConfigError, match="scenario `ramp`"):
+        meha.simulate(scenario="ramp")
+    with pytest.raises(meha.ConfigError, match="frequency_hz"):
+        meha.simulate(frequency_hz=-1.0)
+    with pytest.raises(meha.ConfigError, match="not both"):
+        meha.simulate(amplitude_deg=1.0, amplitude_increments=10.0)
+    with pytest.raises(meha.ConfigError, match="crest"):
+        meha.simulate(start="middle")
+    with pytest.raises(ValueError, match="max_points"):
+        meha.simulate(max_points=0)
+    with pytest.raises(TypeError):
+        meha.simulate(motor=meha.Load())  # type: ignore[arg-type]
+
+
+def test_design_file_sections_apply(tmp_path: Path) -> None:
+    f = tmp_path / "d.toml"
+    f.write_text("[design]\nlever_mm = 25.0\n[simulation]\ndt_s = 5e-5\n")
+    from_file = meha.simulate(f, trace=False).metrics
+    direct = meha.simulate(meha.Design(lever_mm=25.0), dt=5e-5, trace=False).metrics
+    assert from_file == direct
+    assert not math.isnan(from_file["rms_error_deg"])
