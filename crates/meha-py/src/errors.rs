@@ -190,3 +190,10 @@ pub fn prefixed(py: Python<'_>, err: Error, context: &str) -> Error {
     let msg = format!("{context}: {}", err.value(py));
     Error::Py(PyErr::from_type(err.get_type(py), msg))
 }
+
+/// Panic inside [`detach`] on purpose: lets the tests check that a Rust panic reaches Python
+/// as `MehaError`, not as `pyo3_runtime.PanicException`.
+#[pyo3::pyfunction]
+pub fn _panic_for_tests(py: Python<'_>) -> Result<(), Error> {
+    detach(py, || panic!("deliberate panic for the tests"))
+}

@@ -22,7 +22,7 @@ mod meha_native {
     use pyo3::prelude::*;
 
     #[pymodule_export]
-    use crate::errors::{ConfigError, DesignError, MehaError, SimulationError};
+    use crate::errors::{_panic_for_tests, ConfigError, DesignError, MehaError, SimulationError};
     #[pymodule_export]
     use crate::explore::PyGrid;
     #[pymodule_export]

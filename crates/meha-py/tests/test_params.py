@@ -116,3 +116,11 @@ def test_numpy_scalars_are_numbers() -> None:
 def test_unknown_attribute() -> None:
     with pytest.raises(AttributeError, match="did you mean `lever_mm`"):
         meha.Design.prototype().lever_m  # noqa: B018
+
+
+def test_a_rust_panic_is_a_meha_error() -> None:
+    from meha import _meha
+
+    with pytest.raises(meha.MehaError, match="internal error.*deliberate panic") as e:
+        _meha._panic_for_tests()
+    assert type(e.value) is meha.MehaError

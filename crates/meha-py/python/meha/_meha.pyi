@@ -28,6 +28,7 @@ __all__ = [
     "simulate_run",
     "size",
     "size_many",
+    "_panic_for_tests",
     "__version__",
 ]
 
@@ -409,3 +410,6 @@ def simulate_run(
     limits: Limits | None = None,
 ) -> tuple[dict[str, float | None], dict[str, npt.NDArray[np.float64]], dict[str, float]]:
     """One closed-loop run: ``(metrics, trace columns, energy)``; see ``meha.simulate``."""
+
+def _panic_for_tests() -> None:
+    """Panic in Rust on purpose (tests: a panic must surface as MehaError)."""
