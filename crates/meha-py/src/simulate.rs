@@ -194,7 +194,7 @@ type RunResult<'py> = (Bound<'py, PyAny>, Bound<'py, PyDict>, Bound<'py, PyAny>)
 /// The GIL is released during the run.
 #[pyfunction]
 #[pyo3(signature = (
-    design=None, scenario="sine", *, mode="single", dt=None, gains=None, fault_at=None,
+    design=None, scenario="sine", *, mode=None, dt=None, gains=None, fault_at=None,
     amplitude_deg=None, amplitude_increments=None, frequency_hz=None, duration_s=None,
     step_at_s=0.0, start="crest", t_s=None, command=None, trace=true, max_points=5000,
     motor=None, fluid=None, load=None, aero=None, requirement=None, limits=None
@@ -204,7 +204,7 @@ pub fn simulate_run<'py>(
     py: Python<'py>,
     design: Option<&Bound<'py, PyAny>>,
     scenario: &str,
-    mode: &str,
+    mode: Option<&str>,
     dt: Option<f64>,
     gains: Option<&Bound<'py, PyAny>>,
     fault_at: Option<f64>,
@@ -240,7 +240,12 @@ pub fn simulate_run<'py>(
     };
     let run = Run {
         scenario: scenario_of(&args, &spec)?,
-        mode: parse_mode(mode)?,
+        // As the CLI: single, or active-active when a fault time is given.
+        mode: match (mode, fault_at) {
+            (Some(m), _) => parse_mode(m)?,
+            (None, Some(_)) => Mode::ActiveActive,
+            (None, None) => Mode::Single,
+        },
         dt_s: dt,
         gains: parse_gains(gains)?,
         fault_at_s: fault_at,

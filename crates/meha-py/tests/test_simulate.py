@@ -10,7 +10,7 @@ import pytest
 
 import meha
 
-from conftest import EXAMPLES
+from conftest import EXAMPLES, cli_json, run_cli
 
 TRACE_COLUMNS = [
     "t_s",
@@ -154,3 +154,54 @@ def test_design_file_sections_apply(tmp_path: Path) -> None:
     direct = meha.simulate(meha.Design(lever_mm=25.0), dt=5e-5, trace=False).metrics
     assert from_file == direct
     assert not math.isnan(from_file["rms_error_deg"])
+
+
+@pytest.fixture()
+def design_file(tmp_path: Path) -> Path:
+    f = tmp_path / "d.toml"
+    f.write_text("[design]\nlever_mm = 25.0\nlead_mm = 1.2\n[motor]\nresistance_ohm = 11.0\n")
+    return f
+
+
+@pytest.mark.parametrize(
+    "args, kwargs",
+    [
+        ([], {}),
+        (["--mode", "active-active"], {"mode": "active-active"}),
+        (["--mode", "active-damped", "--frequency-hz", "2"], {"mode": "active-damped", "frequency_hz": 2.0}),
+        (["--amplitude-deg", "10", "--duration-s", "1.2"], {"amplitude_deg": 10.0, "duration_s": 1.2}),
+        (["--fault-at", "0.2"], {"fault_at": 0.2}),
+        (["--gains", "30,0.04,4"], {"gains": (30.0, 0.04, 4.0)}),
+        (["--dt", "5e-5"], {"dt": 5e-5}),
+    ],
+)
+def test_sine_metrics_equal_cli_json(cli: Path, tmp_path: Path, design_file: Path, args: list[str], kwargs: dict) -> None:
+    empty = tmp_path / "empty.toml"
+    empty.write_text("")
+    for f, design in ((empty, None), (design_file, design_file)):
+        expected = cli_json(cli, "simulate", f, "--scenario", "sine", "--json", *args)
+        got = meha.simulate(design, "sine", trace=False, **kwargs).metrics
+        assert got == expected  # same keys, same values bit for bit
+
+
+def test_step_metrics_equal_cli_json(cli: Path, design_file: Path) -> None:
+    expected = cli_json(
+        cli, "simulate", design_file, "--scenario", "step", "--amplitude-increments", "18333", "--json"
+    )
+    got = meha.simulate(design_file, "step", amplitude_increments=18333, trace=False).metrics
+    assert got == expected
+    expected = cli_json(cli, "simulate", design_file, "--scenario", "step", "--json")
+    assert meha.simulate(design_file, "step").metrics == expected
+
+
+def test_trace_equals_cli_trace_csv(cli: Path, tmp_path: Path, design_file: Path) -> None:
+    out = tmp_path / "trace.csv"
+    run_cli(cli, "simulate", design_file, "--scenario", "sine", "--trace", out)
+    lines = out.read_text().splitlines()
+    header = lines[0].split(",")
+    sim = meha.simulate(design_file, "sine", max_points=20_000)
+    assert header == TRACE_COLUMNS[: len(header)]
+    rows = [[float(x) for x in line.split(",")] for line in lines[1:]]
+    assert len(rows) == len(sim.trace["t_s"])
+    for j, name in enumerate(header):
+        np.testing.assert_array_equal(sim.trace[name], [r[j] for r in rows], err_msg=name)

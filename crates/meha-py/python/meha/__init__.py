@@ -56,7 +56,7 @@ def simulate(
     design: DesignSource = None,
     scenario: str = "sine",
     *,
-    mode: str = "single",
+    mode: str | None = None,
     dt: float | None = None,
     gains: str | tuple[float, ...] | Mapping[str, float] | None = None,
     fault_at: float | None = None,
@@ -87,8 +87,9 @@ def simulate(
     neutral, the thesis's runs); scored over whole periods after the transient),
     ``"step"`` (``amplitude_*`` at ``step_at_s``) or ``"series"`` (``t_s`` and ``command``
     arrays, in degrees or, with ``amplitude_increments=…`` set, encoder increments).
-    ``mode``: ``"single"``, ``"active-active"`` or ``"active-damped"``; ``fault_at``
-    (active-active only) opens the second MEHA's bypass at that time. ``dt``: fixed step (s,
+    ``mode``: ``"single"`` (default), ``"active-active"`` (default when ``fault_at`` is
+    given) or ``"active-damped"``; ``fault_at`` (active-active only) opens the second
+    MEHA's bypass at that time. The defaults are those of ``meha-explore simulate``. ``dt``: fixed step (s,
     default chosen per design; above the stability limit: :class:`SimulationError`).
     ``gains``: ``None`` (the design file's ``[controller]``, else ``auto``), ``"auto"``,
     ``(kp_position_per_s, kp_speed_v_s_per_rad, ki_speed_v_per_rad)`` or a dict of the

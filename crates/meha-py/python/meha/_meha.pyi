@@ -388,7 +388,7 @@ def simulate_run(
     design: _DesignArg = None,
     scenario: str = "sine",
     *,
-    mode: str = "single",
+    mode: str | None = None,
     dt: float | None = None,
     gains: str | Sequence[float] | Mapping[str, float] | None = None,
     fault_at: float | None = None,
