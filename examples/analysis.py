@@ -35,8 +35,11 @@ def sweep(levers_mm: np.ndarray) -> dict[str, np.ndarray]:
         worst = -np.inf
         try:
             for mode in MODES:
-                m = meha.simulate(design, "sine", mode=mode, trace=False).metrics
-                worst = max(worst, m["rms_error_deg"])
+                rms_mode = meha.simulate(design, "sine", mode=mode, trace=False).metrics[
+                    "rms_error_deg"
+                ]
+                if rms_mode is not None:
+                    worst = max(worst, rms_mode)
         except meha.MehaError as e:  # a geometry the plant cannot run: leave NaN
             print(f"lever {lever:.2f} mm: {e}")
             continue

@@ -184,3 +184,40 @@ def test_gil_is_released_during_explore() -> None:
         t.join()
     assert control == 0
     assert during > 0
+
+
+def test_ctrl_c_stops_a_long_evaluation_between_chunks() -> None:
+    """A SIGINT that arrives while designs are evaluated (GIL released) raises
+    KeyboardInterrupt at the next chunk boundary instead of finishing the grid. The
+    interrupting thread can only run while the call has released the GIL (huge switch
+    interval), so the interrupt lands inside the call; 200,000 infeasible designs (lever
+    below the 20 mm limit: sized, not simulated) make 25 chunks."""
+    import _thread
+
+    g = meha.Grid(
+        {
+            "design": {
+                "lever_mm": {"start": 5.0, "stop": 19.0, "n": 500},
+                "lead_mm": {"start": 0.5, "stop": 2.0, "n": 400},
+            }
+        }
+    )
+    assert len(g) == 200_000
+    ready = threading.Event()
+
+    def interrupt() -> None:
+        ready.set()
+        time.sleep(0)  # hand the GIL back; it returns only inside the call
+        _thread.interrupt_main()
+
+    old = sys.getswitchinterval()
+    sys.setswitchinterval(1000.0)
+    t = threading.Thread(target=interrupt, daemon=True)
+    try:
+        t.start()
+        ready.wait()
+        with pytest.raises(KeyboardInterrupt):
+            g.evaluate(threads=1)
+    finally:
+        sys.setswitchinterval(old)
+        t.join()

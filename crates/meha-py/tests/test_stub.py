@@ -93,3 +93,26 @@ def test_function_signatures() -> None:
         )
         got = [(p.name, p.kind.name) for p in runtime.parameters.values()]
         assert got == stub_params, node.name
+
+
+def test_package_and_example_type_check_against_the_stub() -> None:
+    """The pure-Python package and the example use the native module as the stub says
+    (third-party packages without stubs are ignored)."""
+    example = Path(__file__).resolve().parents[3] / "examples" / "analysis.py"
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "mypy",
+            "--strict",
+            "--ignore-missing-imports",
+            "--disable-error-code",
+            "no-untyped-call",
+            "--no-incremental",
+            str(STUB.parent),
+            str(example),
+        ],
+        capture_output=True,
+        text=True,
+    )
+    assert proc.returncode == 0, proc.stdout + proc.stderr
