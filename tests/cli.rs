@@ -272,6 +272,15 @@ fn pareto_only_refuses_other_runs_and_force() {
     assert_eq!(std::fs::read(out.join("summary.json")).unwrap(), before);
     let r = mx(&["other.toml", "--out", "out", "-q", "--force"], tmp.path());
     assert!(r.status.success());
+    // Nothing to resume in a complete run: exit 2, files untouched.
+    let before = std::fs::read(out.join("summary.json")).unwrap();
+    let r = mx(
+        &["other.toml", "--out", "out", "-q", "--resume"],
+        tmp.path(),
+    );
+    assert_eq!(r.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&r.stderr).contains("nothing to resume"));
+    assert_eq!(std::fs::read(out.join("summary.json")).unwrap(), before);
     let s = std::fs::read_to_string(out.join("summary.json")).unwrap();
     assert!(s.contains("\"designs\": 2"), "{s}");
 }
