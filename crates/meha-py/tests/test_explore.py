@@ -92,7 +92,8 @@ def test_front_is_non_dominated_and_complete(result: meha.Exploration) -> None:
         assert dominated != (tuple(p) in front)
 
 
-def test_to_pandas(result: meha.Exploration) -> None:
+def test_to_pandas_and_repr(result: meha.Exploration) -> None:
+    assert repr(result).startswith("Exploration(grid='small', designs=1024 rows")
     df = result.to_pandas()
     assert list(df.columns) == list(result.designs)
     assert len(df) == 1024

@@ -60,6 +60,7 @@ def test_sine_metrics_and_trace() -> None:
     df = sim.to_pandas()
     assert list(df.columns) == TRACE_COLUMNS and len(df) == n
     assert sim.energy["electrical_j"] > 0
+    assert repr(sim) == f"Simulation(rms_error_deg={m['rms_error_deg']!r}, trace={n} rows)"
 
 
 def test_same_inputs_same_metrics_and_no_trace() -> None:

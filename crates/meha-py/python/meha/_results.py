@@ -18,7 +18,11 @@ if TYPE_CHECKING:  # pandas is optional
 Columns = dict[str, np.ndarray]
 
 
-@dataclass(frozen=True)
+def _rows(cols: Mapping[str, np.ndarray]) -> int:
+    return len(next(iter(cols.values()))) if cols else 0
+
+
+@dataclass(frozen=True, repr=False)
 class Simulation:
     """One simulated run.
 
@@ -34,6 +38,10 @@ class Simulation:
     trace: Columns
     energy: dict[str, float] = field(default_factory=dict)
 
+    def __repr__(self) -> str:
+        rms = self.metrics.get("rms_error_deg")
+        return f"Simulation(rms_error_deg={rms!r}, trace={_rows(self.trace)} rows)"
+
     def to_pandas(self) -> pd.DataFrame:
         """The trace as a DataFrame (one row per recorded step, the columns of ``trace``)."""
         import pandas as pd
@@ -41,7 +49,7 @@ class Simulation:
         return pd.DataFrame(self.trace)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Exploration:
     """The result of exploring a grid.
 
@@ -55,6 +63,14 @@ class Exploration:
     designs: Columns
     pareto: Columns
     summary: dict[str, Any]
+
+    def __repr__(self) -> str:
+        grid = self.summary.get("grid", {}).get("name", "?")
+        return (
+            f"Exploration(grid={grid!r}, designs={_rows(self.designs)} rows x "
+            f"{len(self.designs)} columns, pareto={_rows(self.pareto)} rows, "
+            f"counts={self.summary.get('counts')})"
+        )
 
     def to_pandas(self, which: str = "designs") -> pd.DataFrame:
         """``designs`` (default) or ``pareto`` as a DataFrame with the CSV's columns."""
