@@ -430,3 +430,62 @@ fn size_still_reads_design_files() {
     assert!(r.status.success());
     assert!(String::from_utf8_lossy(&r.stdout).contains("power density"));
 }
+
+/// Ctrl-C: the chunks in flight finish, the files hold whole rows, the summary says
+/// incomplete, exit 130; `--resume` then finishes the same run.
+#[cfg(unix)]
+#[test]
+fn ctrl_c_flushes_marks_incomplete_and_resume_finishes() {
+    let tmp = tempfile::tempdir().unwrap();
+    // 6,864 designs: seconds in a debug build.
+    std::fs::write(
+        tmp.path().join("g.toml"),
+        "[design]\nlead_mm = { start = 0.5, stop = 3, step = 0.25 }\n\
+         gear_ratio = { start = 1, stop = 4, step = 0.25 }\noutput_piston_mm = [5, 6, 7, 8]\n\
+         shaft_mm = [2.5, 3, 3.5]\nlever_mm = [20, 23.33, 26, 30]\n",
+    )
+    .unwrap();
+    let out = tmp.path().join("out");
+    let mut child = Command::new(meha_explore_bin())
+        .args(["g.toml", "--out", "out", "-q", "--threads", "1"])
+        .current_dir(tmp.path())
+        .spawn()
+        .unwrap();
+    // Wait until the run has started (its first checkpoint exists), then interrupt it.
+    while !out.join(".checkpoint.json").exists() && child.try_wait().unwrap().is_none() {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let _ = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status();
+    let status = child.wait().unwrap();
+    let summary = || -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap()
+    };
+    if status.code() == Some(0) {
+        // The machine was faster than the signal: the run is simply complete.
+        assert_eq!(summary()["complete"], true);
+        return;
+    }
+    assert_eq!(status.code(), Some(130));
+    let s = summary();
+    assert_eq!(s["complete"], false);
+    let text = std::fs::read_to_string(out.join("designs.csv")).unwrap();
+    assert!(text.ends_with('\n'));
+    let done: u64 = ["ok", "infeasible", "rejected", "diverged", "error"]
+        .iter()
+        .map(|k| s["counts"][k].as_u64().unwrap())
+        .sum();
+    assert_eq!(text.lines().count() as u64, done + 1);
+    assert!(done < 6864);
+    let r = mx(&["g.toml", "--out", "out", "-q", "--resume"], tmp.path());
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let s = summary();
+    assert_eq!(s["complete"], true);
+    let designs = Table::read(&out.join("designs.csv"));
+    assert_eq!(designs.rows.len(), 6864);
+    for (i, r) in designs.rows.iter().enumerate() {
+        assert_eq!(r[0], i.to_string());
+    }
+}

@@ -617,10 +617,31 @@ pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
             interrupted = true;
             break;
         }
-        let outs: Vec<ChunkOut> =
-            pool.install(|| batch.par_iter().map(|c| ctx.chunk(c.clone())).collect());
+        // A chunk not started when Ctrl-C arrives is skipped; only the prefix of finished
+        // chunks is kept, so the files stay a prefix of the full ones (at a chunk boundary).
+        let cancelled = || {
+            opts.cancel
+                .as_ref()
+                .is_some_and(|c| c.load(Ordering::SeqCst))
+        };
+        let outs: Vec<Option<ChunkOut>> = pool.install(|| {
+            batch
+                .par_iter()
+                .map(|c| {
+                    if cancelled() {
+                        return None;
+                    }
+                    let o = ctx.chunk(c.clone());
+                    if let Some(b) = &bar {
+                        b.inc(o.counts.total());
+                    }
+                    Some(o)
+                })
+                .collect()
+        });
+        let done = outs.iter().take_while(|o| o.is_some()).count();
         let mut candidates = std::mem::take(&mut front);
-        for o in outs {
+        for o in outs.into_iter().take(done).flatten() {
             if let Some(w) = designs.as_mut() {
                 w.write_all(&o.bytes)
                     .map_err(ExploreError::io(&designs_path))?;
@@ -633,16 +654,16 @@ pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
             if o.prototype.is_some() {
                 plot.prototype = o.prototype;
             }
-            if let Some(b) = &bar {
-                b.inc(o.counts.total());
-            }
         }
         front = reduce_front(candidates, &maximize);
         // Whole batch on disk, then the checkpoint that points just past it.
         if let Some(w) = designs.as_mut() {
             w.flush().map_err(ExploreError::io(&designs_path))?;
         }
-        let next = batch.last().map_or(start, |c| c.end);
+        let next = match batch.get(done) {
+            Some(c) => c.start,
+            None => batch.last().map_or(start, |c| c.end),
+        };
         checkpoint_now(
             grid,
             opts,
@@ -655,6 +676,10 @@ pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
             &plot,
         )
         .write(dir)?;
+        if done < batch.len() {
+            interrupted = true;
+            break;
+        }
     }
     if let Some(mut w) = designs.take() {
         w.flush().map_err(ExploreError::io(&designs_path))?;
