@@ -49,6 +49,9 @@ pub const SECTIONS: [&str; 13] = [
     "output",
 ];
 
+/// Most values one axis may have (a `step` typo must not allocate gigabytes).
+pub const MAX_AXIS_VALUES: u64 = 10_000_000;
+
 /// One axis: a parameter and the values it takes, in the order given.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Axis {
@@ -844,12 +847,12 @@ impl Parser<'_> {
                 "step" => step = Some(self.finite(kat, &sub, val, "a number")?),
                 "n" => {
                     let x = self.finite(kat, &sub, val, "a whole number")?;
-                    if x < 1.0 || x.fract() != 0.0 || x > 1e9 {
+                    if x < 1.0 || x.fract() != 0.0 || x > MAX_AXIS_VALUES as f64 {
                         return Err(self.err(
                             kat,
                             sub,
                             Some(self.src(val.span())),
-                            "n must be a whole number in [1, 1e9]",
+                            format!("n must be a whole number in [1, {MAX_AXIS_VALUES}]"),
                         ));
                     }
                     n = Some(x as u64);
@@ -894,8 +897,13 @@ impl Parser<'_> {
                     return Err(self.err(at, key, shown, format!("step must be > 0 (got {step})")));
                 }
                 let count = ((stop - start) / step * (1.0 + 1e-12) + 1e-9).floor();
-                if count >= 1e9 {
-                    return Err(self.err(at, key, shown, "more than 1e9 values on one axis"));
+                if count >= MAX_AXIS_VALUES as f64 {
+                    return Err(self.err(
+                        at,
+                        key,
+                        shown,
+                        format!("more than {MAX_AXIS_VALUES} values on one axis (is the step too small?)"),
+                    ));
                 }
                 (0..=count as u64)
                     .map(|i| tidy(start + i as f64 * step))
@@ -1382,6 +1390,40 @@ mod tests {
                 assert!(m.contains(w), "{text:?}: {m:?} lacks {w:?}");
             }
         }
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn parser_never_panics_on_any_text(text in "\\PC{0,300}") {
+            let _ = parse(&text);
+        }
+
+        #[test]
+        fn ranges_never_panic(start in proptest::num::f64::ANY, stop in proptest::num::f64::ANY,
+                              step in proptest::num::f64::ANY, n in 0u64..40, key in 0usize..4) {
+            let key = ["lead_mm", "shaft_mm", "motor_gear_teeth", "neutral_length_mm"][key];
+            let f = |v: f64| if v.is_nan() { "nan".to_owned() } else if v.is_infinite() {
+                if v > 0.0 { "inf".to_owned() } else { "-inf".to_owned() } } else { format!("{v:?}") };
+            for text in [
+                format!("[design]\n{key} = {{ start = {}, stop = {}, step = {} }}\n", f(start), f(stop), f(step)),
+                format!("[design]\n{key} = {{ start = {}, stop = {}, n = {n} }}\n", f(start), f(stop)),
+                format!("[design]\n{key} = [{}, {}]\n", f(start), f(stop)),
+            ] {
+                if let Ok(g) = parse(&text) {
+                    proptest::prop_assert!(!g.is_empty());
+                    let last = g.len() - 1;
+                    proptest::prop_assert!(g.spec_at_unchecked(last).is_ok());
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn huge_axes_are_refused_before_allocating() {
+        let m = msg("[design]\nlead_mm = { start = 0.001, stop = 50, step = 1e-9 }\n");
+        assert!(m.contains("values on one axis"), "{m}");
+        let m = msg("[design]\nlead_mm = { start = 0.001, stop = 50, n = 1e12 }\n");
+        assert!(m.contains("n must be"), "{m}");
     }
 
     #[test]
