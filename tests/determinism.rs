@@ -159,3 +159,34 @@ fn interrupted_then_resumed_equals_one_run() {
         assert!(err.to_string().contains("nothing to resume"), "{err}");
     }
 }
+
+#[test]
+fn three_objectives_and_constraints_shard_and_merge_via_the_library() {
+    let text = "[grid]\nname = \"three\"\n[design]\nlead_mm = [1.0, 1.5, 2.0]\n\
+                gear_ratio = { start = 1.5, stop = 3.0, n = 4 }\n\
+                output_piston_mm = [5.0, 6.0, 7.0]\nlever_mm = [20.0, 23.33, 26.0]\n\
+                [objectives]\nmass_kg = \"min\"\nstall_torque_nm = \"max\"\n\
+                active_damped_phase_lag_deg = \"min\"\n\
+                [[constraint]]\noutput = \"peak_current_a\"\nmax = 3.0\n";
+    let grid = Grid::from_toml_str(text, "three.toml").unwrap();
+    assert_eq!(grid.len(), 108);
+    let tmp = tempfile::tempdir().unwrap();
+    let single = tmp.path().join("single");
+    let s = meha_explore::run(&grid, &options(&single)).unwrap();
+    assert_eq!(s.counts.total(), 108);
+    let mut dirs = Vec::new();
+    for k in 1..=3 {
+        let d = tmp.path().join(format!("s{k}"));
+        let mut o = options(&d);
+        o.shard = Some((k, 3));
+        meha_explore::run(&grid, &o).unwrap();
+        dirs.push(d);
+    }
+    let merged = tmp.path().join("merged");
+    let m = meha_explore::merge::merge(&dirs, &merged, false).unwrap();
+    assert_eq!(m.counts, s.counts);
+    assert_same_run(&single, &merged);
+    // A missing shard is refused.
+    let err = meha_explore::merge::merge(&dirs[..2], &tmp.path().join("m2"), false).unwrap_err();
+    assert!(err.to_string().contains("shards must be"), "{err}");
+}

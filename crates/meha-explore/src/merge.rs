@@ -71,6 +71,17 @@ pub fn merge(dirs: &[PathBuf], out: &Path, force: bool) -> Result<Summary, Explo
             )));
         }
     }
+    if shards.len() as u64 != n {
+        let have: Vec<String> = shards
+            .iter()
+            .filter_map(|(s, _)| s.shard.map(|(k, n)| format!("{k}/{n}")))
+            .collect();
+        return Err(refused(format!(
+            "shards must be 1/{n} … {n}/{n}, each once; got {} ({} missing)",
+            have.join(", "),
+            n - shards.len() as u64
+        )));
+    }
     if out.join(output::SUMMARY_JSON).exists() && !force {
         let same = Summary::read(out)
             .ok()
