@@ -19,6 +19,19 @@ pub struct PlotData {
     pub prototype: Option<(f64, f64)>,
 }
 
+/// A tick label: plain decimals when the axis' largest magnitude `hi` is in [0.01, 1e5),
+/// else scientific (one style per axis).
+fn tick(v: f64, hi: f64) -> String {
+    if v == 0.0 {
+        "0".to_owned()
+    } else if (0.01..1e5).contains(&hi) {
+        let s = format!("{v:.3}");
+        s.trim_end_matches('0').trim_end_matches('.').to_owned()
+    } else {
+        format!("{v:.2e}")
+    }
+}
+
 /// Render the SVG text (`None` when there is nothing to draw).
 pub fn render(data: &PlotData) -> Option<String> {
     let pts = || {
@@ -72,8 +85,8 @@ pub fn render(data: &PlotData) -> Option<String> {
             .configure_mesh()
             .x_desc(data.x_name.as_str())
             .y_desc(data.y_name.as_str())
-            .x_label_formatter(&|v| format!("{v:.3e}"))
-            .y_label_formatter(&|v| format!("{v:.3e}"))
+            .x_label_formatter(&|v| tick(*v, x0.abs().max(x1.abs())))
+            .y_label_formatter(&|v| tick(*v, y0.abs().max(y1.abs())))
             .draw()
             .ok()?;
         chart
