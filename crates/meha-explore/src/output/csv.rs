@@ -132,3 +132,41 @@ pub fn columns(grid: &Grid, rows: &[Row]) -> Vec<(String, Column)> {
     }
     names.into_iter().zip(cols).collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    #[test]
+    fn columns_match_the_csv_cell_for_cell() {
+        let g = Grid::parse(
+            "[design]\nlead_mm = [0.5, 1.0]\nshaft_mm = [3.0, 6.0]\n",
+            Path::new("c.toml"),
+        )
+        .unwrap();
+        let rows = crate::run::evaluate_range(&g, 0..g.len(), 1).unwrap();
+        let cols = columns(&g, &rows);
+        let names: Vec<String> = cols.iter().map(|(n, _)| n.clone()).collect();
+        assert_eq!(names, header(&g));
+        let mut text = header_line(&g);
+        for r in &rows {
+            write_row(&g, r, &mut text);
+        }
+        let mut rd = ::csv::Reader::from_reader(text.as_slice());
+        for (i, rec) in rd.records().enumerate() {
+            let rec = rec.unwrap();
+            for (j, (_, col)) in cols.iter().enumerate() {
+                let cell = &rec[j];
+                match col {
+                    Column::Index(v) => assert_eq!(v[i].to_string(), cell),
+                    Column::Text(v) => assert_eq!(v[i], cell),
+                    Column::Float(v) if cell.is_empty() => assert!(v[i].is_nan()),
+                    Column::Float(v) => {
+                        assert_eq!(v[i].to_bits(), cell.parse::<f64>().unwrap().to_bits());
+                    }
+                }
+            }
+        }
+    }
+}
