@@ -31,7 +31,11 @@ impl FieldSpec {
     /// Whether `value` is allowed (the hot-path test; [`Self::check`] builds the error).
     #[inline]
     pub fn allows(&self, value: f64) -> bool {
-        let above = if self.lo_open { value > self.lo } else { value >= self.lo };
+        let above = if self.lo_open {
+            value > self.lo
+        } else {
+            value >= self.lo
+        };
         // NaN fails `above`; +inf fails `<= hi` (hi is finite).
         above && value <= self.hi && (!self.integer || value.fract() == 0.0)
     }
