@@ -71,3 +71,5 @@ pub fn meha_explore_bin() -> std::path::PathBuf {
     })
     .clone()
 }
+
+pub mod plant_cases;

@@ -10,6 +10,7 @@
 //! [`Plant::new`] takes every derived quantity (areas, volumes, inertias, ratios,
 //! resistances, accumulator) from [`Sizing`]; non-derived inputs (motor constants,
 //! friction, leakage, supply limits) from [`Spec`].
+#![allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x > 0)` also catches NaN, on purpose
 
 pub mod chambers;
 pub mod controller;
@@ -102,6 +103,15 @@ impl Plant {
                 value: range,
             },
         )?;
+        if !(sizing.load_inertia_kg_m2 + sizing.output_piston_mass_kg > 0.0) {
+            return Err(SimError::Param(crate::error::ParamError::Inconsistent {
+                section: "load",
+                key: "inertia_kg_m2",
+                value: sizing.load_inertia_kg_m2,
+                reason: "the lever needs inertia: load inertia or output-piston mass must be > 0"
+                    .into(),
+            }));
+        }
         let inv_vs = 1.0 / d.stribeck_velocity_m_per_s;
         let input = Stribeck {
             fs: d.input_static_friction_n,
@@ -209,7 +219,7 @@ impl Plant {
         partner: Partner,
         acc_compression: f64,
     ) -> State {
-        let (_, arm, _) = self.lever.eval(delta0);
+        let (_, arm, arm_d) = self.lever.eval(delta0);
         let c = &self.circuit;
         let dp = torque / (partner.active() * c.area_output * arm);
         let p_acc = self.accumulator.pressure(acc_compression);
@@ -231,6 +241,8 @@ impl Plant {
             delta: delta0,
             delta_rate: 0.0,
             lever_stuck: true,
+            arm,
+            arm_d,
             ctrl: ControllerState {
                 int_position: 0.0,
                 int_speed: self.electrics.resistance * i0,

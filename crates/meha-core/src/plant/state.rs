@@ -28,6 +28,10 @@ pub struct State {
     pub delta_rate: f64,
     /// Lever stuck by the output pistons' static friction (Karnopp).
     pub lever_stuck: bool,
+    /// Moment arm dx/dδ at `delta` (m), cached from the previous step's lever evaluation.
+    pub arm: f64,
+    /// Its derivative d²x/dδ² at `delta` (m).
+    pub arm_d: f64,
     /// Controller integrators.
     pub ctrl: ControllerState,
     /// The second MEHA's role.

@@ -52,7 +52,7 @@ pub fn step(p: &Plant, s: &mut State, theta_cmd: f64) -> Result<StepOut, SimErro
     );
 
     // Lever DOF (eqs. 3-57, 3-58 with the exact moment arm a = dx/dδ).
-    let (_, arm, arm_d) = p.lever.eval(s.delta);
+    let (arm, arm_d) = (s.arm, s.arm_d); // lever at δ, evaluated at the end of the last step
     let ld = &p.load;
     let m_arm = n_p * ld.piston_mass * arm;
     let j_lever = ld.inertia + m_arm * arm;
@@ -94,7 +94,9 @@ pub fn step(p: &Plant, s: &mut State, theta_cmd: f64) -> Result<StepOut, SimErro
     }
 
     // Chambers (eqs. 3-52..3-56) with the new flows, then refeed (Figs. 3-14, 3-15).
-    let (x, _, _) = p.lever.eval(s.delta);
+    let (x, arm1, arm1_d) = p.lever.eval(s.delta);
+    s.arm = arm1;
+    s.arm_d = arm1_d;
     let (va, vb) = c.volumes(x, p.screw * s.theta);
     let p_acc = p.accumulator.pressure(s.acc_compression);
     let (mut pa, mut pb, fl) = c.advance(

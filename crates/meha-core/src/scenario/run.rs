@@ -12,8 +12,10 @@ use crate::sizing::Sizing;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-/// Largest default step (s): the convergence study of docs/MODEL.md.
-pub const DT_MAX: f64 = 1e-4;
+/// Largest default step (s): the convergence study of docs/MODEL.md (halving it changes
+/// every metric by < 0.35 % on the prototype and the extreme designs; at 1e-4 s the peak
+/// current of stick–slip-dominated designs moves by up to 0.7 %).
+pub const DT_MAX: f64 = 5e-5;
 /// Default step as a fraction of the stability limit 2/|λ|max (–): |λ| dt ≤ 0.2.
 pub const DT_SAFETY: f64 = 0.1;
 /// Transient before the scored window of a crest-started sine (s).
@@ -21,10 +23,16 @@ pub const TRANSIENT_S: f64 = 0.1;
 /// Transient before the scored window of a rest-started sine (s): the start-up and the
 /// check-valve pump-up take about one period more.
 pub const TRANSIENT_REST_PERIODS: f64 = 2.0;
+/// Most steps one run may take (–): guards against a vanishing stability limit.
+pub const MAX_STEPS: f64 = 1e9;
 /// Default simulated time after a step (s).
 pub const STEP_TAIL_S: f64 = 0.5;
 /// Settling band of a step: |error| ≤ this fraction of the step (–), docs/MODEL.md.
-pub const SETTLING_BAND: f64 = 0.01;
+pub const SETTLING_BAND: f64 = 0.02;
+/// A step has settled when, besides the band, the motor is at rest: |ω| ≤ this (rad/s,
+/// ≈ 10 rpm). Table 6-7's 140 ms reads as "until the motor comes to rest" (SEED-NOTES: its
+/// 2 % band alone is entered before the overshoot peak).
+pub const SETTLING_SPEED: f64 = 1.0;
 
 /// How the gains are chosen for a run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -379,6 +387,13 @@ pub fn simulate(
         ),
         ..probe
     };
+    if !(dt.is_finite() && dt > 0.0 && t_end / dt <= MAX_STEPS) {
+        return Err(bad(
+            "dt_s",
+            dt,
+            &format!("a step with at most {MAX_STEPS:e} steps in {t_end} s"),
+        ));
+    }
     let n_steps = (t_end / dt).round() as usize;
     let w0 = (window_start_t / dt).round() as usize;
 
@@ -576,7 +591,7 @@ pub fn simulate(
             }
             st.peak = st.peak.max(ys);
             st.theta_peak = st.theta_peak.max(sign * s.theta);
-            if (ys - tgt).abs() > band {
+            if (ys - tgt).abs() > band || s.omega.abs() > SETTLING_SPEED {
                 st.last_out = t;
             } else {
                 st.ever_in = true;
@@ -639,7 +654,7 @@ pub fn simulate(
         };
         m.overshoot_deg = Some((st.peak - tgt).max(0.0));
         m.overshoot_increments = Some(((st.theta_peak - sign * target_theta) / inc).max(0.0));
-        let settled_at_end = (st.y_prev - tgt).abs() <= band;
+        let settled_at_end = (st.y_prev - tgt).abs() <= band && s.omega.abs() <= SETTLING_SPEED;
         m.settling_time_s =
             (settled_at_end && st.ever_in).then(|| (st.last_out - step_at).max(0.0));
         m.steady_error_deg = Some(sign * (tgt - st.y_prev));
