@@ -47,23 +47,23 @@ impl Stribeck {
 }
 
 /// One Karnopp step: velocity `v` (with `stuck` flag), net driving force `drive` (all forces
-/// but this friction), inertia `m`, step `dt`. Returns (new velocity, new stuck flag, the
+/// but this friction), `dt_m` = step / inertia (s/kg or s/(kg·m²)). Returns (new velocity, new stuck flag, the
 /// friction force actually applied over the step, used for the energy budget).
 #[inline]
-pub fn karnopp(f: &Stribeck, v: f64, stuck: bool, drive: f64, m: f64, dt: f64) -> (f64, bool, f64) {
+pub fn karnopp(f: &Stribeck, v: f64, stuck: bool, drive: f64, dt_m: f64) -> (f64, bool, f64) {
     if stuck {
         if drive.abs() <= f.fs {
             return (0.0, true, -drive);
         }
         // Breakaway: friction at v = 0 is F_s (eq. 3-51 at v = 0).
         let fr = -f.fs.copysign(drive);
-        return (dt * (drive + fr) / m, false, fr);
+        return (dt_m * (drive + fr), false, fr);
     }
     let fr = -f.magnitude(v).copysign(v);
-    let v1 = v + dt * (drive + fr) / m;
+    let v1 = v + dt_m * (drive + fr);
     if v1 * v <= 0.0 {
         // Would reverse within the step: stop at rest; the applied friction is what stops it.
-        (0.0, true, -m * v / dt - drive)
+        (0.0, true, -v / dt_m - drive)
     } else {
         (v1, false, fr)
     }
@@ -89,11 +89,8 @@ mod tests {
 
     #[test]
     fn stuck_below_breakaway_slips_above() {
-        assert_eq!(
-            karnopp(&F, 0.0, true, 141.0, 1.0, 1e-3),
-            (0.0, true, -141.0)
-        );
-        let (v, stuck, fr) = karnopp(&F, 0.0, true, 150.0, 1.0, 1e-3);
+        assert_eq!(karnopp(&F, 0.0, true, 141.0, 1e-3), (0.0, true, -141.0));
+        let (v, stuck, fr) = karnopp(&F, 0.0, true, 150.0, 1e-3);
         assert!(!stuck && v > 0.0);
         assert_relative_eq!(fr, -142.0);
     }
@@ -105,7 +102,7 @@ mod tests {
         let (mut v, mut stuck) = (0.05, false);
         let mut stopped_at = None;
         for k in 0..200 {
-            let (v1, s1, _) = karnopp(&F, v, stuck, 0.0, 1.0, 1e-3);
+            let (v1, s1, _) = karnopp(&F, v, stuck, 0.0, 1e-3);
             assert!(v1 >= 0.0);
             v = v1;
             stuck = s1;

@@ -56,6 +56,8 @@ pub struct Plant {
     pub gains: Gains,
     /// Inertia of the motor DOF: J_m + J_g + J_b + J_ip (kg·m²), eqs. 3-8, 3-40..3-42.
     pub inertia_motor: f64,
+    /// 1 / `inertia_motor` (1/(kg·m²)).
+    pub inv_inertia_motor: f64,
     /// Nut travel per motor radian L/(2π Gr) (m/rad), eqs. 3-45, 3-47.
     pub screw: f64,
     /// Hydraulic circuit.
@@ -137,6 +139,11 @@ impl Plant {
                 + sizing.inertia_gear_train_kg_m2
                 + sizing.inertia_ballscrew_kg_m2
                 + sizing.inertia_input_pistons_kg_m2,
+            inv_inertia_motor: 1.0
+                / (m.inertia_kg_m2
+                    + sizing.inertia_gear_train_kg_m2
+                    + sizing.inertia_ballscrew_kg_m2
+                    + sizing.inertia_input_pistons_kg_m2),
             screw,
             circuit: Circuit {
                 side_volume: sizing.side_volume_m3,

@@ -8,6 +8,8 @@
 pub struct Electrics {
     /// Terminal resistance R_a (Ω).
     pub resistance: f64,
+    /// 1 / R_a (S).
+    pub conductance: f64,
     /// Torque constant K_t (Nm/A), eq. 3-6.
     pub torque_constant: f64,
     /// Back-EMF constant K_m (V·s/rad), eq. 3-7.
@@ -45,6 +47,7 @@ impl Electrics {
         let decay = (-x).exp();
         Self {
             resistance: r,
+            conductance: 1.0 / r,
             torque_constant: kt,
             back_emf: ke,
             decay,
@@ -61,7 +64,7 @@ impl Electrics {
     pub fn step(&self, i0: f64, v: f64, omega: f64, limit: f64) -> ElectricStep {
         let emf = self.back_emf * omega; // eq. 3-7
         let mut v = v;
-        let mut i_ss = (v - emf) / self.resistance;
+        let mut i_ss = (v - emf) * self.conductance;
         let mut i1 = i_ss + (i0 - i_ss) * self.decay;
         let mut limited = false;
         if i1.abs() > limit {

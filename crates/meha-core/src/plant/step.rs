@@ -47,8 +47,7 @@ pub fn step(p: &Plant, s: &mut State, theta_cmd: f64) -> Result<StepOut, SimErro
         s.omega,
         s.motor_stuck,
         drive_m,
-        p.inertia_motor,
-        dt,
+        dt * p.inv_inertia_motor,
     );
 
     // Lever DOF (eqs. 3-57, 3-58 with the exact moment arm a = dx/dδ).
@@ -72,7 +71,7 @@ pub fn step(p: &Plant, s: &mut State, theta_cmd: f64) -> Result<StepOut, SimErro
         inv_vs: p.friction_output.inv_vs * arm,
     };
     let (rate1, l_stuck, t_fr_out) =
-        karnopp(&fr_lever, s.delta_rate, s.lever_stuck, tau, j_lever, dt);
+        karnopp(&fr_lever, s.delta_rate, s.lever_stuck, tau, dt / j_lever);
 
     // Positions (symplectic: new velocities).
     let omega_avg = 0.5 * (s.omega + omega1);
