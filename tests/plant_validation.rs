@@ -547,4 +547,5 @@ fn default_step_is_converged() {
         100.0 * worst.0,
         worst.1
     );
+    assert!(failures.is_empty(), "{failures:#?}");
 }

@@ -13,13 +13,16 @@ use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// Largest default step (s): the convergence study of docs/MODEL.md (halving it changes
-/// every metric by < 0.35 % on the prototype and the extreme designs; at 1e-4 s the peak
-/// current of stick–slip-dominated designs moves by up to 0.7 %).
-pub const DT_MAX: f64 = 5e-5;
+/// every metric by < 0.25 % on the prototype and the extreme designs; at 5e-5 s the peak
+/// current of stick–slip-dominated designs moves by up to 0.51 %, at 1e-4 s by 0.7 %).
+pub const DT_MAX: f64 = 4e-5;
 /// Default step as a fraction of the stability limit 2/|λ|max (–): |λ| dt ≤ 0.2.
 pub const DT_SAFETY: f64 = 0.1;
-/// Transient before the scored window of a crest-started sine (s).
-pub const TRANSIENT_S: f64 = 0.1;
+/// Transient before the scored window of a crest-started sine (s): with 0.1 s the peak
+/// pressure is still 1.3–3.5 % below its value one period later (check-valve pump-up in the
+/// second period); with 0.2 s every metric is within 0.1 % of a 0.3 s transient (prototype
+/// and feasible extremes, docs/MODEL.md).
+pub const TRANSIENT_S: f64 = 0.2;
 /// Transient before the scored window of a rest-started sine (s): the start-up and the
 /// check-valve pump-up take about one period more.
 pub const TRANSIENT_REST_PERIODS: f64 = 2.0;
