@@ -431,35 +431,46 @@ fn step_above_the_stability_limit_is_rejected() {
 }
 
 #[test]
-fn unstable_gains_diverge_with_an_error_not_nan() {
+fn divergence_is_an_error_naming_time_and_state() {
+    use meha_core::plant::{self, Partner, Plant};
     let (spec, sizing) = plant_cases::prototype();
-    let mut run = Run::new(sine(20.0, 3.0, None, SineStart::Crest), Mode::Single);
-    // Negative-damping speed loop: a positive-feedback integrator.
-    run.gains = Some(GainsChoice::Explicit(Gains {
-        kp_position: 1e5,
-        ki_position: 0.0,
-        kp_speed: 1e3,
-        ki_speed: 1e6,
-    }));
-    run.dt_s = Some(1e-7);
-    let r = scenario::simulate(&spec, &sizing, &run, None);
-    match r {
-        Err(SimError::Diverged { t, .. }) => assert!(t > 0.0),
-        Err(SimError::StepTooLarge { .. }) => {}
-        Ok(m) => {
-            // Saturation may keep it bounded; then every metric must be finite.
-            for v in [
-                m.rms_error_deg,
-                m.max_error_deg,
-                m.peak_current_a,
-                m.peak_pressure_pa,
-                m.min_pressure_pa,
-            ] {
-                assert!(v.is_finite());
-            }
+    let g = scenario::resolve_gains(&spec, &sizing, Mode::Single, None).unwrap();
+    let p = Plant::new(&spec, &sizing, g, 4e-5, 0.6).unwrap();
+    let acc = sizing.accumulator_compression_m;
+    // A non-finite pressure is reported with the time and the variable, not carried on.
+    let mut s = p.state_at_rest(0.0, 0.0, Partner::None, acc);
+    s.t = 0.25;
+    s.p_a = f64::NAN;
+    match plant::step(&p, &mut s, 0.0) {
+        Err(SimError::Diverged { t, state, value }) => {
+            // The NaN propagates into the lever within the step, which is checked first.
+            assert!(
+                ["p_a_pa", "deflection_rad"].contains(&state) && value.is_nan() && t > 0.25 - 1e-12,
+                "{state} {t}"
+            );
         }
-        Err(e) => panic!("{e}"),
+        other => panic!("expected Diverged, got {other:?}"),
     }
+    // A piston driven beyond the end of its chamber (nut 1 m off: the volume goes negative).
+    let mut s = p.state_at_rest(0.0, 0.0, Partner::None, acc);
+    s.theta = 1.0 / p.screw;
+    assert!(matches!(
+        plant::step(&p, &mut s, 1.0 / p.screw),
+        Err(SimError::Diverged {
+            state: "chamber_volume_m3",
+            ..
+        })
+    ));
+    // A deflection beyond the fitted lever range.
+    let mut s = p.state_at_rest(0.0, 0.0, Partner::None, acc);
+    s.delta = 10.0;
+    assert!(matches!(
+        plant::step(&p, &mut s, 0.0),
+        Err(SimError::Diverged {
+            state: "deflection_rad",
+            ..
+        })
+    ));
 }
 
 fn metric_changes(a: &Metrics, b: &Metrics) -> Vec<(&'static str, f64)> {

@@ -97,6 +97,14 @@ pub fn step(p: &Plant, s: &mut State, theta_cmd: f64) -> Result<StepOut, SimErro
     s.arm = arm1;
     s.arm_d = arm1_d;
     let (va, vb) = c.volumes(x, p.screw * s.theta);
+    if !(va > 0.0 && vb > 0.0) {
+        // A piston beyond the end of its chamber: the design's stroke is exceeded.
+        return Err(SimError::Diverged {
+            t: s.t,
+            state: "chamber_volume_m3",
+            value: va.min(vb),
+        });
+    }
     let p_acc = p.accumulator.pressure(s.acc_compression);
     let (mut pa, mut pb, fl) = c.advance(
         s.p_a,
