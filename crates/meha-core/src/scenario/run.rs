@@ -51,10 +51,11 @@ pub enum GainsChoice {
 ///
 /// * `scenario` — step, sine or series ([`Scenario`]);
 /// * `mode` — single, active-active or active-damped;
-/// * `dt_s` — fixed step (s); `None`: min(1e-4 s, 0.1 × stability limit), and for a sine the
-///   next smaller step that divides the period exactly; an explicit step above the design's
-///   stability limit is [`SimError::StepTooLarge`];
-/// * `gains` — `None`: the spec's `[controller]` section;
+/// * `dt_s` — fixed step (s); `None`: the spec's `[simulation] dt_s`, else
+///   min([`DT_MAX`], [`DT_SAFETY`] × stability limit). For a sine the step is lowered to the
+///   next value that divides the period exactly (`Metrics::dt_s` reports the one used). A step
+///   above the design's stability limit is [`SimError::StepTooLarge`];
+/// * `gains` — `None`: the spec's `[controller]` section (explicit keys, or `auto`);
 /// * `fault_at_s` — only with `mode = active-active`: the second MEHA's bypass opens at this
 ///   time (it becomes damped); `Metrics::fault_deviation_deg` is the largest deviation from
 ///   the fault-free response (simulated in lockstep) after it.
@@ -251,6 +252,24 @@ struct StepAcc {
 }
 
 /// Simulate `run` for the design (`spec`, `sizing`), recording into `trace` when given.
+///
+/// Returns the [`Metrics`] of the scored window (sine: whole periods after the transient;
+/// step and series: the whole run). With `trace`, every `trace.every`-th step is appended to
+/// its columns (`every = 0`: chosen so about `trace.max_points` rows are kept) and
+/// `trace.energy` holds the scored window's energy budget. Errors: invalid scenario or gains
+/// ([`SimError::Param`], naming key, value and range), [`SimError::StepTooLarge`],
+/// [`SimError::Diverged`] (time, state, value) — never a NaN metric.
+///
+/// ```
+/// use meha_core::params::Mode;
+/// use meha_core::scenario::{simulate, CommandUnit, Run, Scenario, Trace};
+/// let spec = meha_core::Spec::prototype();
+/// let sizing = meha_core::size(&spec).unwrap();
+/// let step = Scenario::Step { amplitude: 18333.0, unit: CommandUnit::Increments, at_s: 0.0, duration_s: Some(0.3) };
+/// let mut trace = Trace::with_max_points(500);
+/// let m = simulate(&spec, &sizing, &Run::new(step, Mode::Single), Some(&mut trace)).unwrap();
+/// assert!(m.rise_time_s.unwrap() > 0.0 && trace.t_s.len() <= 501);
+/// ```
 pub fn simulate(
     spec: &Spec,
     sizing: &Sizing,
