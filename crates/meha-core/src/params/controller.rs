@@ -7,7 +7,9 @@ use serde::{Deserialize, Serialize};
 #[serde(rename_all = "kebab-case")]
 pub enum GainRule {
     /// Derive the gains of every design from its reflected inertia, N and motor constants
-    /// (the rule is in docs/MODEL.md).
+    /// (`meha_core::scenario::run::auto_gains`, docs/MODEL.md): speed-loop pole placement
+    /// K_p,ω = w J R/K_t − K_m, K_i,ω = K_p,ω w/2, K_p,pos = max(100, 5·2πf) 1/s, with the
+    /// bandwidth w ∈ {150, 220, 300, 450} rad/s that damps the linearised loop best.
     #[default]
     Auto,
     /// Use the gains given explicitly in this section.
