@@ -14,7 +14,10 @@ pub fn sizing_json(s: &Sizing) -> Value {
         Ok(Value::Object(m)) => m,
         _ => Map::new(),
     };
-    map.insert("no_load_speed_deg_per_s".into(), num(to_deg(s.no_load_speed_rad_per_s)));
+    map.insert(
+        "no_load_speed_deg_per_s".into(),
+        num(to_deg(s.no_load_speed_rad_per_s)),
+    );
     map.insert("compliance_deg".into(), num(to_deg(s.compliance_rad)));
     map.insert("feasible".into(), Value::Bool(s.feasible()));
     Value::Object(map)
@@ -27,27 +30,63 @@ fn num(v: f64) -> Value {
 /// A readable table of the quantities an actuator engineer checks first, in user units.
 pub fn sizing_table(s: &Sizing) -> String {
     let rows: [(&str, f64, &str); 30] = [
-        ("reduction ratio N (nominal)", s.reduction_ratio_nominal, "–"),
-        ("reduction ratio N (min over stroke)", s.reduction_ratio_min, "–"),
+        (
+            "reduction ratio N (nominal)",
+            s.reduction_ratio_nominal,
+            "–",
+        ),
+        (
+            "reduction ratio N (min over stroke)",
+            s.reduction_ratio_min,
+            "–",
+        ),
         ("motor stall torque", s.motor_stall_torque_nm, "Nm"),
-        ("motor speed limit", meha_core::units::to_rpm(s.motor_speed_limit_rad_per_s), "rpm"),
+        (
+            "motor speed limit",
+            meha_core::units::to_rpm(s.motor_speed_limit_rad_per_s),
+            "rpm",
+        ),
         ("ballscrew force at stall", s.ballscrew_force_n, "N"),
         ("max pressure ΔP", s.max_pressure_pa / 1e6, "MPa"),
         ("output force", s.output_force_n, "N"),
         ("stall torque (nominal)", s.stall_torque_nm, "Nm"),
-        ("stall torque (min over stroke)", s.stall_torque_min_nm, "Nm"),
+        (
+            "stall torque (min over stroke)",
+            s.stall_torque_min_nm,
+            "Nm",
+        ),
         ("required hinge moment", s.required_torque_nm, "Nm"),
         ("input stroke (designed)", to_mm(s.input_stroke_m), "mm"),
         ("output stroke (designed)", to_mm(s.output_stroke_m), "mm"),
         ("max flow", s.max_flow_m3_per_s * 1e6, "cm³/s"),
         ("max output-piston speed", s.max_output_speed_m_per_s, "m/s"),
-        ("no-load output speed", to_deg(s.no_load_speed_rad_per_s), "deg/s"),
+        (
+            "no-load output speed",
+            to_deg(s.no_load_speed_rad_per_s),
+            "deg/s",
+        ),
         ("channel drop at Q_max", s.channel_drop_pa / 1e3, "kPa"),
         ("bypass drop at Q_max", s.bypass_drop_pa / 1e3, "kPa"),
-        ("accumulator pressure (nominal)", s.accumulator_pressure_pa / 1e6, "MPa"),
-        ("accumulator pressure (cold)", s.accumulator_pressure_min_pa / 1e6, "MPa"),
-        ("accumulator pressure (hot)", s.accumulator_pressure_max_pa / 1e6, "MPa"),
-        ("transmission inertia J_t", s.inertia_transmission_kg_m2, "kg·m²"),
+        (
+            "accumulator pressure (nominal)",
+            s.accumulator_pressure_pa / 1e6,
+            "MPa",
+        ),
+        (
+            "accumulator pressure (cold)",
+            s.accumulator_pressure_min_pa / 1e6,
+            "MPa",
+        ),
+        (
+            "accumulator pressure (hot)",
+            s.accumulator_pressure_max_pa / 1e6,
+            "MPa",
+        ),
+        (
+            "transmission inertia J_t",
+            s.inertia_transmission_kg_m2,
+            "kg·m²",
+        ),
         ("time constant τ", s.time_constant_s * 1e3, "ms"),
         ("bandwidth", s.bandwidth_hz, "Hz"),
         ("hydraulic compliance", to_deg(s.compliance_rad), "deg"),
@@ -78,7 +117,11 @@ pub fn sizing_table(s: &Sizing) -> String {
     if s.feasible() {
         let _ = writeln!(out, "\nfeasible: yes");
     } else {
-        let _ = writeln!(out, "\nfeasible: no — {} violated limit(s):", s.violations.len());
+        let _ = writeln!(
+            out,
+            "\nfeasible: no — {} violated limit(s):",
+            s.violations.len()
+        );
         for v in &s.violations {
             let _ = writeln!(out, "  {v}");
         }
