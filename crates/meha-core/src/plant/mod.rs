@@ -4,7 +4,7 @@
 //! (eq. 3-51, Karnopp stick–slip), [`chambers`] (eqs. 3-52..3-56, channel drops, leakage),
 //! [`refeed`] (check valves, accumulator, Figs. 3-14/3-15), [`load`] (lever kinematics,
 //! output piston and load, eqs. 3-57/3-58), [`controller`] (Fig. 3-10 cascade), [`mode`]
-//! (single, active-active, active-damped), [`state`], [`step`] (one fixed step) and
+//! (single, active-active, active-damped), [`state`], [`mod@step`] (one fixed step) and
 //! [`stability`] (fastest eigenvalue of the linearised plant → largest stable step).
 //!
 //! [`Plant::new`] takes every derived quantity (areas, volumes, inertias, ratios,
