@@ -319,7 +319,11 @@ fn bad_input_is_exit_2_with_its_message_and_nothing_written() {
             &[],
             &["bad.toml:2", "lead_mm = true", "a boolean"],
         ),
-        ("[design]\nlead_mm = 0\n", &[], &["lead_mm = 0", "(0, 50]"]),
+        (
+            "[design]\nlead_mm = 0\n",
+            &[],
+            &["lead_mm = 0", "[0.05, 50]"],
+        ),
         (
             "[design]\nshaft_mm = -1\n",
             &[],
@@ -328,7 +332,7 @@ fn bad_input_is_exit_2_with_its_message_and_nothing_written() {
         (
             "[design]\nlead_mm = [1, 60]\n",
             &[],
-            &["lead_mm = 60", "(0, 50]"],
+            &["lead_mm = 60", "[0.05, 50]"],
         ),
         ("[design]\nlead_mm = []\n", &[], &["at least one value"]),
         (

@@ -1300,7 +1300,7 @@ mod tests {
             ),
             (
                 "[design]\nlead_mm = -1\n",
-                &["g.toml:2", "lead_mm = -1", "(0, 50]"],
+                &["g.toml:2", "lead_mm = -1", "[0.05, 50]"],
             ),
             ("[design]\nlead_mm = []\n", &["at least one value"]),
             (
@@ -1420,9 +1420,9 @@ mod tests {
 
     #[test]
     fn huge_axes_are_refused_before_allocating() {
-        let m = msg("[design]\nlead_mm = { start = 0.001, stop = 50, step = 1e-9 }\n");
+        let m = msg("[design]\nlead_mm = { start = 0.05, stop = 50, step = 1e-9 }\n");
         assert!(m.contains("values on one axis"), "{m}");
-        let m = msg("[design]\nlead_mm = { start = 0.001, stop = 50, n = 1e12 }\n");
+        let m = msg("[design]\nlead_mm = { start = 0.05, stop = 50, n = 1e12 }\n");
         assert!(m.contains("n must be"), "{m}");
     }
 

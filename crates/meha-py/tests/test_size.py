@@ -82,7 +82,7 @@ def test_bad_design_files(tmp_path: Path) -> None:
     bad_value = tmp_path / "v.toml"
     bad_value.write_text("[design]\nlead_mm = -1.0\n")
     # Anything wrong in a file is a ConfigError (with file and line), ranges included.
-    with pytest.raises(meha.ConfigError, match=r"v.toml:2: .*lead_mm = -1.*\(0, 50\]"):
+    with pytest.raises(meha.ConfigError, match=r"v.toml:2: .*lead_mm = -1.*\[0\.05, 50\]"):
         meha.size(bad_value)
 
 

@@ -6,10 +6,10 @@ crate::param_struct! {
     /// prototype (chapter 4); values the thesis never gives are documented in docs/MODEL.md.
     Design, section = "design" {
         /// Ballscrew lead per revolution (mm/rev, default 1.0; KSS SG0601, sec. 4.3).
-        lead_mm: 1.0, (gt 0.0, 50.0, real);
+        lead_mm: 1.0, (ge 0.05, 50.0, real);
         /// Gear-train ratio N_b/N_e (–, default 2.0; Table 4-3). The ballscrew gear has
         /// `gear_ratio × motor_gear_teeth` teeth (kept continuous for sweeps).
-        gear_ratio: 2.0, (gt 0.0, 20.0, real);
+        gear_ratio: 2.0, (ge 0.05, 20.0, real);
         /// Teeth on the motor-shaft gear N_e (–, default 12; sec. 4.4).
         motor_gear_teeth: 12.0, (ge 6.0, 200.0, int);
         /// Teeth on each idler gear N_i (–, default 19; sec. 4.4).
@@ -18,22 +18,22 @@ crate::param_struct! {
         /// only sums with two).
         idler_count: 2.0, (ge 0.0, 6.0, int);
         /// Gear module m (mm, default 0.5; sec. 4.4).
-        gear_module_mm: 0.5, (gt 0.0, 5.0, real);
+        gear_module_mm: 0.5, (ge 0.05, 5.0, real);
         /// Gear face width w (mm, default 3.0; reproduces eq. 4-5's 70.6 MPa, never printed).
-        gear_face_width_mm: 3.0, (gt 0.0, 50.0, real);
+        gear_face_width_mm: 3.0, (ge 0.1, 50.0, real);
         /// Diameter of one input piston (mm, default 6.0; sec. 4.6).
-        input_piston_mm: 6.0, (gt 0.0, 50.0, real);
+        input_piston_mm: 6.0, (ge 0.5, 50.0, real);
         /// Input pistons on each side of the ballscrew nut (–, default 2; sec. 4.6).
         input_pistons_per_side: 2.0, (ge 1.0, 8.0, int);
         /// Output piston diameter d_p (mm, default 6.0; Table 4-5).
-        output_piston_mm: 6.0, (gt 0.0, 100.0, real);
+        output_piston_mm: 6.0, (ge 0.5, 100.0, real);
         /// Output piston-rod (shaft) diameter d_shaft (mm, default 3.0; Table 4-5).
         shaft_mm: 3.0, (ge 0.0, 100.0, real);
         /// Lever-arm length l_l (mm, default 23.33; Table 4-5).
-        lever_mm: 23.33, (gt 0.0, 500.0, real);
+        lever_mm: 23.33, (ge 1.0, 500.0, real);
         /// Output-piston length x_o from lever pivot line at zero deflection (mm, default 89;
         /// never printed: 89 mm reproduces the 103.9 of sec. 4.6 with eq. 3-3).
-        neutral_length_mm: 89.0, (gt 0.0, 2000.0, real);
+        neutral_length_mm: 89.0, (ge 1.0, 2000.0, real);
         /// Designed input stroke beyond the nominal one of eq. 3-13 (mm, default 1.94:
         /// the prototype's 5 mm over its nominal 3.06 mm, sec. 4.3).
         input_stroke_margin_mm: 1.94, (ge 0.0, 100.0, real);
@@ -41,13 +41,13 @@ crate::param_struct! {
         /// prototype's 8.5 mm over 8.49 mm, sec. 4.9).
         output_stroke_margin_mm: 0.01, (ge 0.0, 100.0, real);
         /// Connecting-channel length l_c, input to output pistons (mm, default 47; eq. 4-14).
-        channel_length_mm: 47.0, (gt 0.0, 2000.0, real);
+        channel_length_mm: 47.0, (ge 1.0, 2000.0, real);
         /// Connecting-channel diameter d_c (mm, default 2; sec. 4.8).
-        channel_mm: 2.0, (gt 0.0, 50.0, real);
+        channel_mm: 2.0, (ge 0.1, 50.0, real);
         /// Bypass-channel length l_by (mm, default 147; sec. 4.8).
-        bypass_length_mm: 147.0, (gt 0.0, 5000.0, real);
+        bypass_length_mm: 147.0, (ge 1.0, 5000.0, real);
         /// Bypass-channel diameter d_by (mm, default 2; Table 4-6).
-        bypass_mm: 2.0, (gt 0.0, 50.0, real);
+        bypass_mm: 2.0, (ge 0.1, 50.0, real);
         /// Minor-loss coefficient ζ of the connecting channels, Δp = ζ ρ Q²/(2 A_c²) on top of
         /// the laminar drop (–, default 119.5: fits ≈ 88.3 kPa at 3.79e-6 m³/s, Table 5-6).
         channel_loss_coefficient: 119.5, (ge 0.0, 1e5, real);
@@ -55,29 +55,29 @@ crate::param_struct! {
         /// the maximum output-piston speed, Table 5-7).
         bypass_loss_coefficient: 570.0, (ge 0.0, 1e5, real);
         /// Accumulator piston diameter (mm, default 5; sec. 4.9).
-        accumulator_piston_mm: 5.0, (gt 0.0, 100.0, real);
+        accumulator_piston_mm: 5.0, (ge 0.5, 100.0, real);
         /// Accumulator spring stiffness k_ac (N/mm, default 0.49; eq. 4-19).
-        accumulator_spring_n_per_mm: 0.49, (gt 0.0, 1e4, real);
+        accumulator_spring_n_per_mm: 0.49, (ge 1e-3, 1e4, real);
         /// Accumulator spring pre-compression x_a0 (mm, default 18; eq. 4-19).
         accumulator_precompression_mm: 18.0, (ge 0.0, 1000.0, real);
         /// Accumulator stroke safety factor s_a (–, default 3; eq. 4-18).
         accumulator_safety_factor: 3.0, (ge 1.0, 100.0, real);
         /// Lever-arm cross-section breadth b_l (mm, default 18; eq. 5-3).
-        lever_breadth_mm: 18.0, (gt 0.0, 500.0, real);
+        lever_breadth_mm: 18.0, (ge 0.5, 500.0, real);
         /// Lever-arm cross-section height h_l (mm, default 17.5; eq. 5-3).
-        lever_height_mm: 17.5, (gt 0.0, 500.0, real);
+        lever_height_mm: 17.5, (ge 0.5, 500.0, real);
         /// Effective casing wall thickness around the bores t_p (mm, default 1; eq. 4-22).
-        casing_wall_mm: 1.0, (gt 0.0, 100.0, real);
+        casing_wall_mm: 1.0, (ge 0.05, 100.0, real);
         /// Ballscrew shaft diameter (mm, default 6; SG0601).
-        ballscrew_shaft_mm: 6.0, (gt 0.0, 100.0, real);
+        ballscrew_shaft_mm: 6.0, (ge 0.5, 100.0, real);
         /// Ballscrew shaft length (mm, default 47.7: gives Table 5-8's 4.76e-8 kg·m² in steel).
-        ballscrew_shaft_length_mm: 47.7, (gt 0.0, 2000.0, real);
+        ballscrew_shaft_length_mm: 47.7, (ge 1.0, 2000.0, real);
         /// Ballscrew nut mass m_nut (g, default 28; Table 5-8).
-        nut_mass_g: 28.0, (gt 0.0, 10000.0, real);
+        nut_mass_g: 28.0, (ge 0.01, 10000.0, real);
         /// Density of the steel of gears, shaft, pistons and lever (kg/m³, default 7800, PH17-4).
-        steel_density_kg_per_m3: 7800.0, (gt 0.0, 25000.0, real);
+        steel_density_kg_per_m3: 7800.0, (ge 100.0, 25000.0, real);
         /// Density of the casings (kg/m³, default 7800: stainless steel PH17-4, sec. 6.3).
-        casing_density_kg_per_m3: 7800.0, (gt 0.0, 25000.0, real);
+        casing_density_kg_per_m3: 7800.0, (ge 100.0, 25000.0, real);
         /// Static friction of the input pistons referred to the nut F_s (N, default 142; Table 6-3).
         input_static_friction_n: 142.0, (ge 0.0, 1e5, real);
         /// Kinetic friction of the input pistons referred to the nut F_c (N, default 118; Table 6-3).
@@ -89,7 +89,7 @@ crate::param_struct! {
         /// nut × A/(2A_ip)).
         output_kinetic_friction_n: 4.5, (ge 0.0, 1e5, real);
         /// Stribeck velocity v_s of eq. 3-51 (m/s, default 1e-4: the 10000 of eq. 3-51).
-        stribeck_velocity_m_per_s: 1e-4, (gt 0.0, 10.0, real);
+        stribeck_velocity_m_per_s: 1e-4, (ge 1e-7, 10.0, real);
         /// Internal leakage coefficient across the output piston C_lossi (m³/(Pa·s), default
         /// 1.98e-19; Table 6-6).
         internal_leakage_m3_per_pa_s: 1.98e-19, (ge 0.0, 1e-9, real);

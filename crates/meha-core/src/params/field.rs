@@ -21,7 +21,7 @@ pub struct FieldSpec {
 }
 
 impl FieldSpec {
-    /// The allowed range as text, e.g. `(0, 50]`.
+    /// The allowed range as text, e.g. `[0.05, 50]`.
     pub fn range_text(&self) -> String {
         let open = if self.lo_open { "(" } else { "[" };
         let int = if self.integer { " whole number" } else { "" };

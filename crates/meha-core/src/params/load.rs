@@ -17,17 +17,17 @@ crate::param_struct! {
     /// surface at M 0.35 at sea level (the NGC case of sec. 2.2); the geometry is illustrative.
     Aero, section = "aero" {
         /// Mach number M (–, default 0.35; sec. 2.2).
-        mach: 0.35, (gt 0.0, 10.0, real);
+        mach: 0.35, (ge 0.01, 10.0, real);
         /// Speed of sound c (m/s, default 340.29; sec. 2.2).
-        speed_of_sound_m_per_s: 340.29, (gt 0.0, 2000.0, real);
+        speed_of_sound_m_per_s: 340.29, (ge 1.0, 2000.0, real);
         /// Air density ρ_a (kg/m³, default 1.225; sec. 2.2).
-        air_density_kg_per_m3: 1.225, (gt 0.0, 100.0, real);
+        air_density_kg_per_m3: 1.225, (ge 1e-4, 100.0, real);
         /// Control-surface area S_surface (m², default 0.01).
-        surface_area_m2: 0.01, (gt 0.0, 1e3, real);
+        surface_area_m2: 0.01, (ge 1e-6, 1e3, real);
         /// Control-surface aspect ratio AR (–, default 3).
-        aspect_ratio: 3.0, (gt 0.0, 100.0, real);
+        aspect_ratio: 3.0, (ge 0.01, 100.0, real);
         /// Mean aerodynamic chord c_MAC (m, default 0.06).
-        mean_chord_m: 0.06, (gt 0.0, 100.0, real);
+        mean_chord_m: 0.06, (ge 1e-4, 100.0, real);
         /// Hinge-line position from the leading edge x_HL (m, default 0.0).
         hinge_line_m: 0.0, (ge -100.0, 100.0, real);
         /// Angle of attack α (deg, default 0; sec. 2.1 assumes it negligible).

@@ -186,7 +186,7 @@ mod tests {
         assert!(s.set("design", "lead_mm", -1.0));
         let msg = s.validate().unwrap_err().to_string();
         assert!(
-            msg.contains("lead_mm") && msg.contains("-1") && msg.contains("(0, 50]"),
+            msg.contains("lead_mm") && msg.contains("-1") && msg.contains("[0.05, 50]"),
             "{msg}"
         );
         s.design.lead_mm = f64::NAN;
