@@ -73,8 +73,10 @@ impl Circuit {
             external_a: self.external_leakage * (p_a - p_acc), // eq. 3-54
             external_b: self.external_leakage * (p_b - p_acc), // eq. 3-56 corrected
         };
-        let pa = p_a + dt * self.bulk_modulus / va * (q_in - q_op - fl.external_a - fl.internal); // eq. 3-55
-        let pb = p_b + dt * self.bulk_modulus / vb * (-q_in + q_op - fl.external_b + fl.internal); // eq. 3-56
+        // One division for both sides: B dt / V_A = B dt V_B / (V_A V_B), likewise for B.
+        let k = dt * self.bulk_modulus / (va * vb);
+        let pa = p_a + k * vb * (q_in - q_op - fl.external_a - fl.internal); // eq. 3-55
+        let pb = p_b + k * va * (-q_in + q_op - fl.external_b + fl.internal); // eq. 3-56
         (pa, pb, fl)
     }
 }

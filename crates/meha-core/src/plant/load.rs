@@ -14,9 +14,30 @@ const N: usize = DEGREE + 1;
 pub struct Lever {
     /// Monomial coefficients in u (m).
     coef: [f64; N],
+    /// Coefficients of dx/dδ in u (m/rad): (j + 1) c_{j+1} / range.
+    d1: [f64; N - 1],
+    /// Coefficients of d²x/dδ² in u (m/rad²): (j + 1)(j + 2) c_{j+2} / range².
+    d2: [f64; N - 2],
     /// Half-width of the fitted range (rad).
     pub range: f64,
     inv_range: f64,
+}
+
+/// Estrin's scheme for a polynomial of degree ≤ 10 given u, u², u⁴, u⁸: the same value as
+/// Horner's to rounding, with a dependency chain of 4 multiply–adds instead of 10 (the lever
+/// is on the step's critical path).
+#[inline]
+fn estrin<const M: usize>(c: &[f64; M], u: f64, u2: f64, u4: f64, u8: f64) -> f64 {
+    let at = |j: usize| if j < M { c[j] } else { 0.0 };
+    let a01 = at(0) + at(1) * u;
+    let a23 = at(2) + at(3) * u;
+    let a45 = at(4) + at(5) * u;
+    let a67 = at(6) + at(7) * u;
+    let a89 = at(8) + at(9) * u;
+    let b03 = a01 + a23 * u2;
+    let b47 = a45 + a67 * u2;
+    let b8 = a89 + at(10) * u2;
+    (b03 + b47 * u4) + b8 * u8
 }
 
 impl Lever {
@@ -45,24 +66,42 @@ impl Lever {
         let c = m.lu().solve(&y)?;
         let mut coef = [0.0; N];
         coef.copy_from_slice(c.as_slice());
+        let inv_range = 1.0 / r;
+        let d1 = std::array::from_fn(|j| (j + 1) as f64 * coef[j + 1] * inv_range);
+        let d2 = std::array::from_fn(|j| {
+            ((j + 1) * (j + 2)) as f64 * coef[j + 2] * inv_range * inv_range
+        });
         Some(Self {
             coef,
+            d1,
+            d2,
             range: r,
             inv_range: 1.0 / r,
         })
     }
 
-    /// (x, dx/dδ, d²x/dδ²) at deflection δ (m, m, m): Horner for value and derivatives.
+    /// (x, dx/dδ, d²x/dδ²) at deflection δ (m, m, m): the polynomial and its two derivative
+    /// polynomials (coefficients precomputed), each by Estrin's scheme.
     #[inline]
     pub fn eval(&self, delta: f64) -> (f64, f64, f64) {
         let u = delta * self.inv_range;
-        let (mut p, mut d1, mut d2) = (self.coef[DEGREE], 0.0, 0.0);
-        for j in (0..DEGREE).rev() {
-            d2 = d2 * u + 2.0 * d1;
-            d1 = d1 * u + p;
-            p = p * u + self.coef[j];
-        }
-        (p, d1 * self.inv_range, d2 * self.inv_range * self.inv_range)
+        let u2 = u * u;
+        let u4 = u2 * u2;
+        let u8 = u4 * u4;
+        (
+            estrin(&self.coef, u, u2, u4, u8),
+            estrin(&self.d1, u, u2, u4, u8),
+            estrin(&self.d2, u, u2, u4, u8),
+        )
+    }
+
+    /// x(δ) alone (m), as [`Lever::eval`]'s first component.
+    #[inline]
+    pub fn position(&self, delta: f64) -> f64 {
+        let u = delta * self.inv_range;
+        let u2 = u * u;
+        let u4 = u2 * u2;
+        estrin(&self.coef, u, u2, u4, u4 * u4)
     }
 }
 

@@ -155,10 +155,10 @@ impl Plant {
                 internal_leakage: d.internal_leakage_m3_per_pa_s,
                 external_leakage: d.external_leakage_m3_per_pa_s,
             },
-            accumulator: Accumulator {
-                area: sizing.accumulator_area_m2,
-                spring: sizing.accumulator_spring_n_per_m,
-            },
+            accumulator: Accumulator::new(
+                sizing.accumulator_area_m2,
+                sizing.accumulator_spring_n_per_m,
+            ),
             friction_motor: input.scaled(screw, screw),
             friction_output: Stribeck {
                 fs: d.output_static_friction_n,
@@ -198,7 +198,7 @@ impl Plant {
     /// Motor angle of deflection δ (rad) by exact volume continuity (rigid fluid).
     #[inline]
     pub fn motor_angle(&self, delta: f64) -> f64 {
-        self.lever.eval(delta).0 * self.motor_per_piston
+        self.lever.position(delta) * self.motor_per_piston
     }
 
     /// Deflection of motor angle θ (rad): the inverse of [`Plant::motor_angle`] (Newton).

@@ -12,13 +12,27 @@ pub struct Accumulator {
     pub area: f64,
     /// Spring stiffness k_ac (N/m).
     pub spring: f64,
+    /// k_ac / A_ac (Pa/m), precomputed: the hot loop multiplies instead of dividing.
+    pub pressure_per_m: f64,
+    /// 1 / A_ac (1/m²).
+    pub inv_area: f64,
 }
 
 impl Accumulator {
-    /// Pressure at spring compression `x` (m), eq. 3-36.
+    /// Accumulator of piston area `area` (m²) and spring stiffness `spring` (N/m).
+    pub fn new(area: f64, spring: f64) -> Self {
+        Self {
+            area,
+            spring,
+            pressure_per_m: spring / area,
+            inv_area: 1.0 / area,
+        }
+    }
+
+    /// Pressure at spring compression `x` (m), eq. 3-36: k_ac x / A_ac.
     #[inline]
     pub fn pressure(&self, x: f64) -> f64 {
-        self.spring * x / self.area
+        self.pressure_per_m * x
     }
 
     /// Apply the check valve of one side: if `p` (Pa) is below `p_acc`, lift it to `p_acc`

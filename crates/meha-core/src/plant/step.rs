@@ -18,7 +18,10 @@ use crate::error::SimError;
 pub const PRESSURE_BOUND: f64 = 1e9;
 
 /// Advance `s` by one step `plant.dt` towards motor-angle command `theta_cmd` (rad).
-#[inline]
+// Measured (issue 6): inlined into the run loop, 0.43 ms per prototype `tracking` against
+// 0.50–0.53 ms as a call (unused energy-budget terms are dropped, the loop is scheduled whole).
+#[allow(clippy::inline_always)]
+#[inline(always)]
 pub fn step(p: &Plant, s: &mut State, theta_cmd: f64) -> Result<StepOut, SimError> {
     let dt = p.dt;
     let c = &p.circuit;
@@ -118,7 +121,7 @@ pub fn step(p: &Plant, s: &mut State, theta_cmd: f64) -> Result<StepOut, SimErro
     );
     let refeed = Accumulator::check_valve(&mut pa, p_acc, va, c.bulk_modulus)
         + Accumulator::check_valve(&mut pb, p_acc, vb, c.bulk_modulus);
-    s.acc_compression += (dt * (fl.external_a + fl.external_b) - refeed) / p.accumulator.area;
+    s.acc_compression += (dt * (fl.external_a + fl.external_b) - refeed) * p.accumulator.inv_area;
     let throttling = 2.0 * drop_c * q_in
         + fl.internal * (s.p_a - s.p_b)
         + fl.external_a * (s.p_a - p_acc)
