@@ -560,3 +560,40 @@ fn default_step_is_converged() {
     );
     assert!(failures.is_empty(), "{failures:#?}");
 }
+
+/// Transient study of issue 6 (docs/MODEL.md): the default run's transient at
+/// `TRANSIENT_DT_FACTOR` × dt changes every metric by < 0.5 % against the same run with the
+/// window's step throughout (`simulate_fixed_step`), on the convergence study's designs.
+#[test]
+fn coarse_transient_matches_the_fixed_step_run() {
+    let mut cases: Vec<(&str, Spec, Sizing)> = Vec::new();
+    let (s, z) = plant_cases::prototype();
+    cases.push(("prototype", s, z));
+    for (name, kv) in EXTREMES {
+        let (s, z) = plant_cases::with_design(kv);
+        cases.push((name, s, z));
+    }
+    let mut worst = (0.0, String::new());
+    let mut failures = Vec::new();
+    for (name, spec, sizing) in &cases {
+        for mode in Mode::ALL {
+            let coarse = scenario::tracking(spec, sizing, mode).unwrap();
+            let fixed = scenario::tracking_fixed_step(spec, sizing, mode).unwrap();
+            assert_eq!(coarse.dt_s.to_bits(), fixed.dt_s.to_bits());
+            for (metric, d) in metric_changes(&coarse, &fixed) {
+                if d > worst.0 {
+                    worst = (d, format!("{name} {mode:?} {metric}"));
+                }
+                if d >= 0.005 {
+                    failures.push(format!("{name} {mode:?} {metric}: {:.3} %", 100.0 * d));
+                }
+            }
+        }
+    }
+    eprintln!(
+        "worst change of the coarse transient against the fixed step: {:.3} % ({})",
+        100.0 * worst.0,
+        worst.1
+    );
+    assert!(failures.is_empty(), "{failures:#?}");
+}

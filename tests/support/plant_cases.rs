@@ -84,9 +84,12 @@ pub fn simplified(mut spec: Spec) -> (Spec, Sizing) {
     d.external_leakage_m3_per_pa_s = 0.0;
     d.channel_loss_coefficient = 0.0;
     d.bypass_loss_coefficient = 0.0;
-    spec.fluid.viscosity_pa_s = 1e-9;
+    // The lowest viscosity the spec accepts; the laminar resistances are then zeroed below.
+    spec.fluid.viscosity_pa_s = 1e-5;
     spec.fluid.bulk_modulus_pa = 1e11;
     let mut s = meha_core::size(&spec).expect("sizes");
+    s.channel_resistance_pa_s_per_m3 = 0.0;
+    s.bypass_resistance_pa_s_per_m3 = 0.0;
     s.inertia_gear_train_kg_m2 = 0.0;
     s.inertia_ballscrew_kg_m2 = 0.0;
     s.inertia_input_pistons_kg_m2 = 0.0;

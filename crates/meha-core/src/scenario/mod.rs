@@ -12,7 +12,7 @@ pub mod trace;
 
 pub use command::{CommandUnit, Scenario, SineStart};
 pub use metrics::Metrics;
-pub use run::{GainsChoice, Run, resolve_gains, simulate};
+pub use run::{GainsChoice, Run, resolve_gains, simulate, simulate_fixed_step};
 pub use trace::{Energy, Trace};
 
 use crate::error::SimError;
@@ -27,7 +27,18 @@ use crate::sizing::Sizing;
 /// scored window is the last whole period(s) after [`run::TRANSIENT_S`]
 /// (`simulation.duration_s` sets the total, default transient + one period). No allocation.
 pub fn tracking(spec: &Spec, sizing: &Sizing, mode: Mode) -> Result<Metrics, SimError> {
-    let run = Run {
+    simulate(spec, sizing, &tracking_run(spec, mode), None)
+}
+
+/// [`tracking`] with the setting before issue 6: one step for the whole run (the transient
+/// at the window's step, [`run::simulate_fixed_step`]). The benches' baseline.
+pub fn tracking_fixed_step(spec: &Spec, sizing: &Sizing, mode: Mode) -> Result<Metrics, SimError> {
+    run::simulate_fixed_step(spec, sizing, &tracking_run(spec, mode))
+}
+
+/// The [`Run`] of [`tracking`].
+pub fn tracking_run(spec: &Spec, mode: Mode) -> Run {
+    Run {
         scenario: Scenario::Sine {
             amplitude: spec.requirement.amplitude_deg,
             unit: CommandUnit::Deg,
@@ -39,8 +50,7 @@ pub fn tracking(spec: &Spec, sizing: &Sizing, mode: Mode) -> Result<Metrics, Sim
         dt_s: None,
         gains: None,
         fault_at_s: None,
-    };
-    simulate(spec, sizing, &run, None)
+    }
 }
 
 #[cfg(test)]

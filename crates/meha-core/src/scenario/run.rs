@@ -23,6 +23,11 @@ pub const DT_SAFETY: f64 = 0.1;
 /// second period); with 0.2 s every metric is within 0.1 % of a 0.3 s transient (prototype
 /// and feasible extremes, docs/MODEL.md).
 pub const TRANSIENT_S: f64 = 0.2;
+/// Step of a crest-started sine's transient as a multiple of the window's step (–), when the
+/// step is the default (an explicit `dt_s` is used throughout). The transient only has to
+/// bring the plant onto its periodic orbit (check-valve pump-up, integrators); its states are
+/// handed to the window's finer step. Convergence and transient studies: docs/MODEL.md.
+pub const TRANSIENT_DT_FACTOR: f64 = 5.0;
 /// Transient before the scored window of a rest-started sine (s): the start-up and the
 /// check-valve pump-up take about one period more.
 pub const TRANSIENT_REST_PERIODS: f64 = 2.0;
@@ -276,210 +281,357 @@ pub fn simulate(
     run: &Run,
     mut trace: Option<&mut Trace>,
 ) -> Result<Metrics, SimError> {
-    let gains = resolve_gains(spec, sizing, run.mode, run.gains.as_ref())?;
-    let partner = Partner::of(run.mode);
-    if run.fault_at_s.is_some() && run.mode != Mode::ActiveActive {
-        return Err(SimError::Param(ParamError::Inconsistent {
-            section: "scenario",
-            key: "fault_at_s",
-            value: run.fault_at_s.unwrap_or(f64::NAN),
-            reason: "a fault needs mode = active-active (it switches to active-damped)".into(),
-        }));
+    let mut sim = Sim::new(spec, sizing, run, true)?;
+    if let Some(tr) = trace.as_deref_mut() {
+        sim.start_trace(tr);
     }
-    let unit = run.scenario.unit();
-    let n_nom = sizing.reduction_ratio_nominal;
-    let inc = 2.0 * PI / INCREMENTS_PER_REV;
-    // Amplitude in output radians (approximate for increments) for the lever range.
-    let to_rad = |a: f64| match unit {
-        CommandUnit::Deg => a.to_radians(),
-        CommandUnit::Increments => a * inc / n_nom,
-    };
-    let (span, period, t_end, window_start_t, _start) = match &run.scenario {
-        Scenario::Step {
-            amplitude,
-            at_s,
-            duration_s,
-            ..
-        } => {
-            if !(amplitude.is_finite()) {
-                return Err(bad("amplitude", *amplitude, "finite"));
-            }
-            if !(at_s.is_finite() && *at_s >= 0.0) {
-                return Err(bad("at_s", *at_s, "[0, ∞)"));
-            }
-            (
-                to_rad(*amplitude).abs(),
-                0.0,
-                duration_s.unwrap_or(at_s + STEP_TAIL_S),
-                0.0,
-                SineStart::Rest,
-            )
+    while !sim.done() {
+        sim.advance(trace.as_deref_mut())?;
+    }
+    Ok(sim.finish())
+}
+
+/// [`simulate`] without a trace and with one step size for the whole run: the transient of a
+/// crest-started sine at the window's step instead of [`TRANSIENT_DT_FACTOR`] × it. The
+/// setting before issue 6 (the benches' baseline; the transient study's reference).
+pub fn simulate_fixed_step(spec: &Spec, sizing: &Sizing, run: &Run) -> Result<Metrics, SimError> {
+    let mut sim = Sim::new(spec, sizing, run, false)?;
+    while !sim.done() {
+        sim.advance(None)?;
+    }
+    Ok(sim.finish())
+}
+
+/// One run in progress: the prepared plant, state, command and metric accumulators.
+/// [`simulate`] is `new` → `advance` until `done` → `finish`.
+#[derive(Debug, Clone)]
+struct Sim<'r> {
+    run: &'r Run,
+    plant: Plant,
+    /// The plant at the transient's step (= `plant` unless the transient is coarse).
+    plant_tr: Plant,
+    /// Steps of the coarse transient (0: none).
+    n_tr: usize,
+    rot_tr: (f64, f64),
+    s: State,
+    reference: Option<State>,
+    fault_k: Option<usize>,
+    unit: CommandUnit,
+    n_nom: f64,
+    inc: f64,
+    dt: f64,
+    period: f64,
+    n_steps: usize,
+    w0: usize,
+    k: usize,
+    rot_c: f64,
+    rot_s: f64,
+    ec: f64,
+    es: f64,
+    cursor: usize,
+    a_cmd: f64,
+    theta_cmd: f64,
+    is_step: bool,
+    step_at: f64,
+    band: f64,
+    sign: f64,
+    every: usize,
+    acc: Acc,
+    st: StepAcc,
+}
+
+impl<'r> Sim<'r> {
+    /// `coarse_transient`: allow the coarse transient of a default-step crest-started sine.
+    fn new(
+        spec: &Spec,
+        sizing: &Sizing,
+        run: &'r Run,
+        coarse_transient: bool,
+    ) -> Result<Self, SimError> {
+        let gains = resolve_gains(spec, sizing, run.mode, run.gains.as_ref())?;
+        let partner = Partner::of(run.mode);
+        if run.fault_at_s.is_some() && run.mode != Mode::ActiveActive {
+            return Err(SimError::Param(ParamError::Inconsistent {
+                section: "scenario",
+                key: "fault_at_s",
+                value: run.fault_at_s.unwrap_or(f64::NAN),
+                reason: "a fault needs mode = active-active (it switches to active-damped)".into(),
+            }));
         }
-        Scenario::Sine {
-            amplitude,
-            frequency_hz,
-            duration_s,
-            start,
-            ..
-        } => {
-            if !(amplitude.is_finite()) {
-                return Err(bad("amplitude", *amplitude, "finite"));
+        let unit = run.scenario.unit();
+        let n_nom = sizing.reduction_ratio_nominal;
+        let inc = 2.0 * PI / INCREMENTS_PER_REV;
+        // Amplitude in output radians (approximate for increments) for the lever range.
+        let to_rad = |a: f64| match unit {
+            CommandUnit::Deg => a.to_radians(),
+            CommandUnit::Increments => a * inc / n_nom,
+        };
+        let (span, period, t_end, window_start_t) = match &run.scenario {
+            Scenario::Step {
+                amplitude,
+                at_s,
+                duration_s,
+                ..
+            } => {
+                if !(amplitude.is_finite()) {
+                    return Err(bad("amplitude", *amplitude, "finite"));
+                }
+                if !(at_s.is_finite() && *at_s >= 0.0) {
+                    return Err(bad("at_s", *at_s, "[0, ∞)"));
+                }
+                (
+                    to_rad(*amplitude).abs(),
+                    0.0,
+                    duration_s.unwrap_or(at_s + STEP_TAIL_S),
+                    0.0,
+                )
             }
-            if !(frequency_hz.is_finite() && *frequency_hz > 0.0 && *frequency_hz <= 1000.0) {
-                return Err(bad("frequency_hz", *frequency_hz, "(0, 1000]"));
+            Scenario::Sine {
+                amplitude,
+                frequency_hz,
+                duration_s,
+                start,
+                ..
+            } => {
+                if !(amplitude.is_finite()) {
+                    return Err(bad("amplitude", *amplitude, "finite"));
+                }
+                if !(frequency_hz.is_finite() && *frequency_hz > 0.0 && *frequency_hz <= 1000.0) {
+                    return Err(bad("frequency_hz", *frequency_hz, "(0, 1000]"));
+                }
+                let p = 1.0 / frequency_hz;
+                let tr = match start {
+                    SineStart::Crest => TRANSIENT_S,
+                    SineStart::Rest => TRANSIENT_REST_PERIODS * p,
+                };
+                let d = duration_s.unwrap_or(tr + p);
+                let periods = ((d - tr) / p + 1e-9).floor();
+                if !(periods >= 1.0) {
+                    return Err(bad(
+                        "duration_s",
+                        d,
+                        &format!("≥ transient {tr} s + one period {p} s"),
+                    ));
+                }
+                (to_rad(*amplitude).abs(), p, tr + periods * p, tr)
             }
-            let p = 1.0 / frequency_hz;
-            let tr = match start {
-                SineStart::Crest => TRANSIENT_S,
-                SineStart::Rest => TRANSIENT_REST_PERIODS * p,
+            Scenario::Series { t_s, values, .. } => {
+                if t_s.len() != values.len() || t_s.is_empty() {
+                    return Err(bad(
+                        "values",
+                        values.len() as f64,
+                        &format!("as many samples as t_s ({})", t_s.len()),
+                    ));
+                }
+                if t_s.windows(2).any(|w| !(w[1] > w[0]))
+                    || !t_s.iter().chain(values).all(|v| v.is_finite())
+                {
+                    return Err(bad("t_s", f64::NAN, "finite, strictly increasing"));
+                }
+                let m = values.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+                (to_rad(m), 0.0, t_s[t_s.len() - 1], 0.0)
+            }
+        };
+        if !(t_end.is_finite() && t_end > 0.0 && t_end <= 1e4) {
+            return Err(bad("duration_s", t_end, "(0, 10000]"));
+        }
+        let range = (1.5 * span + 0.1).min(1.4);
+
+        // Step size: stability limit from the linearised plant.
+        let probe = Plant::new(spec, sizing, gains, DT_MAX, range)?;
+        let (limit, lambda) = stability::step_limit(&probe, partner);
+        let lambda_fault = if run.fault_at_s.is_some() {
+            stability::step_limit(&probe, Partner::Damped).1
+        } else {
+            0.0
+        };
+        let (limit, lambda) = if lambda_fault > lambda {
+            (2.0 / lambda_fault, lambda_fault)
+        } else {
+            (limit, lambda)
+        };
+        let mut dt = match run.dt_s.or(spec.simulation.dt_s) {
+            Some(dt) => {
+                if !(dt.is_finite() && dt > 0.0) {
+                    return Err(bad("dt_s", dt, "(0, stability limit]"));
+                }
+                if dt > limit {
+                    return Err(SimError::StepTooLarge {
+                        dt,
+                        limit,
+                        eigenvalue: lambda,
+                    });
+                }
+                dt
+            }
+            None => DT_MAX.min(DT_SAFETY * limit),
+        };
+        if period > 0.0 {
+            dt = period / (period / dt).ceil();
+        }
+        let plant = Plant {
+            dt,
+            electrics: plant::motor::Electrics::new(
+                spec.motor.resistance_ohm,
+                spec.motor.inductance_h,
+                spec.motor.torque_constant_nm_per_a,
+                spec.motor.back_emf_v_s_per_rad,
+                dt,
+            ),
+            ..probe
+        };
+        if !(dt.is_finite() && dt > 0.0 && t_end / dt <= MAX_STEPS) {
+            return Err(bad(
+                "dt_s",
+                dt,
+                &format!("a step with at most {MAX_STEPS:e} steps in {t_end} s"),
+            ));
+        }
+        let mut n_steps = (t_end / dt).round() as usize;
+        let mut w0 = (window_start_t / dt).round() as usize;
+
+        let omega_c = if period > 0.0 { 2.0 * PI / period } else { 0.0 };
+        let (rot_c, rot_s) = ((omega_c * dt).cos(), (omega_c * dt).sin());
+        // Default step on a crest-started sine: the transient at TRANSIENT_DT_FACTOR × dt
+        // (whole steps in the transient), the window at dt.
+        let coarse = coarse_transient
+            && run.dt_s.or(spec.simulation.dt_s).is_none()
+            && run.fault_at_s.is_none()
+            && matches!(
+                run.scenario,
+                Scenario::Sine {
+                    start: SineStart::Crest,
+                    ..
+                }
+            )
+            && TRANSIENT_DT_FACTOR > 1.0;
+        let (plant_tr, n_tr, rot_tr) = if coarse {
+            let dt_tr = window_start_t / (window_start_t / (TRANSIENT_DT_FACTOR * dt)).ceil();
+            let n_tr = (window_start_t / dt_tr).round() as usize;
+            n_steps = n_tr + ((t_end - window_start_t) / dt).round() as usize;
+            w0 = n_tr;
+            let plant_tr = Plant {
+                dt: dt_tr,
+                electrics: plant::motor::Electrics::new(
+                    spec.motor.resistance_ohm,
+                    spec.motor.inductance_h,
+                    spec.motor.torque_constant_nm_per_a,
+                    spec.motor.back_emf_v_s_per_rad,
+                    dt_tr,
+                ),
+                ..plant
             };
-            let d = duration_s.unwrap_or(tr + p);
-            let periods = ((d - tr) / p + 1e-9).floor();
-            if !(periods >= 1.0) {
-                return Err(bad(
-                    "duration_s",
-                    d,
-                    &format!("≥ transient {tr} s + one period {p} s"),
-                ));
-            }
-            (to_rad(*amplitude).abs(), p, tr + periods * p, tr, *start)
-        }
-        Scenario::Series { t_s, values, .. } => {
-            if t_s.len() != values.len() || t_s.is_empty() {
-                return Err(bad(
-                    "values",
-                    values.len() as f64,
-                    &format!("as many samples as t_s ({})", t_s.len()),
-                ));
-            }
-            if t_s.windows(2).any(|w| !(w[1] > w[0]))
-                || !t_s.iter().chain(values).all(|v| v.is_finite())
-            {
-                return Err(bad("t_s", f64::NAN, "finite, strictly increasing"));
-            }
-            let m = values.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
-            (to_rad(m), 0.0, t_s[t_s.len() - 1], 0.0, SineStart::Rest)
-        }
-    };
-    if !(t_end.is_finite() && t_end > 0.0 && t_end <= 1e4) {
-        return Err(bad("duration_s", t_end, "(0, 10000]"));
-    }
-    let range = (1.5 * span + 0.1).min(1.4);
+            let rot = ((omega_c * dt_tr).cos(), (omega_c * dt_tr).sin());
+            (plant_tr, n_tr, rot)
+        } else {
+            (plant, 0, (rot_c, rot_s))
+        };
 
-    // Step size: stability limit from the linearised plant.
-    let probe = Plant::new(spec, sizing, gains, DT_MAX, range)?;
-    let (limit, lambda) = stability::step_limit(&probe, partner);
-    let lambda_fault = if run.fault_at_s.is_some() {
-        stability::step_limit(&probe, Partner::Damped).1
-    } else {
-        0.0
-    };
-    let (limit, lambda) = if lambda_fault > lambda {
-        (2.0 / lambda_fault, lambda_fault)
-    } else {
-        (limit, lambda)
-    };
-    let mut dt = match run.dt_s.or(spec.simulation.dt_s) {
-        Some(dt) => {
-            if !(dt.is_finite() && dt > 0.0) {
-                return Err(bad("dt_s", dt, "(0, stability limit]"));
+        // Initial state.
+        let acc0 = sizing.accumulator_compression_m;
+        let n_p = partner.pistons();
+        let j_lever = sizing.load_inertia_kg_m2
+            + n_p * sizing.output_piston_mass_kg * sizing.lever_m * sizing.lever_m;
+        // Crest start: the plant at rest at its own crest, where (P position loop) the command
+        // crosses it, the command's phase being the loop's lag φ₀ = atan(ω/K_p,pos) past its
+        // crest.
+        let phi0 = match &run.scenario {
+            Scenario::Sine {
+                start: SineStart::Crest,
+                ..
+            } => (omega_c / gains.kp_position.max(1e-9)).atan(),
+            _ => 0.0,
+        };
+        let to_theta = |a: f64| theta_of(&plant, unit, inc, a);
+        let (delta0, torque0) = match &run.scenario {
+            Scenario::Sine {
+                amplitude,
+                start: SineStart::Crest,
+                ..
+            } => {
+                let d0 = plant.deflection_of(to_theta(*amplitude * phi0.cos()));
+                (
+                    d0,
+                    (sizing.hinge_moment_slope_nm_per_rad - j_lever * omega_c * omega_c) * d0,
+                )
             }
-            if dt > limit {
-                return Err(SimError::StepTooLarge {
-                    dt,
-                    limit,
-                    eigenvalue: lambda,
-                });
+            Scenario::Series { values, .. } => {
+                let d0 = plant.deflection_of(to_theta(values[0]));
+                (d0, sizing.hinge_moment_slope_nm_per_rad * d0)
             }
-            dt
+            Scenario::Step { .. } | Scenario::Sine { .. } => (0.0, 0.0),
+        };
+        let mut s = plant.state_at_rest(delta0, torque0, partner, acc0);
+        if phi0 > 0.0 {
+            // The motor's own crest acceleration −ω² θ₀ is provided by the preset current too.
+            s.current -=
+                plant.inertia_motor * omega_c * omega_c * s.theta / plant.electrics.torque_constant;
+            s.ctrl.int_speed = plant.electrics.resistance * s.current;
         }
-        None => DT_MAX.min(DT_SAFETY * limit),
-    };
-    if period > 0.0 {
-        dt = period / (period / dt).ceil();
-    }
-    let plant = Plant {
-        dt,
-        electrics: plant::motor::Electrics::new(
-            spec.motor.resistance_ohm,
-            spec.motor.inductance_h,
-            spec.motor.torque_constant_nm_per_a,
-            spec.motor.back_emf_v_s_per_rad,
+        let reference: Option<State> = run.fault_at_s.map(|_| s);
+        let fault_k = run.fault_at_s.map(|t| (t / dt).round() as usize);
+
+        let is_step = matches!(run.scenario, Scenario::Step { .. });
+        let (step_target, step_at) = if let Scenario::Step {
+            amplitude, at_s, ..
+        } = &run.scenario
+        {
+            (y_cmd_of(unit, inc, n_nom, *amplitude), *at_s)
+        } else {
+            (0.0, 0.0)
+        };
+        let mut sim = Sim {
+            run,
+            plant,
+            plant_tr,
+            n_tr,
+            rot_tr,
+            s,
+            reference,
+            fault_k,
+            unit,
+            n_nom,
+            inc,
             dt,
-        ),
-        ..probe
-    };
-    if !(dt.is_finite() && dt > 0.0 && t_end / dt <= MAX_STEPS) {
-        return Err(bad(
-            "dt_s",
-            dt,
-            &format!("a step with at most {MAX_STEPS:e} steps in {t_end} s"),
-        ));
+            period,
+            n_steps,
+            w0,
+            k: 0,
+            rot_c,
+            rot_s,
+            ec: phi0.cos(),
+            es: phi0.sin(),
+            cursor: 0,
+            a_cmd: 0.0,
+            theta_cmd: 0.0,
+            is_step,
+            step_at,
+            band: SETTLING_BAND * step_target.abs(),
+            sign: if step_target < 0.0 { -1.0 } else { 1.0 },
+            every: 1,
+            acc: Acc::new(),
+            st: StepAcc {
+                target: step_target,
+                y_prev: 0.0,
+                t_prev: 0.0,
+                t10: None,
+                t90: None,
+                peak: 0.0,
+                theta_peak: 0.0,
+                last_out: 0.0,
+                ever_in: false,
+            },
+        };
+        sim.a_cmd = sim.command(0, sim.ec, sim.es);
+        sim.theta_cmd = theta_of(&sim.plant, unit, inc, sim.a_cmd);
+        Ok(sim)
     }
-    let n_steps = (t_end / dt).round() as usize;
-    let w0 = (window_start_t / dt).round() as usize;
 
-    // Command as (θ_cmd, y_cmd) with y in output deg (motor commands: θ/N).
-    let omega_c = if period > 0.0 { 2.0 * PI / period } else { 0.0 };
-    let (rot_c, rot_s) = ((omega_c * dt).cos(), (omega_c * dt).sin());
-    let to_theta = |a: f64| match unit {
-        CommandUnit::Deg => plant.motor_angle(a.to_radians()),
-        CommandUnit::Increments => a * inc,
-    };
-    let y_of = |theta: f64, delta: f64| match unit {
-        CommandUnit::Deg => delta.to_degrees(),
-        CommandUnit::Increments => (theta / n_nom).to_degrees(),
-    };
-    let y_cmd_of = |a: f64| match unit {
-        CommandUnit::Deg => a,
-        CommandUnit::Increments => (a * inc / n_nom).to_degrees(),
-    };
-
-    // Initial state.
-    let acc0 = sizing.accumulator_compression_m;
-    let n_p = partner.pistons();
-    let j_lever = sizing.load_inertia_kg_m2
-        + n_p * sizing.output_piston_mass_kg * sizing.lever_m * sizing.lever_m;
-    // Crest start: the plant at rest at its own crest, where (P position loop) the command
-    // crosses it, the command's phase being the loop's lag φ₀ = atan(ω/K_p,pos) past its crest.
-    let phi0 = match &run.scenario {
-        Scenario::Sine {
-            start: SineStart::Crest,
-            ..
-        } => (omega_c / gains.kp_position.max(1e-9)).atan(),
-        _ => 0.0,
-    };
-    let (delta0, torque0) = match &run.scenario {
-        Scenario::Sine {
-            amplitude,
-            start: SineStart::Crest,
-            ..
-        } => {
-            let d0 = plant.deflection_of(to_theta(*amplitude * phi0.cos()));
-            (
-                d0,
-                (sizing.hinge_moment_slope_nm_per_rad - j_lever * omega_c * omega_c) * d0,
-            )
-        }
-        Scenario::Series { values, .. } => {
-            let d0 = plant.deflection_of(to_theta(values[0]));
-            (d0, sizing.hinge_moment_slope_nm_per_rad * d0)
-        }
-        _ => (0.0, 0.0),
-    };
-    let mut s = plant.state_at_rest(delta0, torque0, partner, acc0);
-    if phi0 > 0.0 {
-        // The motor's own crest acceleration −ω² θ₀ is provided by the preset current too.
-        s.current -=
-            plant.inertia_motor * omega_c * omega_c * s.theta / plant.electrics.torque_constant;
-        s.ctrl.int_speed = plant.electrics.resistance * s.current;
-    }
-    let mut reference: Option<State> = run.fault_at_s.map(|_| s);
-    let fault_k = run.fault_at_s.map(|t| (t / dt).round() as usize);
-
-    let mut cursor = 0usize;
-    let mut command = |k: usize, c: f64, sn: f64| -> f64 {
-        match &run.scenario {
+    /// The command at step `k` with the sine's phasor (cos, sin) = (`c`, `sn`).
+    #[inline]
+    fn command(&mut self, k: usize, c: f64, sn: f64) -> f64 {
+        let dt = self.dt;
+        match &self.run.scenario {
             Scenario::Step {
                 amplitude, at_s, ..
             } => {
@@ -496,85 +648,85 @@ pub fn simulate(
                 SineStart::Rest => amplitude * sn,
             },
             Scenario::Series { t_s, values, .. } => {
-                interpolate(t_s, values, &mut cursor, k as f64 * dt)
+                interpolate(t_s, values, &mut self.cursor, k as f64 * dt)
             }
         }
-    };
+    }
 
-    let mut acc = Acc::new();
-    let (mut ec, mut es) = (phi0.cos(), phi0.sin());
-    let mut a_cmd = command(0, ec, es);
-    let mut theta_cmd = to_theta(a_cmd);
-    let is_step = matches!(run.scenario, Scenario::Step { .. });
-    let step_target = if let Scenario::Step { amplitude, .. } = &run.scenario {
-        y_cmd_of(*amplitude)
-    } else {
-        0.0
-    };
-    let mut st = StepAcc {
-        target: step_target,
-        y_prev: 0.0,
-        t_prev: 0.0,
-        t10: None,
-        t90: None,
-        peak: 0.0,
-        theta_peak: 0.0,
-        last_out: 0.0,
-        ever_in: false,
-    };
-    let step_at = if let Scenario::Step { at_s, .. } = &run.scenario {
-        *at_s
-    } else {
-        0.0
-    };
-    let band = SETTLING_BAND * step_target.abs();
-    let sign = if step_target < 0.0 { -1.0 } else { 1.0 };
+    /// The measured signal y (output deg; motor commands: θ/N).
+    #[inline]
+    fn y_of(&self, theta: f64, delta: f64) -> f64 {
+        match self.unit {
+            CommandUnit::Deg => delta.to_degrees(),
+            CommandUnit::Increments => (theta / self.n_nom).to_degrees(),
+        }
+    }
 
-    let mut every = 1usize;
-    if let Some(tr) = trace.as_deref_mut() {
-        every = if tr.every > 0 {
+    fn start_trace(&mut self, tr: &mut Trace) {
+        self.every = if tr.every > 0 {
             tr.every
         } else {
-            n_steps.div_ceil(tr.max_points.max(1)).max(1)
+            self.n_steps.div_ceil(tr.max_points.max(1)).max(1)
         };
-        tr.every = every;
+        tr.every = self.every;
         record(
             tr,
-            &plant,
-            &s,
-            unit,
-            a_cmd,
+            &self.plant,
+            &self.s,
+            self.unit,
+            self.a_cmd,
             0.0,
             0.0,
-            plant.accumulator.pressure(acc0),
-            inc,
+            self.plant.accumulator.pressure(self.s.acc_compression),
+            self.inc,
         );
     }
 
-    for k in 0..n_steps {
-        if Some(k) == fault_k {
-            s.partner = Partner::Damped;
+    #[inline]
+    fn done(&self) -> bool {
+        self.k >= self.n_steps
+    }
+
+    /// One step of the plant (and the fault-free reference), the command and the metrics.
+    #[inline]
+    fn advance(&mut self, trace: Option<&mut Trace>) -> Result<(), SimError> {
+        let k = self.k;
+        let dt = self.dt;
+        if Some(k) == self.fault_k {
+            self.s.partner = Partner::Damped;
         }
-        let out = plant::step(&plant, &mut s, theta_cmd)?;
-        if let Some(r) = reference.as_mut() {
-            plant::step(&plant, r, theta_cmd)?;
+        let (p, (rot_c, rot_s)) = if k < self.n_tr {
+            (&self.plant_tr, self.rot_tr)
+        } else {
+            (&self.plant, (self.rot_c, self.rot_s))
+        };
+        let out = plant::step(p, &mut self.s, self.theta_cmd)?;
+        if let Some(r) = self.reference.as_mut() {
+            plant::step(p, r, self.theta_cmd)?;
         }
         // Advance the command to t_{k+1}.
+        let (ec, es) = (self.ec, self.es);
         let (c1, s1) = (ec * rot_c - es * rot_s, es * rot_c + ec * rot_s);
-        ec = c1;
-        es = s1;
-        a_cmd = command(k + 1, ec, es);
-        theta_cmd = to_theta(a_cmd);
+        self.ec = c1;
+        self.es = s1;
+        self.a_cmd = self.command(k + 1, c1, s1);
+        self.theta_cmd = theta_of(&self.plant, self.unit, self.inc, self.a_cmd);
         let t = (k + 1) as f64 * dt;
-        let y = y_of(s.theta, s.delta);
-        let y_cmd = y_cmd_of(a_cmd);
+        let s = &self.s;
+        let y = self.y_of(s.theta, s.delta);
+        let y_cmd = y_cmd_of(self.unit, self.inc, self.n_nom, self.a_cmd);
+        let acc = &mut self.acc;
 
-        if let (Some(r), Some(kf)) = (reference.as_ref(), fault_k) {
+        if let (Some(r), Some(kf)) = (self.reference.as_ref(), self.fault_k) {
             if k >= kf {
-                acc.fault_dev = acc.fault_dev.max((y - y_of(r.theta, r.delta)).abs());
+                let y_ref = match self.unit {
+                    CommandUnit::Deg => r.delta.to_degrees(),
+                    CommandUnit::Increments => (r.theta / self.n_nom).to_degrees(),
+                };
+                acc.fault_dev = acc.fault_dev.max((y - y_ref).abs());
             }
         }
-        if k + 1 > w0 {
+        if k + 1 > self.w0 {
             let e = y_cmd - y;
             acc.n += 1;
             acc.sum_e2 += e * e;
@@ -585,10 +737,13 @@ pub fn simulate(
             acc.p_max = acc.p_max.max(s.p_a.max(s.p_b).max(out.partner_p_high));
             acc.p_min = acc.p_min.min(s.p_a.min(s.p_b).min(out.partner_p_low));
             acc.energy += out.power.electrical * dt;
-            acc.yr += y * ec;
-            acc.yi -= y * es;
-            acc.cr += y_cmd * ec;
-            acc.ci -= y_cmd * es;
+            acc.yr += y * c1;
+            acc.yi -= y * s1;
+            acc.cr += y_cmd * c1;
+            acc.ci -= y_cmd * s1;
+        }
+        let mut trace = trace;
+        if k + 1 > self.w0 {
             if let Some(tr) = trace.as_deref_mut() {
                 let e = &mut tr.energy;
                 let pw = &out.power;
@@ -600,9 +755,10 @@ pub fn simulate(
                 e.mechanical_j += pw.mechanical * dt;
             }
         }
-        if is_step && t >= step_at {
-            let ys = sign * y;
-            let tgt = sign * st.target;
+        if self.is_step && t >= self.step_at {
+            let st = &mut self.st;
+            let ys = self.sign * y;
+            let tgt = self.sign * st.target;
             let interp =
                 |level: f64| st.t_prev + (t - st.t_prev) * (level - st.y_prev) / (ys - st.y_prev);
             if st.t10.is_none() && ys >= 0.1 * tgt {
@@ -612,8 +768,8 @@ pub fn simulate(
                 st.t90 = Some(interp(0.9 * tgt));
             }
             st.peak = st.peak.max(ys);
-            st.theta_peak = st.theta_peak.max(sign * s.theta);
-            if (ys - tgt).abs() > band || s.omega.abs() > SETTLING_SPEED {
+            st.theta_peak = st.theta_peak.max(self.sign * s.theta);
+            if (ys - tgt).abs() > self.band || s.omega.abs() > SETTLING_SPEED {
                 st.last_out = t;
             } else {
                 st.ever_in = true;
@@ -621,70 +777,101 @@ pub fn simulate(
             st.y_prev = ys;
             st.t_prev = t;
         }
-        if let Some(tr) = trace.as_deref_mut() {
-            if (k + 1) % every == 0 {
+        if let Some(tr) = trace {
+            if (k + 1) % self.every == 0 {
                 record(
                     tr,
-                    &plant,
-                    &s,
-                    unit,
-                    a_cmd,
+                    &self.plant,
+                    &self.s,
+                    self.unit,
+                    self.a_cmd,
                     out.voltage,
                     0.0,
                     out.p_acc,
-                    inc,
+                    self.inc,
                 );
             }
         }
+        self.k = k + 1;
+        Ok(())
     }
 
-    let n = acc.n.max(1) as f64;
-    let mut m = Metrics {
-        rms_error_deg: (acc.sum_e2 / n).sqrt(),
-        max_error_deg: acc.max_e,
-        peak_current_a: acc.peak_i,
-        peak_voltage_v: acc.peak_v,
-        saturated_fraction: acc.sat as f64 / n,
-        peak_pressure_pa: acc.p_max,
-        min_pressure_pa: acc.p_min,
-        dt_s: dt,
-        ..Metrics::default()
-    };
-    if period > 0.0 {
-        let ay = acc.yr.hypot(acc.yi);
-        let ac = acc.cr.hypot(acc.ci);
-        m.amplitude_ratio = Some(if ac > 0.0 { ay / ac } else { 0.0 });
-        let mut lag = (acc.ci.atan2(acc.cr) - acc.yi.atan2(acc.yr)).to_degrees();
-        if lag > 180.0 {
-            lag -= 360.0;
-        } else if lag <= -180.0 {
-            lag += 360.0;
-        }
-        m.phase_lag_deg = Some(lag);
-        m.energy_per_period_j =
-            Some(acc.energy / ((n_steps - w0) as f64 * dt / period).round().max(1.0));
-    }
-    if is_step {
-        let target_theta = to_theta(match &run.scenario {
-            Scenario::Step { amplitude, .. } => *amplitude,
-            _ => 0.0,
-        });
-        let tgt = sign * st.target;
-        m.rise_time_s = match (st.t10, st.t90) {
-            (Some(a), Some(b)) => Some(b - a),
-            _ => None,
+    /// The metrics of the finished run.
+    fn finish(self) -> Metrics {
+        let (acc, st, s, dt, period) = (&self.acc, &self.st, &self.s, self.dt, self.period);
+        let n = acc.n.max(1) as f64;
+        let mut m = Metrics {
+            rms_error_deg: (acc.sum_e2 / n).sqrt(),
+            max_error_deg: acc.max_e,
+            peak_current_a: acc.peak_i,
+            peak_voltage_v: acc.peak_v,
+            saturated_fraction: acc.sat as f64 / n,
+            peak_pressure_pa: acc.p_max,
+            min_pressure_pa: acc.p_min,
+            dt_s: dt,
+            ..Metrics::default()
         };
-        m.overshoot_deg = Some((st.peak - tgt).max(0.0));
-        m.overshoot_increments = Some(((st.theta_peak - sign * target_theta) / inc).max(0.0));
-        let settled_at_end = (st.y_prev - tgt).abs() <= band && s.omega.abs() <= SETTLING_SPEED;
-        m.settling_time_s =
-            (settled_at_end && st.ever_in).then(|| (st.last_out - step_at).max(0.0));
-        m.steady_error_deg = Some(sign * (tgt - st.y_prev));
+        if period > 0.0 {
+            let ay = acc.yr.hypot(acc.yi);
+            let ac = acc.cr.hypot(acc.ci);
+            m.amplitude_ratio = Some(if ac > 0.0 { ay / ac } else { 0.0 });
+            let mut lag = (acc.ci.atan2(acc.cr) - acc.yi.atan2(acc.yr)).to_degrees();
+            if lag > 180.0 {
+                lag -= 360.0;
+            } else if lag <= -180.0 {
+                lag += 360.0;
+            }
+            m.phase_lag_deg = Some(lag);
+            m.energy_per_period_j = Some(
+                acc.energy
+                    / ((self.n_steps - self.w0) as f64 * dt / period)
+                        .round()
+                        .max(1.0),
+            );
+        }
+        if self.is_step {
+            let amplitude = match &self.run.scenario {
+                Scenario::Step { amplitude, .. } => *amplitude,
+                _ => 0.0,
+            };
+            let target_theta = theta_of(&self.plant, self.unit, self.inc, amplitude);
+            let (sign, band) = (self.sign, self.band);
+            let tgt = sign * st.target;
+            m.rise_time_s = match (st.t10, st.t90) {
+                (Some(a), Some(b)) => Some(b - a),
+                _ => None,
+            };
+            m.overshoot_deg = Some((st.peak - tgt).max(0.0));
+            m.overshoot_increments =
+                Some(((st.theta_peak - sign * target_theta) / self.inc).max(0.0));
+            let settled_at_end = (st.y_prev - tgt).abs() <= band && s.omega.abs() <= SETTLING_SPEED;
+            m.settling_time_s =
+                (settled_at_end && st.ever_in).then(|| (st.last_out - self.step_at).max(0.0));
+            m.steady_error_deg = Some(sign * (tgt - st.y_prev));
+        }
+        if self.reference.is_some() {
+            m.fault_deviation_deg = Some(acc.fault_dev);
+        }
+        m
     }
-    if reference.is_some() {
-        m.fault_deviation_deg = Some(acc.fault_dev);
+}
+
+/// Motor-angle command (rad) of a command value `a` in `unit`.
+#[inline]
+fn theta_of(plant: &Plant, unit: CommandUnit, inc: f64, a: f64) -> f64 {
+    match unit {
+        CommandUnit::Deg => plant.motor_angle(a.to_radians()),
+        CommandUnit::Increments => a * inc,
     }
-    Ok(m)
+}
+
+/// The commanded signal in output deg (motor commands: θ/N).
+#[inline]
+fn y_cmd_of(unit: CommandUnit, inc: f64, n_nom: f64, a: f64) -> f64 {
+    match unit {
+        CommandUnit::Deg => a,
+        CommandUnit::Increments => (a * inc / n_nom).to_degrees(),
+    }
 }
 
 #[allow(clippy::too_many_arguments)]
