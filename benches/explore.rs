@@ -1,7 +1,10 @@
 //! Explorer throughput (designs/s) on a fixed 10,000-design grid around the prototype:
-//! sizing, feasibility, simulation of the feasible designs in both default modes, scoring.
+//! sizing, feasibility, simulation of the feasible designs in both default modes, scoring;
+//! beside the baseline of before issue 6 (modes one at a time, one step for the whole run).
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use meha_explore::evaluate::{Evaluator, Simulator};
+use rayon::prelude::*;
 use std::hint::black_box;
 
 /// 5 × 5 × 4 × 5 × 4 × 5 = 10,000 designs, the prototype among them.
@@ -28,6 +31,20 @@ fn explore(c: &mut Criterion) {
     });
     g.bench_function("evaluate_range 10k designs (1 thread)", |b| {
         b.iter(|| black_box(meha_explore::evaluate_range(&grid, 0..grid.len(), 1).unwrap()));
+    });
+    let by = |sim: Simulator| {
+        let ev = Evaluator::new(&grid).with_simulator(sim);
+        let n = grid.len();
+        move || -> Vec<_> {
+            (0..n.div_ceil(256))
+                .into_par_iter()
+                .flat_map_iter(|c| (c * 256..((c + 1) * 256).min(n)).map(|i| ev.evaluate(i)))
+                .collect()
+        }
+    };
+    let baseline = by(meha_core::scenario::tracking_fixed_step);
+    g.bench_function("10k designs, baseline: fixed step (all cores)", |b| {
+        b.iter(|| black_box(baseline()));
     });
     g.finish();
 }
