@@ -37,7 +37,7 @@ fn simulate(c: &mut Criterion) {
         .into_iter()
         .filter_map(|s| {
             let z = meha_core::size(&s).ok()?;
-            let ok = z.feasible() && PAIR.iter().all(|&m| scenario::tracking(&s, &z, m).is_ok());
+            let ok = PAIR.iter().all(|&m| scenario::tracking(&s, &z, m).is_ok());
             ok.then_some((s, z))
         })
         .collect();
