@@ -29,9 +29,6 @@ fn pareto(c: &mut Criterion) {
     g.sample_size(10);
     for m in [2usize, 3] {
         for n in [100_000usize, 1_000_000, 10_000_000] {
-            if m == 3 && n == 10_000_000 {
-                continue;
-            }
             let p = points(n, m);
             let dirs = vec![false; m];
             g.throughput(Throughput::Elements(n as u64));
