@@ -507,10 +507,9 @@ fn metric_changes(a: &Metrics, b: &Metrics) -> Vec<(&'static str, f64)> {
     ]
 }
 
-/// The convergence study of docs/MODEL.md: halving the default step changes every metric of
-/// `tracking` by < 0.5 % (the issue's criterion), on the prototype and the extreme designs.
-#[test]
-fn default_step_is_converged() {
+/// Run `pair` (a reference run and a run to compare with it) in every mode on the prototype
+/// and the extreme designs; every metric must change by < 0.5 % (`metric_changes`).
+fn study(what: &str, pair: impl Fn(&str, &Spec, &Sizing, Mode) -> (Metrics, Metrics)) {
     let mut cases: Vec<(&str, Spec, Sizing)> = Vec::new();
     let (s, z) = plant_cases::prototype();
     cases.push(("prototype", s, z));
@@ -522,26 +521,12 @@ fn default_step_is_converged() {
     let mut failures = Vec::new();
     for (name, spec, sizing) in &cases {
         for mode in Mode::ALL {
-            let base = match scenario::tracking(spec, sizing, mode) {
-                Ok(m) => m,
-                Err(e) => panic!("{name} {mode:?}: {e}"),
-            };
-            let mut run = Run::new(
-                sine(
-                    spec.requirement.amplitude_deg,
-                    spec.requirement.frequency_hz,
-                    None,
-                    SineStart::Crest,
-                ),
-                mode,
-            );
-            run.dt_s = Some(base.dt_s / 2.0);
-            let half = scenario::simulate(spec, sizing, &run, None).unwrap();
-            for (metric, d) in metric_changes(&base, &half) {
+            let (a, b) = pair(name, spec, sizing, mode);
+            for (metric, d) in metric_changes(&a, &b) {
                 eprintln!(
                     "{name:24} {:13} {metric:20} dt {:.2e}: {:.4} %",
                     mode.name(),
-                    base.dt_s,
+                    a.dt_s,
                     100.0 * d
                 );
                 if d > worst.0 {
@@ -554,11 +539,35 @@ fn default_step_is_converged() {
         }
     }
     eprintln!(
-        "worst change on halving dt: {:.3} % ({})",
+        "worst change {what}: {:.3} % ({})",
         100.0 * worst.0,
         worst.1
     );
     assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// The convergence study of docs/MODEL.md: halving the default step changes every metric of
+/// `tracking` by < 0.5 % (the issue's criterion), on the prototype and the extreme designs.
+#[test]
+fn default_step_is_converged() {
+    study("on halving dt", |name, spec, sizing, mode| {
+        let base = match scenario::tracking(spec, sizing, mode) {
+            Ok(m) => m,
+            Err(e) => panic!("{name} {mode:?}: {e}"),
+        };
+        let mut run = Run::new(
+            sine(
+                spec.requirement.amplitude_deg,
+                spec.requirement.frequency_hz,
+                None,
+                SineStart::Crest,
+            ),
+            mode,
+        );
+        run.dt_s = Some(base.dt_s / 2.0);
+        let half = scenario::simulate(spec, sizing, &run, None).unwrap();
+        (base, half)
+    });
 }
 
 /// Transient study of issue 6 (docs/MODEL.md): the default run's transient at
@@ -566,34 +575,13 @@ fn default_step_is_converged() {
 /// window's step throughout (`simulate_fixed_step`), on the convergence study's designs.
 #[test]
 fn coarse_transient_matches_the_fixed_step_run() {
-    let mut cases: Vec<(&str, Spec, Sizing)> = Vec::new();
-    let (s, z) = plant_cases::prototype();
-    cases.push(("prototype", s, z));
-    for (name, kv) in EXTREMES {
-        let (s, z) = plant_cases::with_design(kv);
-        cases.push((name, s, z));
-    }
-    let mut worst = (0.0, String::new());
-    let mut failures = Vec::new();
-    for (name, spec, sizing) in &cases {
-        for mode in Mode::ALL {
+    study(
+        "of the coarse transient against the fixed step",
+        |_, spec, sizing, mode| {
             let coarse = scenario::tracking(spec, sizing, mode).unwrap();
             let fixed = scenario::tracking_fixed_step(spec, sizing, mode).unwrap();
             assert_eq!(coarse.dt_s.to_bits(), fixed.dt_s.to_bits());
-            for (metric, d) in metric_changes(&coarse, &fixed) {
-                if d > worst.0 {
-                    worst = (d, format!("{name} {mode:?} {metric}"));
-                }
-                if d >= 0.005 {
-                    failures.push(format!("{name} {mode:?} {metric}: {:.3} %", 100.0 * d));
-                }
-            }
-        }
-    }
-    eprintln!(
-        "worst change of the coarse transient against the fixed step: {:.3} % ({})",
-        100.0 * worst.0,
-        worst.1
+            (coarse, fixed)
+        },
     );
-    assert!(failures.is_empty(), "{failures:#?}");
 }
