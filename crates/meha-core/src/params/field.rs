@@ -83,27 +83,13 @@ impl FieldSpec {
 pub fn suggest<'a>(key: &str, valid: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     let mut best: Option<(&str, usize)> = None;
     for v in valid {
-        let d = edit_distance(key, v);
+        let d = strsim::levenshtein(key, v);
         if best.is_none_or(|(_, bd)| d < bd) {
             best = Some((v, d));
         }
     }
     best.filter(|&(v, d)| d <= (v.len().max(key.len()) / 3).max(2))
         .map(|(v, _)| v)
-}
-
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut cur = vec![i + 1; b.len() + 1];
-        for (j, &cb) in b.iter().enumerate() {
-            let sub = prev[j] + usize::from(ca != cb);
-            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
-        }
-        prev = cur;
-    }
-    prev[b.len()]
 }
 
 #[doc(hidden)]
