@@ -327,12 +327,13 @@ pub fn size_unchecked(spec: &Spec) -> Sizing {
     let j_me = gears::disc_inertia(rho_s, w, de);
     let j_i = gears::disc_inertia(rho_s, w, di);
     let j_bg = gears::disc_inertia(rho_s, w, db);
-    let j_bs = envelope::rod_mass(
+    let m_shaft = envelope::rod_mass(
         rho_s,
         mm(d.ballscrew_shaft_mm),
         mm(d.ballscrew_shaft_length_mm),
-    ) * (mm(d.ballscrew_shaft_mm) / 2.0).powi(2)
-        / 2.0;
+    );
+    // Solid shaft: J = m r²/2.
+    let j_bs = m_shaft * (mm(d.ballscrew_shaft_mm) / 2.0).powi(2) / 2.0;
     let j_g = inertia::gear_train(j_me, j_i, d.idler_count, j_bg, ne, ni, nb); // eq. 3-40
     let j_b = inertia::ballscrew(j_bs, m_nut, gear_ratio, lead_rad); // eq. 3-41
     let j_ip = inertia::input_pistons(m_ip, gear_ratio, lead_rad); // eq. 3-42
@@ -380,11 +381,6 @@ pub fn size_unchecked(spec: &Spec) -> Sizing {
     let m_gears = gears::disc_mass(rho_s, w, de)
         + d.idler_count * gears::disc_mass(rho_s, w, di)
         + gears::disc_mass(rho_s, w, db);
-    let m_shaft = envelope::rod_mass(
-        rho_s,
-        mm(d.ballscrew_shaft_mm),
-        mm(d.ballscrew_shaft_length_mm),
-    );
     let m_lever = rho_s
         * mm(d.lever_breadth_mm)
         * mm(d.lever_height_mm)
