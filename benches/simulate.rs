@@ -1,7 +1,7 @@
 //! Closed-loop plant throughput: `tracking` simulations/s (the explorer's unit of work) for
 //! the prototype in each mode and for a spread of designs, beside the baseline of before
 //! issue 6 (the window's 4e-5 s step for the whole run, `tracking_fixed_step`), and plant
-//! steps/s.
+//! steps/s; the spread also through `tracking_many` (four designs in lockstep lanes).
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use meha_core::params::Mode;
@@ -52,6 +52,16 @@ fn simulate(c: &mut Criterion) {
                     }
                 }
             });
+        },
+    );
+    let jobs: Vec<_> = spread
+        .iter()
+        .flat_map(|(s, z)| PAIR.map(|m| (s, z, m)))
+        .collect();
+    g.bench_function(
+        format!("spread of {} designs x 2 modes (lanes of 4)", spread.len()),
+        |b| {
+            b.iter(|| black_box(scenario::tracking_many(black_box(&jobs))));
         },
     );
     g.bench_function(

@@ -15,6 +15,7 @@
 //! slip is recorded in `docs/MODEL.md`.
 
 pub mod error;
+pub mod lanes;
 pub mod params;
 pub mod plant;
 pub mod scenario;

@@ -2,49 +2,52 @@
 //! the algebraic channel drop (sec. 3.12: "a polynomial function of the flow rate") and the
 //! internal/external leakage (eqs. 3-53, 3-54).
 
+use crate::lanes::Real;
+
 /// Hydraulic constants of one MEHA's closed circuit (SI).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Circuit {
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Circuit<R = f64> {
     /// Fluid volume of one side at neutral V_o (m³), `Sizing::side_volume_m3`.
-    pub side_volume: f64,
+    pub side_volume: R,
     /// Bulk modulus B_o (Pa).
-    pub bulk_modulus: f64,
+    pub bulk_modulus: R,
     /// Total input-piston area of one side, the 2A_ip of eqs. 3-49, 3-50, 3-55 (m²).
-    pub area_input: f64,
+    pub area_input: R,
     /// Output-piston annulus A (m²).
-    pub area_output: f64,
+    pub area_output: R,
     /// Laminar (Pa·s/m³) and quadratic (Pa·s²/m⁶) coefficients of one connecting channel.
-    pub channel_r: f64,
+    pub channel_r: R,
     /// See `channel_r`.
-    pub channel_k: f64,
+    pub channel_k: R,
     /// Internal leakage coefficient C_lossi (m³/(Pa·s)), eq. 3-53.
-    pub internal_leakage: f64,
+    pub internal_leakage: R,
     /// External leakage coefficient C_losse (m³/(Pa·s)), eq. 3-54.
-    pub external_leakage: f64,
+    pub external_leakage: R,
 }
 
 /// Channel drop Δp(Q) = R Q + K Q|Q| (Pa), the laminar term of eq. 3-31 plus the CFD term.
+/// The same expression as `sizing::channels::pressure_drop`, for lanes too.
 #[inline]
-pub fn channel_drop(r: f64, k: f64, q: f64) -> f64 {
-    crate::sizing::channels::pressure_drop(r, k, q)
+pub fn channel_drop<R: Real>(r: R, k: R, q: R) -> R {
+    r * q + k * q * q.abs()
 }
 
 /// Flows of one step (m³/s) for the energy budget.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Flows {
+pub struct Flows<R = f64> {
     /// Internal leakage A → B, eq. 3-53.
-    pub internal: f64,
+    pub internal: R,
     /// External leakage of side A and side B into the accumulator, eq. 3-54 (3-56 with P_B).
-    pub external_a: f64,
+    pub external_a: R,
     /// See `external_a`.
-    pub external_b: f64,
+    pub external_b: R,
 }
 
-impl Circuit {
+impl<R: Real> Circuit<R> {
     /// Instantaneous volumes (V_A, V_B) for output-piston displacement `x` and nut position
     /// `x_ip` (m): V_o + A x − 2A_ip x_ip and V_o − A x + 2A_ip x_ip (eqs. 3-55, 3-56).
     #[inline]
-    pub fn volumes(&self, x: f64, x_ip: f64) -> (f64, f64) {
+    pub fn volumes(&self, x: R, x_ip: R) -> (R, R) {
         let dv = self.area_output * x - self.area_input * x_ip;
         (self.side_volume + dv, self.side_volume - dv)
     }
@@ -57,15 +60,15 @@ impl Circuit {
     #[allow(clippy::too_many_arguments)]
     pub fn advance(
         &self,
-        p_a: f64,
-        p_b: f64,
-        v_nut: f64,
-        v_out: f64,
-        va: f64,
-        vb: f64,
-        p_acc: f64,
-        dt: f64,
-    ) -> (f64, f64, Flows) {
+        p_a: R,
+        p_b: R,
+        v_nut: R,
+        v_out: R,
+        va: R,
+        vb: R,
+        p_acc: R,
+        dt: R,
+    ) -> (R, R, Flows<R>) {
         let q_in = self.area_input * v_nut; // eq. 3-49
         let q_op = self.area_output * v_out; // eq. 3-52
         let fl = Flows {

@@ -1,19 +1,20 @@
 //! The motor controller's cascade (Fig. 3-10): outer position loop on the motor angle, inner
 //! speed PI, both clamped, with conditional-integration anti-windup.
 
+use crate::lanes::Real;
 use serde::{Deserialize, Serialize};
 
-/// Gains in SI.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Gains {
+/// Gains in SI (`R`: `f64`, or lanes of several designs).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Gains<R = f64> {
     /// Position-loop proportional gain K_p,pos on motor angle (1/s).
-    pub kp_position: f64,
+    pub kp_position: R,
     /// Position-loop integral gain K_i,pos (1/s², default 0).
-    pub ki_position: f64,
+    pub ki_position: R,
     /// Speed-loop proportional gain K_p,ω (V·s/rad).
-    pub kp_speed: f64,
+    pub kp_speed: R,
     /// Speed-loop integral gain K_i,ω (V/rad).
-    pub ki_speed: f64,
+    pub ki_speed: R,
 }
 
 /// Reference closed speed-loop bandwidth of the `auto` rule (rad/s): with the prototype's
@@ -63,40 +64,40 @@ impl Gains {
 
 /// Controller state.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct ControllerState {
+pub struct ControllerState<R = f64> {
     /// Position-loop integrator (rad/s).
-    pub int_position: f64,
+    pub int_position: R,
     /// Speed-loop integrator (V).
-    pub int_speed: f64,
+    pub int_speed: R,
 }
 
 /// Limits the controller output respects.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ControlLimits {
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ControlLimits<R = f64> {
     /// Motor speed limit (rad/s), `Sizing::motor_speed_limit_rad_per_s`.
-    pub speed: f64,
+    pub speed: R,
     /// Supply voltage (V).
-    pub voltage: f64,
+    pub voltage: R,
 }
 
-impl ControllerState {
+impl<R: Real> ControllerState<R> {
     /// One controller sample: returns (speed command, voltage demand, voltage saturated).
     /// The speed integrator is updated later by [`ControllerState::integrate`] once the
     /// current limit is known (anti-windup needs both).
     #[inline]
     pub fn output(
         &self,
-        g: &Gains,
-        lim: &ControlLimits,
-        theta_cmd: f64,
-        theta: f64,
-        omega: f64,
-    ) -> (f64, f64, bool) {
+        g: &Gains<R>,
+        lim: &ControlLimits<R>,
+        theta_cmd: R,
+        theta: R,
+        omega: R,
+    ) -> (R, R, R::Mask) {
         let e = theta_cmd - theta;
         let w_cmd = (g.kp_position * e + self.int_position).clamp(-lim.speed, lim.speed);
         let v = g.kp_speed * (w_cmd - omega) + self.int_speed;
         let vs = v.clamp(-lim.voltage, lim.voltage);
-        (w_cmd, vs, vs.abs() < v.abs())
+        (w_cmd, vs, vs.abs().lt(v.abs()))
     }
 
     /// Integrate with conditional anti-windup: an integrator is frozen while its loop output
@@ -105,24 +106,31 @@ impl ControllerState {
     #[allow(clippy::too_many_arguments)]
     pub fn integrate(
         &mut self,
-        g: &Gains,
-        lim: &ControlLimits,
-        theta_cmd: f64,
-        theta: f64,
-        omega: f64,
-        w_cmd: f64,
-        v: f64,
-        saturated: bool,
-        dt: f64,
+        g: &Gains<R>,
+        lim: &ControlLimits<R>,
+        theta_cmd: R,
+        theta: R,
+        omega: R,
+        w_cmd: R,
+        v: R,
+        saturated: R::Mask,
+        dt: R,
     ) {
+        let zero = R::splat(0.0);
         let e_w = w_cmd - omega;
-        if !(saturated && e_w * v > 0.0) {
-            self.int_speed += g.ki_speed * e_w * dt;
-        }
+        let freeze_speed = saturated & (e_w * v).gt(zero);
+        self.int_speed = R::select(
+            freeze_speed,
+            self.int_speed,
+            self.int_speed + g.ki_speed * e_w * dt,
+        );
         let e = theta_cmd - theta;
-        let speed_sat = w_cmd.abs() >= lim.speed;
-        if !((speed_sat || saturated) && e * w_cmd > 0.0) {
-            self.int_position += g.ki_position * e * dt;
-        }
+        let speed_sat = w_cmd.abs().ge(lim.speed);
+        let freeze_position = (speed_sat | saturated) & (e * w_cmd).gt(zero);
+        self.int_position = R::select(
+            freeze_position,
+            self.int_position,
+            self.int_position + g.ki_position * e * dt,
+        );
     }
 }

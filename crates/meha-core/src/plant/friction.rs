@@ -9,31 +9,43 @@
 //! velocity would change sign within a step is stopped at zero instead (friction cannot
 //! reverse motion), so the update never chatters, whatever the step.
 
+use crate::lanes::Real;
+
 /// Static/kinetic friction of one sliding contact, in the units of its degree of freedom
 /// (force or torque), and the inverse Stribeck velocity in that DOF's velocity units.
+/// `R` is `f64`, or lanes of several designs ([`crate::lanes`]).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Stribeck {
+pub struct Stribeck<R = f64> {
     /// Static (breakaway) friction F_s (N or Nm).
-    pub fs: f64,
+    pub fs: R,
     /// Kinetic friction F_c (N or Nm).
-    pub fc: f64,
+    pub fc: R,
     /// 1 / v_s (s/m or s/rad).
-    pub inv_vs: f64,
+    pub inv_vs: R,
+}
+
+/// Beyond this many Stribeck velocities the exponential is skipped: exp(−40) < 5e-18 (–).
+const STRIBECK_BAND: f64 = 40.0;
+
+impl<R: Real> Stribeck<R> {
+    /// Friction magnitude at speed `v` (eq. 3-51): F_c + (F_s − F_c) exp(−|v|/v_s), the
+    /// exponential only evaluated in lanes of `need` within the Stribeck band.
+    #[inline]
+    pub fn magnitude_where(&self, v: R, need: R::Mask) -> R {
+        let r = v.abs() * self.inv_vs;
+        let band = !r.gt(R::splat(STRIBECK_BAND));
+        let e = R::exp_where(band & need, -r);
+        R::select(band, self.fc + (self.fs - self.fc) * e, self.fc)
+    }
+
+    /// Friction magnitude at speed `v` (eq. 3-51).
+    #[inline]
+    pub fn magnitude(&self, v: R) -> R {
+        self.magnitude_where(v, R::mask(true))
+    }
 }
 
 impl Stribeck {
-    /// Friction magnitude at speed `v` (eq. 3-51): F_c + (F_s − F_c) exp(−|v|/v_s).
-    #[inline]
-    pub fn magnitude(&self, v: f64) -> f64 {
-        let r = v.abs() * self.inv_vs;
-        // exp(−40) < 5e-18: skip the transcendental outside the Stribeck band.
-        if r > 40.0 {
-            self.fc
-        } else {
-            self.fc + (self.fs - self.fc) * (-r).exp()
-        }
-    }
-
     /// Scale to another DOF: forces × `force`, velocities × `velocity`
     /// (e.g. nut → motor: force × lead/(2π Gr), velocity likewise).
     #[must_use]
@@ -47,26 +59,55 @@ impl Stribeck {
 }
 
 /// One Karnopp step: velocity `v` (with `stuck` flag), net driving force `drive` (all forces
-/// but this friction), `dt_m` = step / inertia (s/kg or s/(kg·m²)). Returns (new velocity, new stuck flag, the
-/// friction force actually applied over the step, used for the energy budget).
+/// but this friction), `dt_m` = step / inertia (s/kg or s/(kg·m²)). Returns (new velocity,
+/// new stuck flag, the friction force actually applied over the step, used for the energy
+/// budget). Both cases are selected per lane; a case no lane is in is not computed.
 #[inline]
-pub fn karnopp(f: &Stribeck, v: f64, stuck: bool, drive: f64, dt_m: f64) -> (f64, bool, f64) {
-    if stuck {
-        if drive.abs() <= f.fs {
-            return (0.0, true, -drive);
-        }
-        // Breakaway: friction at v = 0 is F_s (eq. 3-51 at v = 0).
-        let fr = -f.fs.copysign(drive);
-        return (dt_m * (drive + fr), false, fr);
-    }
-    let fr = -f.magnitude(v).copysign(v);
-    let v1 = v + dt_m * (drive + fr);
-    if v1 * v <= 0.0 {
-        // Would reverse within the step: stop at rest; the applied friction is what stops it.
-        (0.0, true, -v / dt_m - drive)
+pub fn karnopp<R: Real>(
+    f: &Stribeck<R>,
+    v: R,
+    stuck: R::Mask,
+    drive: R,
+    dt_m: R,
+) -> (R, R::Mask, R) {
+    let zero = R::splat(0.0);
+    // Stuck: held while |drive| ≤ F_s (friction = −drive); breakaway with F_s (eq. 3-51 at
+    // v = 0).
+    let (v_stuck, hold, fr_stuck) = if R::any(stuck) {
+        let hold = drive.abs().le(f.fs);
+        let fr_break = -f.fs.copysign(drive);
+        (
+            R::select(hold, zero, dt_m * (drive + fr_break)),
+            hold,
+            R::select(hold, -drive, fr_break),
+        )
     } else {
-        (v1, false, fr)
-    }
+        (zero, R::mask(false), zero)
+    };
+    // Sliding: a velocity that would reverse within the step stops at rest; the applied
+    // friction is then what stops it.
+    let sliding = !stuck;
+    let (v_slide, stop, fr_slide) = if R::any(sliding) {
+        let fr = -f.magnitude_where(v, sliding).copysign(v);
+        let v1 = v + dt_m * (drive + fr);
+        let stop = (v1 * v).le(zero);
+        if R::any(stop & sliding) {
+            (
+                R::select(stop, zero, v1),
+                stop,
+                R::select(stop, -v / dt_m - drive, fr),
+            )
+        } else {
+            (v1, stop, fr)
+        }
+    } else {
+        (zero, R::mask(false), zero)
+    };
+    (
+        R::select(stuck, v_stuck, v_slide),
+        (stuck & hold) | (sliding & stop),
+        R::select(stuck, fr_stuck, fr_slide),
+    )
 }
 
 #[cfg(test)]

@@ -1,6 +1,7 @@
 //! Output piston, lever and load (eqs. 3-57, 3-58, Appendix A): exact lever kinematics
 //! precomputed as a polynomial of the deflection, so the hot loop needs no sqrt/sin/cos.
 
+use crate::lanes::Real;
 use crate::sizing::transmission::lever_kinematics;
 
 /// Degree of the fitted polynomial x(δ).
@@ -11,24 +12,24 @@ const N: usize = DEGREE + 1;
 /// interpolation at Chebyshev nodes of `sizing::transmission::lever_kinematics` (eq. A-10).
 /// The moment arm is its derivative dx/dδ = l_l sin θ(δ) (exact consistency of work and flow).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Lever {
+pub struct Lever<R = f64> {
     /// Monomial coefficients in u (m).
-    coef: [f64; N],
+    coef: [R; N],
     /// Coefficients of dx/dδ in u (m/rad): (j + 1) c_{j+1} / range.
-    d1: [f64; N - 1],
+    d1: [R; N - 1],
     /// Coefficients of d²x/dδ² in u (m/rad²): (j + 1)(j + 2) c_{j+2} / range².
-    d2: [f64; N - 2],
+    d2: [R; N - 2],
     /// Half-width of the fitted range (rad).
-    pub range: f64,
-    inv_range: f64,
+    pub range: R,
+    inv_range: R,
 }
 
 /// Estrin's scheme for a polynomial of degree ≤ 10 given u, u², u⁴, u⁸: the same value as
 /// Horner's to rounding, with a dependency chain of 4 multiply–adds instead of 10 (the lever
 /// is on the step's critical path).
 #[inline]
-fn estrin<const M: usize>(c: &[f64; M], u: f64, u2: f64, u4: f64, u8: f64) -> f64 {
-    let at = |j: usize| if j < M { c[j] } else { 0.0 };
+fn estrin<R: Real, const M: usize>(c: &[R; M], u: R, u2: R, u4: R, u8: R) -> R {
+    let at = |j: usize| if j < M { c[j] } else { R::splat(0.0) };
     let a01 = at(0) + at(1) * u;
     let a23 = at(2) + at(3) * u;
     let a45 = at(4) + at(5) * u;
@@ -79,11 +80,13 @@ impl Lever {
             inv_range: 1.0 / r,
         })
     }
+}
 
+impl<R: Real> Lever<R> {
     /// (x, dx/dδ, d²x/dδ²) at deflection δ (m, m, m): the polynomial and its two derivative
     /// polynomials (coefficients precomputed), each by Estrin's scheme.
     #[inline]
-    pub fn eval(&self, delta: f64) -> (f64, f64, f64) {
+    pub fn eval(&self, delta: R) -> (R, R, R) {
         let u = delta * self.inv_range;
         let u2 = u * u;
         let u4 = u2 * u2;
@@ -97,7 +100,7 @@ impl Lever {
 
     /// x(δ) alone (m), as [`Lever::eval`]'s first component.
     #[inline]
-    pub fn position(&self, delta: f64) -> f64 {
+    pub fn position(&self, delta: R) -> R {
         let u = delta * self.inv_range;
         let u2 = u * u;
         let u4 = u2 * u2;
@@ -105,15 +108,29 @@ impl Lever {
     }
 }
 
+impl Lever<crate::lanes::F64x4> {
+    /// The levers of four designs as lanes.
+    pub fn lanes(l: [&Lever; 4]) -> Self {
+        use crate::lanes::gather;
+        Self {
+            coef: std::array::from_fn(|j| gather(l, |x| x.coef[j])),
+            d1: std::array::from_fn(|j| gather(l, |x| x.d1[j])),
+            d2: std::array::from_fn(|j| gather(l, |x| x.d2[j])),
+            range: gather(l, |x| x.range),
+            inv_range: gather(l, |x| x.inv_range),
+        }
+    }
+}
+
 /// The lever DOF's load: the control surface (inertia, linear hinge moment).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SurfaceLoad {
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SurfaceLoad<R = f64> {
     /// Load inertia about the hinge I (kg·m²).
-    pub inertia: f64,
+    pub inertia: R,
     /// Hinge-moment slope K (Nm/rad): aerodynamic moment −K δ (F_L l_l of eq. 3-58).
-    pub hinge_slope: f64,
+    pub hinge_slope: R,
     /// Output-piston (and rod) mass M (kg), eq. 3-58.
-    pub piston_mass: f64,
+    pub piston_mass: R,
 }
 
 #[cfg(test)]

@@ -24,11 +24,12 @@ pub mod state;
 pub mod step;
 
 pub use controller::Gains;
-pub use mode::Partner;
+pub use mode::{Partner, Roles};
 pub use state::{Power, State, StepOut};
 pub use step::step;
 
 use crate::error::SimError;
+use crate::lanes::{F64x4, Real, gather, gather_mask};
 use crate::params::Spec;
 use crate::sizing::Sizing;
 use chambers::Circuit;
@@ -41,48 +42,49 @@ use refeed::Accumulator;
 /// Encoder increments per motor revolution (sec. 6.1).
 pub const INCREMENTS_PER_REV: f64 = 3000.0;
 
-/// Every constant of the plant for one design, one step size and one set of gains (SI).
+/// Every constant of the plant for one design, one step size and one set of gains (SI);
+/// `R` is `f64`, or lanes of several designs advanced in lockstep ([`crate::lanes`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Plant {
+pub struct Plant<R: Real = f64> {
     /// Fixed step (s).
-    pub dt: f64,
+    pub dt: R,
     /// Exact electrical update.
-    pub electrics: Electrics,
+    pub electrics: Electrics<R>,
     /// Motor controller current limit (A).
-    pub current_limit: f64,
+    pub current_limit: R,
     /// Speed and voltage limits.
-    pub limits: ControlLimits,
+    pub limits: ControlLimits<R>,
     /// Controller gains.
-    pub gains: Gains,
+    pub gains: Gains<R>,
     /// Inertia of the motor DOF: J_m + J_g + J_b + J_ip (kg·m²), eqs. 3-8, 3-40..3-42.
-    pub inertia_motor: f64,
+    pub inertia_motor: R,
     /// 1 / `inertia_motor` (1/(kg·m²)).
-    pub inv_inertia_motor: f64,
+    pub inv_inertia_motor: R,
     /// Nut travel per motor radian L/(2π Gr) (m/rad), eqs. 3-45, 3-47.
-    pub screw: f64,
+    pub screw: R,
     /// Hydraulic circuit.
-    pub circuit: Circuit,
+    pub circuit: Circuit<R>,
     /// Spring accumulator.
-    pub accumulator: Accumulator,
+    pub accumulator: Accumulator<R>,
     /// Input-piston friction referred to the motor (Nm, s/rad).
-    pub friction_motor: Stribeck,
+    pub friction_motor: Stribeck<R>,
     /// Output-piston friction at the piston (N, s/m).
-    pub friction_output: Stribeck,
+    pub friction_output: Stribeck<R>,
     /// Bypass path laminar (Pa·s/m³) and quadratic (Pa·s²/m⁶) coefficients.
-    pub bypass_r: f64,
+    pub bypass_r: R,
     /// See `bypass_r`.
-    pub bypass_k: f64,
+    pub bypass_k: R,
     /// Surface load and piston mass.
-    pub load: SurfaceLoad,
+    pub load: SurfaceLoad<R>,
     /// Lever kinematics.
-    pub lever: Lever,
+    pub lever: Lever<R>,
     /// Motor angle per metre of output-piston travel A/(2A_ip · screw) (rad/m): θ = x(δ) × this
     /// is the exact volume-continuity map from deflection to motor angle.
-    pub motor_per_piston: f64,
+    pub motor_per_piston: R,
     /// Nominal total reduction ratio N (eq. 3-2), for reports only.
-    pub reduction_ratio: f64,
+    pub reduction_ratio: R,
     /// Motor speed beyond which the run is declared diverged (rad/s).
-    pub omega_bound: f64,
+    pub omega_bound: R,
 }
 
 impl Plant {
@@ -195,12 +197,6 @@ impl Plant {
             + lever_j / partner.active() / (n * n)
     }
 
-    /// Motor angle of deflection δ (rad) by exact volume continuity (rigid fluid).
-    #[inline]
-    pub fn motor_angle(&self, delta: f64) -> f64 {
-        self.lever.position(delta) * self.motor_per_piston
-    }
-
     /// Deflection of motor angle θ (rad): the inverse of [`Plant::motor_angle`] (Newton).
     pub fn deflection_of(&self, theta: f64) -> f64 {
         let mut d = theta / self.reduction_ratio;
@@ -254,7 +250,149 @@ impl Plant {
                 int_position: 0.0,
                 int_speed: self.electrics.resistance * i0,
             },
-            partner,
+            roles: Roles::of(partner),
+        }
+    }
+}
+
+impl<R: Real> Plant<R> {
+    /// Motor angle of deflection δ (rad) by exact volume continuity (rigid fluid).
+    #[inline]
+    pub fn motor_angle(&self, delta: R) -> R {
+        self.lever.position(delta) * self.motor_per_piston
+    }
+}
+
+impl Plant<F64x4> {
+    /// The plants of four designs as lanes.
+    pub fn lanes(p: [&Plant; 4]) -> Self {
+        let e = p.map(|p| &p.electrics);
+        let c = p.map(|p| &p.circuit);
+        let fm = p.map(|p| &p.friction_motor);
+        let fo = p.map(|p| &p.friction_output);
+        Self {
+            dt: gather(p, |p| p.dt),
+            electrics: Electrics {
+                resistance: gather(e, |e| e.resistance),
+                conductance: gather(e, |e| e.conductance),
+                torque_constant: gather(e, |e| e.torque_constant),
+                back_emf: gather(e, |e| e.back_emf),
+                decay: gather(e, |e| e.decay),
+                mean_weight: gather(e, |e| e.mean_weight),
+                sq_cross: gather(e, |e| e.sq_cross),
+                sq_square: gather(e, |e| e.sq_square),
+            },
+            current_limit: gather(p, |p| p.current_limit),
+            limits: ControlLimits {
+                speed: gather(p, |p| p.limits.speed),
+                voltage: gather(p, |p| p.limits.voltage),
+            },
+            gains: Gains {
+                kp_position: gather(p, |p| p.gains.kp_position),
+                ki_position: gather(p, |p| p.gains.ki_position),
+                kp_speed: gather(p, |p| p.gains.kp_speed),
+                ki_speed: gather(p, |p| p.gains.ki_speed),
+            },
+            inertia_motor: gather(p, |p| p.inertia_motor),
+            inv_inertia_motor: gather(p, |p| p.inv_inertia_motor),
+            screw: gather(p, |p| p.screw),
+            circuit: Circuit {
+                side_volume: gather(c, |c| c.side_volume),
+                bulk_modulus: gather(c, |c| c.bulk_modulus),
+                area_input: gather(c, |c| c.area_input),
+                area_output: gather(c, |c| c.area_output),
+                channel_r: gather(c, |c| c.channel_r),
+                channel_k: gather(c, |c| c.channel_k),
+                internal_leakage: gather(c, |c| c.internal_leakage),
+                external_leakage: gather(c, |c| c.external_leakage),
+            },
+            accumulator: Accumulator {
+                area: gather(p, |p| p.accumulator.area),
+                spring: gather(p, |p| p.accumulator.spring),
+                pressure_per_m: gather(p, |p| p.accumulator.pressure_per_m),
+                inv_area: gather(p, |p| p.accumulator.inv_area),
+            },
+            friction_motor: Stribeck {
+                fs: gather(fm, |f| f.fs),
+                fc: gather(fm, |f| f.fc),
+                inv_vs: gather(fm, |f| f.inv_vs),
+            },
+            friction_output: Stribeck {
+                fs: gather(fo, |f| f.fs),
+                fc: gather(fo, |f| f.fc),
+                inv_vs: gather(fo, |f| f.inv_vs),
+            },
+            bypass_r: gather(p, |p| p.bypass_r),
+            bypass_k: gather(p, |p| p.bypass_k),
+            load: SurfaceLoad {
+                inertia: gather(p, |p| p.load.inertia),
+                hinge_slope: gather(p, |p| p.load.hinge_slope),
+                piston_mass: gather(p, |p| p.load.piston_mass),
+            },
+            lever: Lever::lanes(p.map(|p| &p.lever)),
+            motor_per_piston: gather(p, |p| p.motor_per_piston),
+            reduction_ratio: gather(p, |p| p.reduction_ratio),
+            omega_bound: gather(p, |p| p.omega_bound),
+        }
+    }
+}
+
+impl State<F64x4> {
+    /// The states of four runs as lanes.
+    pub fn lanes(s: [&State; 4]) -> Self {
+        Self {
+            t: gather(s, |s| s.t),
+            theta: gather(s, |s| s.theta),
+            omega: gather(s, |s| s.omega),
+            motor_stuck: gather_mask(s, |s| s.motor_stuck),
+            current: gather(s, |s| s.current),
+            p_a: gather(s, |s| s.p_a),
+            p_b: gather(s, |s| s.p_b),
+            acc_compression: gather(s, |s| s.acc_compression),
+            delta: gather(s, |s| s.delta),
+            delta_rate: gather(s, |s| s.delta_rate),
+            lever_stuck: gather_mask(s, |s| s.lever_stuck),
+            arm: gather(s, |s| s.arm),
+            arm_d: gather(s, |s| s.arm_d),
+            ctrl: ControllerState {
+                int_position: gather(s, |s| s.ctrl.int_position),
+                int_speed: gather(s, |s| s.ctrl.int_speed),
+            },
+            roles: Roles {
+                active: gather(s, |s| s.roles.active),
+                pistons: gather(s, |s| s.roles.pistons),
+                damped: gather_mask(s, |s| s.roles.damped),
+            },
+        }
+    }
+
+    /// Lane `i` as a scalar state.
+    pub fn lane(&self, i: usize) -> State {
+        let f = |x: F64x4| x.to_array()[i];
+        let b = |m: F64x4| crate::lanes::lane_set(m, i);
+        State {
+            t: f(self.t),
+            theta: f(self.theta),
+            omega: f(self.omega),
+            motor_stuck: b(self.motor_stuck),
+            current: f(self.current),
+            p_a: f(self.p_a),
+            p_b: f(self.p_b),
+            acc_compression: f(self.acc_compression),
+            delta: f(self.delta),
+            delta_rate: f(self.delta_rate),
+            lever_stuck: b(self.lever_stuck),
+            arm: f(self.arm),
+            arm_d: f(self.arm_d),
+            ctrl: ControllerState {
+                int_position: f(self.ctrl.int_position),
+                int_speed: f(self.ctrl.int_speed),
+            },
+            roles: Roles {
+                active: f(self.roles.active),
+                pistons: f(self.roles.pistons),
+                damped: b(self.roles.damped),
+            },
         }
     }
 }

@@ -1,5 +1,7 @@
 //! Redundancy modes as the plant sees them (sec. 3.12, 5.5).
 
+use crate::lanes::Real;
+
 /// What the second MEHA on the lever does.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Partner {
@@ -38,6 +40,28 @@ impl Partner {
         match self {
             Partner::None => 1.0,
             Partner::Mirror | Partner::Damped => 2.0,
+        }
+    }
+}
+
+/// What the plant step needs of the partner, as numbers and a mask (lanes may mix modes).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Roles<R: Real = f64> {
+    /// Active MEHAs driving the lever (–), [`Partner::active`].
+    pub active: R,
+    /// Output pistons on the lever (–), [`Partner::pistons`].
+    pub pistons: R,
+    /// The partner is damped (its bypass acts on the lever).
+    pub damped: R::Mask,
+}
+
+impl Roles {
+    /// The roles of `partner`.
+    pub fn of(partner: Partner) -> Self {
+        Self {
+            active: partner.active(),
+            pistons: partner.pistons(),
+            damped: partner == Partner::Damped,
         }
     }
 }

@@ -1,42 +1,44 @@
 //! Motor electrics (eqs. 3-5..3-7) with an exact exponential update of the current, so the
 //! fast electrical pole (L_a/R_a ≈ 35 µs for the prototype) never limits the step size.
 
+use crate::lanes::Real;
+
 /// Precomputed constants of the exact current update over one step of length `dt`, with the
 /// voltage and the back-EMF held constant over the step (zero-order hold, as a PWM motor
 /// controller updates its output once per sample).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Electrics {
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Electrics<R = f64> {
     /// Terminal resistance R_a (Ω).
-    pub resistance: f64,
+    pub resistance: R,
     /// 1 / R_a (S).
-    pub conductance: f64,
+    pub conductance: R,
     /// Torque constant K_t (Nm/A), eq. 3-6.
-    pub torque_constant: f64,
+    pub torque_constant: R,
     /// Back-EMF constant K_m (V·s/rad), eq. 3-7.
-    pub back_emf: f64,
+    pub back_emf: R,
     /// Decay over one step d = exp(−dt R/L) (–).
-    pub decay: f64,
+    pub decay: R,
     /// Mean-value weight w = (1 − d) L/(R dt) (–): Ī = I_ss + (I₀ − I_ss) w.
-    pub mean_weight: f64,
+    pub mean_weight: R,
     /// Weights of the exact ∫I² dt: `cross` = τ(1 − d)/dt, `square` = τ(1 − d²)/(2 dt) (–).
-    pub sq_cross: f64,
+    pub sq_cross: R,
     /// See `sq_cross`.
-    pub sq_square: f64,
+    pub sq_square: R,
 }
 
 /// The result of one electrical step.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ElectricStep {
+pub struct ElectricStep<R: Real = f64> {
     /// Current at the end of the step (A).
-    pub current: f64,
+    pub current: R,
     /// Mean current over the step (A): the torque-producing current.
-    pub mean_current: f64,
+    pub mean_current: R,
     /// Mean of I² over the step (A²), for the resistive loss.
-    pub mean_square: f64,
+    pub mean_square: R,
     /// Voltage actually applied (V), after the current limit.
-    pub voltage: f64,
+    pub voltage: R,
     /// The current limit was active.
-    pub current_limited: bool,
+    pub current_limited: R::Mask,
 }
 
 impl Electrics {
@@ -56,26 +58,35 @@ impl Electrics {
             sq_square: (1.0 - decay * decay) / (2.0 * x),
         }
     }
+}
 
+impl<R: Real> Electrics<R> {
     /// Advance the current over one step with applied voltage `v` at motor speed `omega`,
     /// exactly solving L dI/dt = V − R I − K_m ω (eq. 3-5), then enforce the controller's
     /// current limit |I| ≤ `limit` (sec. 3.3) by lowering the applied voltage.
     #[inline]
-    pub fn step(&self, i0: f64, v: f64, omega: f64, limit: f64) -> ElectricStep {
+    pub fn step(&self, i0: R, v: R, omega: R, limit: R) -> ElectricStep<R> {
         let emf = self.back_emf * omega; // eq. 3-7
-        let mut v = v;
-        let mut i_ss = (v - emf) * self.conductance;
-        let mut i1 = i_ss + (i0 - i_ss) * self.decay;
-        let mut limited = false;
-        if i1.abs() > limit {
-            limited = true;
-            i1 = limit.copysign(i1);
-            i_ss = (i1 - i0 * self.decay) / (1.0 - self.decay);
-            v = self.resistance * i_ss + emf;
-        }
+        let i_ss_free = (v - emf) * self.conductance;
+        let i1_free = i_ss_free + (i0 - i_ss_free) * self.decay;
+        let limited = i1_free.abs().gt(limit);
+        let (i1, i_ss, v) = if R::any(limited) {
+            // At the limit: the end current is ±I_max, and the held voltage that reaches it.
+            let i1_lim = limit.copysign(i1_free);
+            let i_ss_lim = (i1_lim - i0 * self.decay) / (R::splat(1.0) - self.decay);
+            let v_lim = self.resistance * i_ss_lim + emf;
+            (
+                R::select(limited, i1_lim, i1_free),
+                R::select(limited, i_ss_lim, i_ss_free),
+                R::select(limited, v_lim, v),
+            )
+        } else {
+            (i1_free, i_ss_free, v)
+        };
         let a = i0 - i_ss;
         let mean = i_ss + a * self.mean_weight;
-        let mean_square = i_ss * i_ss + 2.0 * i_ss * a * self.sq_cross + a * a * self.sq_square;
+        let mean_square =
+            i_ss * i_ss + R::splat(2.0) * i_ss * a * self.sq_cross + a * a * self.sq_square;
         ElectricStep {
             current: i1,
             mean_current: mean,

@@ -5,17 +5,19 @@
 //! whose spring compression (and so its pressure P_ac = k_ac x_ac / A_ac) falls accordingly.
 //! External leakage (eq. 3-54) flows the other way and compresses the spring.
 
+use crate::lanes::Real;
+
 /// Spring accumulator constants.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Accumulator {
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Accumulator<R = f64> {
     /// Piston area A_ac (m²).
-    pub area: f64,
+    pub area: R,
     /// Spring stiffness k_ac (N/m).
-    pub spring: f64,
+    pub spring: R,
     /// k_ac / A_ac (Pa/m), precomputed: the hot loop multiplies instead of dividing.
-    pub pressure_per_m: f64,
+    pub pressure_per_m: R,
     /// 1 / A_ac (1/m²).
-    pub inv_area: f64,
+    pub inv_area: R,
 }
 
 impl Accumulator {
@@ -28,23 +30,22 @@ impl Accumulator {
             inv_area: 1.0 / area,
         }
     }
+}
 
+impl<R: Real> Accumulator<R> {
     /// Pressure at spring compression `x` (m), eq. 3-36: k_ac x / A_ac.
     #[inline]
-    pub fn pressure(&self, x: f64) -> f64 {
+    pub fn pressure(&self, x: R) -> R {
         self.pressure_per_m * x
     }
 
     /// Apply the check valve of one side: if `p` (Pa) is below `p_acc`, lift it to `p_acc`
     /// and return the refeed volume (m³) for a side of volume `v` (m³) and bulk modulus `b`.
     #[inline]
-    pub fn check_valve(p: &mut f64, p_acc: f64, v: f64, b: f64) -> f64 {
-        if *p < p_acc {
-            let dv = (p_acc - *p) * v / b;
-            *p = p_acc;
-            dv
-        } else {
-            0.0
-        }
+    pub fn check_valve(p: &mut R, p_acc: R, v: R, b: R) -> R {
+        let open = p.lt(p_acc);
+        let dv = (p_acc - *p) * v / b;
+        *p = R::select(open, p_acc, *p);
+        R::select(open, dv, R::splat(0.0))
     }
 }

@@ -1,75 +1,84 @@
 //! The plant state of one simulation.
 
 use super::controller::ControllerState;
-use super::mode::Partner;
+use super::mode::{Partner, Roles};
+use crate::lanes::Real;
 
-/// State of the (first) active MEHA, the lever and the partner. SI units.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct State {
+/// State of the (first) active MEHA, the lever and the partner. SI units (`R`: `f64`, or
+/// lanes of several designs).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct State<R: Real = f64> {
     /// Time (s).
-    pub t: f64,
+    pub t: R,
     /// Motor angle θ_m (rad) from neutral.
-    pub theta: f64,
+    pub theta: R,
     /// Motor speed (rad/s).
-    pub omega: f64,
+    pub omega: R,
     /// Motor stuck by static friction (Karnopp).
-    pub motor_stuck: bool,
+    pub motor_stuck: R::Mask,
     /// Motor current (A).
-    pub current: f64,
+    pub current: R,
     /// Chamber pressures of sides A and B (Pa, absolute).
-    pub p_a: f64,
+    pub p_a: R,
     /// See `p_a`.
-    pub p_b: f64,
+    pub p_b: R,
     /// Accumulator spring compression (m).
-    pub acc_compression: f64,
+    pub acc_compression: R,
     /// Deflection δ (rad).
-    pub delta: f64,
+    pub delta: R,
     /// Deflection rate (rad/s).
-    pub delta_rate: f64,
+    pub delta_rate: R,
     /// Lever stuck by the output pistons' static friction (Karnopp).
-    pub lever_stuck: bool,
+    pub lever_stuck: R::Mask,
     /// Moment arm dx/dδ at `delta` (m), cached from the previous step's lever evaluation.
-    pub arm: f64,
+    pub arm: R,
     /// Its derivative d²x/dδ² at `delta` (m).
-    pub arm_d: f64,
+    pub arm_d: R,
     /// Controller integrators.
-    pub ctrl: ControllerState,
-    /// The second MEHA's role.
-    pub partner: Partner,
+    pub ctrl: ControllerState<R>,
+    /// The second MEHA's role, as the step uses it (set by [`State::set_partner`]).
+    pub roles: Roles<R>,
+}
+
+impl State {
+    /// Give the second MEHA the role `partner` (a fault switches it to damped mid-run).
+    pub fn set_partner(&mut self, partner: Partner) {
+        self.roles = Roles::of(partner);
+    }
 }
 
 /// What one step reports besides the new state (for metrics, traces and energy budgets).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct StepOut {
+pub struct StepOut<R: Real = f64> {
     /// Applied motor voltage (V) and mean current over the step (A).
-    pub voltage: f64,
+    pub voltage: R,
     /// See `voltage`.
-    pub mean_current: f64,
+    pub mean_current: R,
     /// Voltage or current at its limit during this step.
-    pub saturated: bool,
+    pub saturated: R::Mask,
     /// Accumulator pressure (Pa).
-    pub p_acc: f64,
+    pub p_acc: R,
     /// Damped partner's chamber pressures (Pa), equal to the active ones otherwise.
-    pub partner_p_high: f64,
+    pub partner_p_high: R,
     /// See `partner_p_high`.
-    pub partner_p_low: f64,
+    pub partner_p_low: R,
     /// Power terms averaged over the step (W) for one active MEHA (energy budget).
-    pub power: Power,
+    pub power: Power<R>,
 }
 
 /// Power flows of one step (W). Electrical in = the sum of the others over whole periods.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Power {
+pub struct Power<R = f64> {
     /// Electrical power drawn by one active motor V Ī.
-    pub electrical: f64,
+    pub electrical: R,
     /// Copper loss R mean(I²).
-    pub resistive: f64,
+    pub resistive: R,
     /// Input-piston friction (at the nut) of one MEHA.
-    pub friction_input: f64,
+    pub friction_input: R,
     /// Output-piston friction of all pistons on the lever, per active MEHA.
-    pub friction_output: f64,
+    pub friction_output: R,
     /// Throttling in the connecting channels, bypass and leakage paths, per active MEHA.
-    pub throttling: f64,
+    pub throttling: R,
     /// Mechanical power into the hinge moment (aero load), per active MEHA.
-    pub mechanical: f64,
+    pub mechanical: R,
 }

@@ -4,18 +4,74 @@
 //! voltage) → semi-implicit (symplectic) Euler of the two mechanical DOFs with Karnopp
 //! friction, forces from the pressures at the start of the step → pressures from the flows
 //! of the *new* velocities → check valves and accumulator. No allocation, no `dyn`.
-#![allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x < bound)` also catches NaN, on purpose
+//!
+//! Written once for `f64` and for lanes ([`crate::lanes`]): [`advance`] is branch-free and
+//! reports the divergence checks as masks; [`step`] is the scalar step that turns the first
+//! failed check into a [`SimError::Diverged`].
 
 use super::Plant;
 use super::chambers::channel_drop;
 use super::friction::{Stribeck, karnopp};
-use super::mode::Partner;
 use super::refeed::Accumulator;
 use super::state::{Power, State, StepOut};
 use crate::error::SimError;
+use crate::lanes::Real;
 
 /// Pressure above which the state is declared diverged (Pa): far above any seal rating.
 pub const PRESSURE_BOUND: f64 = 1e9;
+
+/// The divergence checks of one step, in the order the scalar step reports them: each mask
+/// is set where the check failed (NaN fails every check).
+#[derive(Debug, Clone, Copy)]
+pub struct Checks<R: Real> {
+    /// |δ| left the lever's fitted range (value: `State::delta`, at the step's start time).
+    pub deflection: R::Mask,
+    /// A chamber volume is not positive: a piston beyond the end of its chamber (value:
+    /// min(V_A, V_B), at the step's start time).
+    pub volume: R::Mask,
+    /// The chamber volumes (m³) of the check.
+    pub va: R,
+    /// See `va`.
+    pub vb: R,
+    /// A chamber pressure is not below [`PRESSURE_BOUND`] (values: `State::p_a`/`p_b`).
+    pub pressure: R::Mask,
+    /// |ω| is not below `Plant::omega_bound` (value: `State::omega`).
+    pub speed: R::Mask,
+}
+
+impl<R: Real> Checks<R> {
+    /// Lanes where any check failed.
+    #[inline]
+    pub fn failed(&self) -> R::Mask {
+        self.deflection | self.volume | self.pressure | self.speed
+    }
+}
+
+impl Checks<f64> {
+    /// The first failed check as the error the scalar step returns; `t0` is the step's start
+    /// time, `s` the state after the step.
+    #[cold]
+    #[inline(never)]
+    pub fn error(&self, t0: f64, s: &State) -> Option<SimError> {
+        let (t, state, value) = if self.deflection {
+            (t0, "deflection_rad", s.delta)
+        } else if self.volume {
+            // A piston beyond the end of its chamber: the design's stroke is exceeded.
+            (t0, "chamber_volume_m3", self.va.min(self.vb))
+        } else if self.pressure {
+            if s.p_a < PRESSURE_BOUND {
+                (s.t, "p_b_pa", s.p_b)
+            } else {
+                (s.t, "p_a_pa", s.p_a)
+            }
+        } else if self.speed {
+            (s.t, "motor_speed_rad_per_s", s.omega)
+        } else {
+            return None;
+        };
+        Some(SimError::Diverged { t, state, value })
+    }
+}
 
 /// Advance `s` by one step `plant.dt` towards motor-angle command `theta_cmd` (rad).
 // Measured (issue 6): inlined into the run loop, 0.43 ms per prototype `tracking` against
@@ -23,17 +79,35 @@ pub const PRESSURE_BOUND: f64 = 1e9;
 #[allow(clippy::inline_always)]
 #[inline(always)]
 pub fn step(p: &Plant, s: &mut State, theta_cmd: f64) -> Result<StepOut, SimError> {
+    let t0 = s.t;
+    let (out, checks) = advance(p, s, theta_cmd);
+    if checks.failed() {
+        Err(checks.error(t0, s).expect("a failed check is an error"))
+    } else {
+        Ok(out)
+    }
+}
+
+/// [`step`] for `f64` or lanes, branch-free: the new state, what the step reports, and the
+/// divergence checks (a lane that failed one holds meaningless values from then on).
+#[allow(clippy::inline_always)]
+#[inline(always)]
+pub fn advance<R: Real>(p: &Plant<R>, s: &mut State<R>, theta_cmd: R) -> (StepOut<R>, Checks<R>) {
     let dt = p.dt;
     let c = &p.circuit;
-    let n_act = s.partner.active();
-    let n_p = s.partner.pistons();
+    let zero = R::splat(0.0);
+    let half = R::splat(0.5);
+    let two = R::splat(2.0);
+    let n_act = s.roles.active;
+    let n_p = s.roles.pistons;
+    let damped = s.roles.damped;
 
     // Controller (Fig. 3-10) and electrics (eqs. 3-5..3-7).
     let (w_cmd, v_dem, v_sat) = s
         .ctrl
         .output(&p.gains, &p.limits, theta_cmd, s.theta, s.omega);
     let el = p.electrics.step(s.current, v_dem, s.omega, p.current_limit);
-    let saturated = v_sat || el.current_limited;
+    let saturated = v_sat | el.current_limited;
     s.ctrl.integrate(
         &p.gains, &p.limits, theta_cmd, s.theta, s.omega, w_cmd, el.voltage, saturated, dt,
     );
@@ -42,7 +116,7 @@ pub fn step(p: &Plant, s: &mut State, theta_cmd: f64) -> Result<StepOut, SimErro
     let v_nut = p.screw * s.omega; // eqs. 3-45, 3-47 (lead per radian)
     let q_in = c.area_input * v_nut; // eq. 3-49
     let drop_c = channel_drop(c.channel_r, c.channel_k, q_in);
-    let f_nut = c.area_input * (s.p_a - s.p_b + 2.0 * drop_c); // eq. 3-50 + channel drops
+    let f_nut = c.area_input * (s.p_a - s.p_b + two * drop_c); // eq. 3-50 + channel drops
     let t_motor = p.electrics.torque_constant * el.mean_current; // eq. 3-6
     let drive_m = t_motor - p.screw * f_nut; // eqs. 3-46, 3-48
     let (omega1, m_stuck, t_fr_in) = karnopp(
@@ -59,15 +133,17 @@ pub fn step(p: &Plant, s: &mut State, theta_cmd: f64) -> Result<StepOut, SimErro
     let m_arm = n_p * ld.piston_mass * arm;
     let j_lever = ld.inertia + m_arm * arm;
     let v_out = arm * s.delta_rate;
-    let mut tau = n_act * c.area_output * (s.p_a - s.p_b) * arm // eq. 3-57
+    let tau = n_act * c.area_output * (s.p_a - s.p_b) * arm // eq. 3-57
         - ld.hinge_slope * s.delta
         - m_arm * arm_d * s.delta_rate * s.delta_rate;
-    let mut dp_bypass = 0.0;
-    if s.partner == Partner::Damped {
-        // Eq. 3-61 with the CFD term, quasi-static (τ = V R_by/2B ≈ µs, docs/MODEL.md).
-        dp_bypass = channel_drop(p.bypass_r, p.bypass_k, c.area_output * v_out);
-        tau -= c.area_output * dp_bypass * arm;
-    }
+    // Damped partner: eq. 3-61 with the CFD term, quasi-static (τ = V R_by/2B ≈ µs,
+    // docs/MODEL.md).
+    let dp_bypass = R::select(
+        damped,
+        channel_drop(p.bypass_r, p.bypass_k, c.area_output * v_out),
+        zero,
+    );
+    let tau = R::select(damped, tau - c.area_output * dp_bypass * arm, tau);
     let fr_lever = Stribeck {
         fs: n_p * p.friction_output.fs * arm,
         fc: n_p * p.friction_output.fc * arm,
@@ -77,37 +153,24 @@ pub fn step(p: &Plant, s: &mut State, theta_cmd: f64) -> Result<StepOut, SimErro
         karnopp(&fr_lever, s.delta_rate, s.lever_stuck, tau, dt / j_lever);
 
     // Positions (symplectic: new velocities).
-    let omega_avg = 0.5 * (s.omega + omega1);
-    let rate_avg = 0.5 * (s.delta_rate + rate1);
+    let omega_avg = half * (s.omega + omega1);
+    let rate_avg = half * (s.delta_rate + rate1);
     let delta_old = s.delta;
-    s.theta += dt * omega1;
-    s.delta += dt * rate1;
+    s.theta = s.theta + dt * omega1;
+    s.delta = s.delta + dt * rate1;
     s.omega = omega1;
     s.motor_stuck = m_stuck;
     s.delta_rate = rate1;
     s.lever_stuck = l_stuck;
     s.current = el.current;
-    if !(s.delta.abs() < p.lever.range) {
-        return Err(SimError::Diverged {
-            t: s.t,
-            state: "deflection_rad",
-            value: s.delta,
-        });
-    }
+    let bad_deflection = !s.delta.abs().lt(p.lever.range);
 
     // Chambers (eqs. 3-52..3-56) with the new flows, then refeed (Figs. 3-14, 3-15).
     let (x, arm1, arm1_d) = p.lever.eval(s.delta);
     s.arm = arm1;
     s.arm_d = arm1_d;
     let (va, vb) = c.volumes(x, p.screw * s.theta);
-    if !(va > 0.0 && vb > 0.0) {
-        // A piston beyond the end of its chamber: the design's stroke is exceeded.
-        return Err(SimError::Diverged {
-            t: s.t,
-            state: "chamber_volume_m3",
-            value: va.min(vb),
-        });
-    }
+    let bad_volume = !(va.gt(zero) & vb.gt(zero));
     let p_acc = p.accumulator.pressure(s.acc_compression);
     let (mut pa, mut pb, fl) = c.advance(
         s.p_a,
@@ -121,54 +184,46 @@ pub fn step(p: &Plant, s: &mut State, theta_cmd: f64) -> Result<StepOut, SimErro
     );
     let refeed = Accumulator::check_valve(&mut pa, p_acc, va, c.bulk_modulus)
         + Accumulator::check_valve(&mut pb, p_acc, vb, c.bulk_modulus);
-    s.acc_compression += (dt * (fl.external_a + fl.external_b) - refeed) * p.accumulator.inv_area;
-    let throttling = 2.0 * drop_c * q_in
+    s.acc_compression = s.acc_compression
+        + (dt * (fl.external_a + fl.external_b) - refeed) * p.accumulator.inv_area;
+    let throttling = two * drop_c * q_in
         + fl.internal * (s.p_a - s.p_b)
         + fl.external_a * (s.p_a - p_acc)
         + fl.external_b * (s.p_b - p_acc)
         + dp_bypass * c.area_output * arm * rate_avg / n_act;
     s.p_a = pa;
     s.p_b = pb;
-    s.t += dt;
-    if !(pa < PRESSURE_BOUND && pb < PRESSURE_BOUND) {
-        let (state, value) = if pa < PRESSURE_BOUND {
-            ("p_b_pa", pb)
-        } else {
-            ("p_a_pa", pa)
-        };
-        return Err(SimError::Diverged {
-            t: s.t,
-            state,
-            value,
-        });
-    }
-    if !(s.omega.abs() < p.omega_bound) {
-        return Err(SimError::Diverged {
-            t: s.t,
-            state: "motor_speed_rad_per_s",
-            value: s.omega,
-        });
-    }
+    s.t = s.t + dt;
+    let bound = R::splat(PRESSURE_BOUND);
+    let bad_pressure = !(pa.lt(bound) & pb.lt(bound));
+    let bad_speed = !s.omega.abs().lt(p.omega_bound);
 
-    let (hi, lo) = if s.partner == Partner::Damped {
-        (p_acc + dp_bypass.abs(), p_acc)
-    } else {
-        (pa.max(pb), pa.min(pb))
-    };
-    Ok(StepOut {
-        voltage: el.voltage,
-        mean_current: el.mean_current,
-        saturated,
-        p_acc,
-        partner_p_high: hi,
-        partner_p_low: lo,
-        power: Power {
-            electrical: el.voltage * el.mean_current,
-            resistive: p.electrics.resistance * el.mean_square,
-            friction_input: -t_fr_in * omega_avg,
-            friction_output: -t_fr_out * rate_avg / n_act,
-            throttling,
-            mechanical: ld.hinge_slope * 0.5 * (delta_old + s.delta) * rate_avg / n_act,
+    let hi = R::select(damped, p_acc + dp_bypass.abs(), pa.max(pb));
+    let lo = R::select(damped, p_acc, pa.min(pb));
+    (
+        StepOut {
+            voltage: el.voltage,
+            mean_current: el.mean_current,
+            saturated,
+            p_acc,
+            partner_p_high: hi,
+            partner_p_low: lo,
+            power: Power {
+                electrical: el.voltage * el.mean_current,
+                resistive: p.electrics.resistance * el.mean_square,
+                friction_input: -t_fr_in * omega_avg,
+                friction_output: -t_fr_out * rate_avg / n_act,
+                throttling,
+                mechanical: ld.hinge_slope * half * (delta_old + s.delta) * rate_avg / n_act,
+            },
         },
-    })
+        Checks {
+            deflection: bad_deflection,
+            volume: bad_volume,
+            va,
+            vb,
+            pressure: bad_pressure,
+            speed: bad_speed,
+        },
+    )
 }

@@ -3,13 +3,16 @@
 //! * [`command`] — [`Scenario`], [`CommandUnit`] (output deg or encoder increments), [`SineStart`];
 //! * [`run`] — [`Run`], [`simulate`] (the general API), [`resolve_gains`];
 //! * [`metrics`] — [`Metrics`]; [`trace`] — optional decimated [`Trace`] and energy budget;
-//! * [`tracking`] — the explorer's standard run.
+//! * [`tracking`] — the explorer's standard run; [`tracking_many`] — the same for many jobs,
+//!   in lockstep lanes ([`batch`]).
 
+pub mod batch;
 pub mod command;
 pub mod metrics;
 pub mod run;
 pub mod trace;
 
+pub use batch::tracking_many;
 pub use command::{CommandUnit, Scenario, SineStart};
 pub use metrics::Metrics;
 pub use run::{GainsChoice, Run, resolve_gains, simulate, simulate_fixed_step};

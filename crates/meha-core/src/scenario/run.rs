@@ -203,26 +203,26 @@ pub fn auto_gains(spec: &Spec, sizing: &Sizing, mode: Mode) -> Gains {
 
 /// Online metric accumulators.
 #[derive(Debug, Clone, Copy)]
-struct Acc {
-    n: usize,
-    sum_e2: f64,
-    max_e: f64,
-    peak_i: f64,
-    peak_v: f64,
-    sat: usize,
-    p_max: f64,
-    p_min: f64,
-    energy: f64,
+pub(super) struct Acc {
+    pub(super) n: usize,
+    pub(super) sum_e2: f64,
+    pub(super) max_e: f64,
+    pub(super) peak_i: f64,
+    pub(super) peak_v: f64,
+    pub(super) sat: usize,
+    pub(super) p_max: f64,
+    pub(super) p_min: f64,
+    pub(super) energy: f64,
     // Phasors Σ y e^{−iωt} of output and command.
-    yr: f64,
-    yi: f64,
-    cr: f64,
-    ci: f64,
-    fault_dev: f64,
+    pub(super) yr: f64,
+    pub(super) yi: f64,
+    pub(super) cr: f64,
+    pub(super) ci: f64,
+    pub(super) fault_dev: f64,
 }
 
 impl Acc {
-    fn new() -> Self {
+    pub(super) fn new() -> Self {
         Self {
             n: 0,
             sum_e2: 0.0,
@@ -244,7 +244,7 @@ impl Acc {
 
 /// Step-response bookkeeping (on the commanded signal y).
 #[derive(Debug, Clone, Copy)]
-struct StepAcc {
+pub(super) struct StepAcc {
     target: f64,
     y_prev: f64,
     t_prev: f64,
@@ -305,44 +305,44 @@ pub fn simulate_fixed_step(spec: &Spec, sizing: &Sizing, run: &Run) -> Result<Me
 /// One run in progress: the prepared plant, state, command and metric accumulators.
 /// [`simulate`] is `new` → `advance` until `done` → `finish`.
 #[derive(Debug, Clone)]
-struct Sim<'r> {
-    run: &'r Run,
-    plant: Plant,
+pub(super) struct Sim<'r> {
+    pub(super) run: &'r Run,
+    pub(super) plant: Plant,
     /// The plant at the transient's step (= `plant` unless the transient is coarse).
-    plant_tr: Plant,
+    pub(super) plant_tr: Plant,
     /// Steps of the coarse transient (0: none).
-    n_tr: usize,
-    rot_tr: (f64, f64),
-    s: State,
-    reference: Option<State>,
-    fault_k: Option<usize>,
-    unit: CommandUnit,
-    n_nom: f64,
-    inc: f64,
-    dt: f64,
-    period: f64,
-    n_steps: usize,
-    w0: usize,
-    k: usize,
-    rot_c: f64,
-    rot_s: f64,
-    ec: f64,
-    es: f64,
-    cursor: usize,
-    a_cmd: f64,
-    theta_cmd: f64,
-    is_step: bool,
-    step_at: f64,
-    band: f64,
-    sign: f64,
-    every: usize,
-    acc: Acc,
-    st: StepAcc,
+    pub(super) n_tr: usize,
+    pub(super) rot_tr: (f64, f64),
+    pub(super) s: State,
+    pub(super) reference: Option<State>,
+    pub(super) fault_k: Option<usize>,
+    pub(super) unit: CommandUnit,
+    pub(super) n_nom: f64,
+    pub(super) inc: f64,
+    pub(super) dt: f64,
+    pub(super) period: f64,
+    pub(super) n_steps: usize,
+    pub(super) w0: usize,
+    pub(super) k: usize,
+    pub(super) rot_c: f64,
+    pub(super) rot_s: f64,
+    pub(super) ec: f64,
+    pub(super) es: f64,
+    pub(super) cursor: usize,
+    pub(super) a_cmd: f64,
+    pub(super) theta_cmd: f64,
+    pub(super) is_step: bool,
+    pub(super) step_at: f64,
+    pub(super) band: f64,
+    pub(super) sign: f64,
+    pub(super) every: usize,
+    pub(super) acc: Acc,
+    pub(super) st: StepAcc,
 }
 
 impl<'r> Sim<'r> {
     /// `coarse_transient`: allow the coarse transient of a default-step crest-started sine.
-    fn new(
+    pub(super) fn new(
         spec: &Spec,
         sizing: &Sizing,
         run: &'r Run,
@@ -683,17 +683,17 @@ impl<'r> Sim<'r> {
     }
 
     #[inline]
-    fn done(&self) -> bool {
+    pub(super) fn done(&self) -> bool {
         self.k >= self.n_steps
     }
 
     /// One step of the plant (and the fault-free reference), the command and the metrics.
     #[inline]
-    fn advance(&mut self, trace: Option<&mut Trace>) -> Result<(), SimError> {
+    pub(super) fn advance(&mut self, trace: Option<&mut Trace>) -> Result<(), SimError> {
         let k = self.k;
         let dt = self.dt;
         if Some(k) == self.fault_k {
-            self.s.partner = Partner::Damped;
+            self.s.set_partner(Partner::Damped);
         }
         let (p, (rot_c, rot_s)) = if k < self.n_tr {
             (&self.plant_tr, self.rot_tr)
@@ -797,7 +797,7 @@ impl<'r> Sim<'r> {
     }
 
     /// The metrics of the finished run.
-    fn finish(self) -> Metrics {
+    pub(super) fn finish(self) -> Metrics {
         let (acc, st, s, dt, period) = (&self.acc, &self.st, &self.s, self.dt, self.period);
         let n = acc.n.max(1) as f64;
         let mut m = Metrics {
