@@ -24,7 +24,7 @@
 use crate::error::ExploreError;
 use crate::grid::{Constraint, Direction, Grid};
 use meha_core::params::Mode;
-use meha_core::scenario::{Metrics, tracking};
+use meha_core::scenario::{Metrics, tracking, tracking_many};
 use meha_core::sizing::{Bound, Sizing, size_unchecked};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
@@ -266,6 +266,8 @@ impl Row {
 pub struct Evaluator<'g> {
     grid: &'g Grid,
     simulate: Simulator,
+    /// Simulate with `tracking_many` (lanes); false once another simulator is set.
+    batched: bool,
     objectives: Vec<(OutputRef, Direction)>,
     constraints: Vec<(OutputRef, Constraint)>,
 }
@@ -278,6 +280,7 @@ impl<'g> Evaluator<'g> {
         Evaluator {
             grid,
             simulate: tracking,
+            batched: true,
             objectives: grid
                 .objectives()
                 .iter()
@@ -296,41 +299,88 @@ impl<'g> Evaluator<'g> {
     #[must_use]
     pub fn with_simulator(mut self, simulate: Simulator) -> Evaluator<'g> {
         self.simulate = simulate;
+        self.batched = false;
         self
     }
 
     /// Evaluate the design at `index` (must be `< grid.len()`). Never panics: a panic inside
     /// the model is caught and recorded as status `error`.
     pub fn evaluate(&self, index: u64) -> Row {
-        let n_modes = self.grid.modes().len();
-        match catch_unwind(AssertUnwindSafe(|| self.evaluate_inner(index))) {
-            Ok(mut row) => {
-                for r in &mut row.reasons {
-                    if r.contains("NaN") || r.contains("inf") {
-                        *r = finite_text(r);
-                    }
-                }
-                row
-            }
-            Err(payload) => {
-                let msg = payload
-                    .downcast_ref::<&str>()
-                    .map(|s| (*s).to_owned())
-                    .or_else(|| payload.downcast_ref::<String>().cloned())
-                    .unwrap_or_else(|| "unknown panic".to_owned());
-                Row {
-                    index,
-                    status: Status::Error,
-                    reasons: vec![format!("panic while evaluating: {msg}")],
-                    sizing: None,
-                    metrics: vec![None; n_modes],
-                    objectives: None,
-                }
-            }
-        }
+        self.evaluate_many(index..index + 1)
+            .pop()
+            .expect("one row per index")
     }
 
-    fn evaluate_inner(&self, index: u64) -> Row {
+    /// Evaluate the designs of `range` (within the grid), rows in index order: bitwise the
+    /// rows of [`Evaluator::evaluate`] for each index. With the default simulator, the
+    /// simulations of the whole range are run together by
+    /// [`meha_core::scenario::tracking_many`] (lockstep lanes of four designs, issue 6).
+    /// Never panics: a panic inside the model is caught and recorded as status `error`
+    /// (a panic inside the lanes re-evaluates the range design by design, so that only the
+    /// design that panics is marked).
+    pub fn evaluate_many(&self, range: std::ops::Range<u64>) -> Vec<Row> {
+        let stages: Vec<Stage> = range
+            .map(|i| guarded(i, self.grid.modes().len(), || self.prepare(i)))
+            .collect();
+        if !self.batched {
+            return stages
+                .into_iter()
+                .map(|st| match st {
+                    Stage::Done(row) => row,
+                    Stage::Simulate { row, spec, sizing } => {
+                        let modes = self.grid.modes();
+                        guarded(row.index, modes.len(), || {
+                            self.complete(row, |m| (self.simulate)(&spec, &sizing, modes[m]))
+                        })
+                        .into_row()
+                    }
+                })
+                .collect();
+        }
+        let modes = self.grid.modes();
+        let jobs: Vec<(&meha_core::Spec, &Sizing, Mode)> = stages
+            .iter()
+            .filter_map(|st| match st {
+                Stage::Simulate { spec, sizing, .. } => Some((spec, sizing)),
+                Stage::Done(_) => None,
+            })
+            .flat_map(|(spec, sizing)| modes.iter().map(move |&m| (spec, sizing, m)))
+            .collect();
+        let results = catch_unwind(AssertUnwindSafe(|| tracking_many(&jobs)));
+        drop(jobs);
+        let Ok(results) = results else {
+            // Re-run one design at a time to find the one that panics.
+            return stages
+                .into_iter()
+                .map(|st| match st {
+                    Stage::Done(row) => row,
+                    Stage::Simulate { row, spec, sizing } => {
+                        guarded(row.index, modes.len(), || {
+                            self.complete(row, |m| tracking(&spec, &sizing, modes[m]))
+                        })
+                        .into_row()
+                    }
+                })
+                .collect();
+        };
+        let mut results = results.into_iter();
+        stages
+            .into_iter()
+            .map(|st| match st {
+                Stage::Done(row) => row,
+                Stage::Simulate { row, .. } => {
+                    let mine: Vec<_> = results.by_ref().take(modes.len()).collect();
+                    guarded(row.index, modes.len(), || {
+                        self.complete(row, |m| mine[m].clone())
+                    })
+                    .into_row()
+                }
+            })
+            .collect()
+    }
+
+    /// Everything before the simulations: sizing, feasibility, constraints on sizing outputs.
+    fn prepare(&self, index: u64) -> Stage {
         let modes = self.grid.modes();
         let mut row = Row {
             index,
@@ -344,11 +394,11 @@ impl<'g> Evaluator<'g> {
             Ok(s) => s,
             Err(ExploreError::Design { source, .. }) => {
                 row.reasons.push(format!("invalid design: {source}"));
-                return row;
+                return Stage::Done(row);
             }
             Err(e) => {
                 row.reasons.push(e.to_string());
-                return row;
+                return Stage::Done(row);
             }
         };
         let sizing = size_unchecked(&spec);
@@ -372,7 +422,7 @@ impl<'g> Evaluator<'g> {
                     )
                 })
                 .collect();
-            return row;
+            return Stage::Done(row);
         }
         if let Some(bad) = row.sizing.as_ref().and_then(|s| {
             s.iter()
@@ -381,7 +431,7 @@ impl<'g> Evaluator<'g> {
                 .map(|(v, (n, _))| format!("{n} is not finite ({v})"))
         }) {
             row.reasons.push(bad);
-            return row;
+            return Stage::Done(row);
         }
         // Constraints on sizing outputs: reject before spending a simulation.
         let mut failed = Vec::new();
@@ -389,18 +439,30 @@ impl<'g> Evaluator<'g> {
         if !failed.is_empty() {
             row.status = Status::Rejected;
             row.reasons = failed;
-            return row;
+            return Stage::Done(row);
         }
-        for (slot, &mode) in row.metrics.iter_mut().zip(modes) {
-            match (self.simulate)(&spec, &sizing, mode) {
+        Stage::Simulate { row, spec, sizing }
+    }
+
+    /// Everything after sizing: the simulation of mode `m` is `simulate(m)`, asked in mode
+    /// order until one fails; metrics, constraints on metrics, objectives.
+    fn complete(
+        &self,
+        mut row: Row,
+        mut simulate: impl FnMut(usize) -> Result<Metrics, meha_core::SimError>,
+    ) -> Stage {
+        let modes = self.grid.modes();
+        for (mi, (slot, &mode)) in row.metrics.iter_mut().zip(modes).enumerate() {
+            match simulate(mi) {
                 Ok(m) => *slot = Some(m),
                 Err(e) => {
                     row.status = Status::Diverged;
                     row.reasons.push(format!("{}: {e}", mode.name()));
-                    return row;
+                    return Stage::Done(row);
                 }
             }
         }
+        let mut failed = Vec::new();
         for (m, mode) in row.metrics.iter().zip(modes) {
             let Some(m) = m else { continue };
             for (name, get, _) in METRICS {
@@ -413,13 +475,13 @@ impl<'g> Evaluator<'g> {
             }
         }
         if !row.reasons.is_empty() {
-            return row;
+            return Stage::Done(row);
         }
         self.check_constraints(&row, false, &mut failed);
         if !failed.is_empty() {
             row.status = Status::Rejected;
             row.reasons = failed;
-            return row;
+            return Stage::Done(row);
         }
         let mut objectives = Vec::with_capacity(self.objectives.len());
         for (&(r, _), o) in self.objectives.iter().zip(self.grid.objectives()) {
@@ -438,7 +500,7 @@ impl<'g> Evaluator<'g> {
             row.status = Status::Ok;
             row.objectives = Some(objectives);
         }
-        row
+        Stage::Done(row)
     }
 
     /// Check the constraints on sizing outputs (`sizing_only`) or on metrics; push a reason
@@ -485,6 +547,60 @@ impl<'g> Evaluator<'g> {
             }
         }
         failed.len() == before
+    }
+}
+
+/// A design between sizing and simulation, or finished.
+// One chunk's worth (256) lives at a time: the size difference costs nothing, boxing would
+// allocate per design.
+#[allow(clippy::large_enum_variant)]
+enum Stage {
+    /// The row is final.
+    Done(Row),
+    /// Feasible and within the sizing constraints: to be simulated.
+    Simulate {
+        row: Row,
+        spec: meha_core::Spec,
+        sizing: Sizing,
+    },
+}
+
+impl Stage {
+    fn into_row(self) -> Row {
+        match self {
+            Stage::Done(row) | Stage::Simulate { row, .. } => row,
+        }
+    }
+}
+
+/// Run `f` for the design at `index`, turning a panic into an `error` row and any NaN/inf
+/// in the reasons into words.
+fn guarded(index: u64, n_modes: usize, f: impl FnOnce() -> Stage) -> Stage {
+    match catch_unwind(AssertUnwindSafe(f)) {
+        Ok(Stage::Done(mut row)) => {
+            for r in &mut row.reasons {
+                if r.contains("NaN") || r.contains("inf") {
+                    *r = finite_text(r);
+                }
+            }
+            Stage::Done(row)
+        }
+        Ok(st) => st,
+        Err(payload) => {
+            let msg = payload
+                .downcast_ref::<&str>()
+                .map(|s| (*s).to_owned())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown panic".to_owned());
+            Stage::Done(Row {
+                index,
+                status: Status::Error,
+                reasons: vec![format!("panic while evaluating: {msg}")],
+                sizing: None,
+                metrics: vec![None; n_modes],
+                objectives: None,
+            })
+        }
     }
 }
 

@@ -261,6 +261,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path, force: bool) -> Result<Summary, Explo
         wall_time_s: wall,
         designs_per_s: summary.counts.total() as f64 / wall,
         simulated_designs_per_s: summary.simulated as f64 / wall,
+        simulations_per_s: (summary.simulated * summary.modes.len() as u64) as f64 / wall,
         merged_shards: shards.len() as u64,
     };
     summary.write(out)?;

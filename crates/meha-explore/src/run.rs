@@ -153,7 +153,7 @@ pub fn evaluate_range(
     let parts: Vec<Vec<Row>> = pool(threads)?.install(|| {
         chunks(&range)
             .into_par_iter()
-            .map(|c| c.map(|i| ev.evaluate(i)).collect())
+            .map(|c| ev.evaluate_many(c))
             .collect()
     });
     Ok(parts.into_iter().flatten().collect())
@@ -228,8 +228,8 @@ impl Ctx<'_> {
             cloud: Vec::new(),
             prototype: None,
         };
-        for i in r {
-            let row = self.ev.evaluate(i);
+        for row in self.ev.evaluate_many(r) {
+            let i = row.index;
             out.counts.add(row.status);
             if row.metrics.iter().any(Option::is_some) {
                 out.simulated += 1;
@@ -720,6 +720,7 @@ pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
         wall_time_s: wall,
         designs_per_s: summary.counts.total() as f64 / wall,
         simulated_designs_per_s: summary.simulated as f64 / wall,
+        simulations_per_s: (summary.simulated * summary.modes.len() as u64) as f64 / wall,
         merged_shards: 0,
     };
     summary.write(dir)?;

@@ -104,7 +104,7 @@ pub fn run(args: &ExploreArgs) -> anyhow::Result<()> {
         let text = format!(
             "{} designs{}: {} ok, {} infeasible, {} rejected, {} diverged, {} error\n\
              Pareto front: {} designs ({})\n\
-             {:.1} s, {:.0} designs/s ({:.0} simulated/s) on {} threads\n\
+             {:.1} s, {:.0} designs/s ({:.0} simulated designs/s, {:.0} simulations/s) on {} threads\n\
              wrote {}: {}\n",
             c.total(),
             s.shard
@@ -123,6 +123,7 @@ pub fn run(args: &ExploreArgs) -> anyhow::Result<()> {
             s.run.wall_time_s,
             s.run.designs_per_s,
             s.run.simulated_designs_per_s,
+            s.run.simulations_per_s,
             s.run.threads.unwrap_or(0),
             out.display(),
             s.files.join(", "),

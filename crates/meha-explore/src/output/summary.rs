@@ -97,6 +97,9 @@ pub struct RunInfo {
     pub designs_per_s: f64,
     /// Designs simulated per second of wall time.
     pub simulated_designs_per_s: f64,
+    /// Closed-loop tracking simulations per second of wall time: simulated designs × modes.
+    #[serde(default)]
+    pub simulations_per_s: f64,
     /// Number of shards merged (0 for a direct run).
     pub merged_shards: u64,
 }
@@ -187,6 +190,7 @@ impl Summary {
             &mut s.run.wall_time_s,
             &mut s.run.designs_per_s,
             &mut s.run.simulated_designs_per_s,
+            &mut s.run.simulations_per_s,
         ] {
             if !v.is_finite() {
                 *v = 0.0;

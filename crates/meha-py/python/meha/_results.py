@@ -146,6 +146,7 @@ def assemble(
         wall_time_s=wall_time_s,
         designs_per_s=n / wall,
         simulated_designs_per_s=simulated / wall,
+        simulations_per_s=simulated * len(summary["modes"]) / wall,
         merged_shards=0,
     )
     return Exploration(designs=designs, pareto=pareto, summary=summary)
