@@ -1,6 +1,8 @@
 //! Explorer throughput (designs/s) on a fixed 10,000-design grid around the prototype:
 //! sizing, feasibility, simulation of the feasible designs in both default modes, scoring;
-//! beside the baseline of before issue 6 (modes one at a time, one step for the whole run).
+//! through the lockstep lanes (`evaluate_range`, the explorer's path), beside the scalar path
+//! (one design and one mode at a time, `tracking`) and the baseline of before issue 6 (scalar,
+//! one step for the whole run).
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use meha_explore::evaluate::{Evaluator, Simulator};
@@ -42,6 +44,13 @@ fn explore(c: &mut Criterion) {
                 .collect()
         }
     };
+    let scalar = by(meha_core::scenario::tracking);
+    g.bench_function(
+        "10k designs, scalar: one design at a time (all cores)",
+        |b| {
+            b.iter(|| black_box(scalar()));
+        },
+    );
     let baseline = by(meha_core::scenario::tracking_fixed_step);
     g.bench_function("10k designs, baseline: fixed step (all cores)", |b| {
         b.iter(|| black_box(baseline()));

@@ -195,6 +195,9 @@ pub(crate) fn cloud_stride(len: u64) -> u64 {
     len.div_ceil(CLOUD_POINTS).max(1)
 }
 
+/// The chunks of one batch, in order (`None`: skipped after Ctrl-C).
+type BatchOut = Vec<Option<ChunkOut>>;
+
 struct ChunkOut {
     bytes: Vec<u8>,
     counts: Counts,
@@ -607,6 +610,53 @@ pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
     }
     let batch_chunks = opts.batch_designs.div_ceil(CHUNK).max(1) as usize;
     let mut interrupted = false;
+    // Absorb one evaluated batch: rows to designs.csv, counts, front, plot, then the
+    // checkpoint that points just past what is on disk. Returns whether the batch was cut
+    // short by Ctrl-C (only its prefix of finished chunks is kept).
+    let mut absorb =
+        |batch: &[Range<u64>], outs: Vec<Option<ChunkOut>>| -> Result<bool, ExploreError> {
+            let done = outs.iter().take_while(|o| o.is_some()).count();
+            let mut candidates = std::mem::take(&mut front);
+            for o in outs.into_iter().take(done).flatten() {
+                if let Some(w) = designs.as_mut() {
+                    w.write_all(&o.bytes)
+                        .map_err(ExploreError::io(&designs_path))?;
+                    designs_bytes += o.bytes.len() as u64;
+                }
+                summary.counts.merge(&o.counts);
+                summary.simulated += o.simulated;
+                candidates.extend(o.front);
+                plot.cloud.extend(o.cloud);
+                if o.prototype.is_some() {
+                    plot.prototype = o.prototype;
+                }
+            }
+            front = reduce_front(candidates, &maximize);
+            // Whole batch on disk, then the checkpoint that points just past it.
+            if let Some(w) = designs.as_mut() {
+                w.flush().map_err(ExploreError::io(&designs_path))?;
+            }
+            let next = match batch.get(done) {
+                Some(c) => c.start,
+                None => batch.last().map_or(start, |c| c.end),
+            };
+            checkpoint_now(
+                grid,
+                opts,
+                &range,
+                designs_csv,
+                next,
+                designs_bytes,
+                &summary,
+                &front,
+                &plot,
+            )
+            .write(dir)?;
+            Ok(done < batch.len())
+        };
+    // Batch b is evaluated while batch b − 1 is written (rayon::join: the writer holds one
+    // worker only as long as it writes), so no core waits for the disk.
+    let mut pending: Option<(&[Range<u64>], BatchOut)> = None;
     for (b, batch) in all.chunks(batch_chunks).enumerate() {
         if opts
             .cancel
@@ -624,61 +674,37 @@ pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
                 .as_ref()
                 .is_some_and(|c| c.load(Ordering::SeqCst))
         };
-        let outs: Vec<Option<ChunkOut>> = pool.install(|| {
-            batch
-                .par_iter()
-                .map(|c| {
-                    if cancelled() {
-                        return None;
-                    }
-                    let o = ctx.chunk(c.clone());
-                    if let Some(b) = &bar {
-                        b.inc(o.counts.total());
-                    }
-                    Some(o)
-                })
-                .collect()
+        let previous = pending.take();
+        let (outs, cut) = pool.install(|| {
+            rayon::join(
+                || -> BatchOut {
+                    batch
+                        .par_iter()
+                        .map(|c| {
+                            if cancelled() {
+                                return None;
+                            }
+                            let o = ctx.chunk(c.clone());
+                            if let Some(b) = &bar {
+                                b.inc(o.counts.total());
+                            }
+                            Some(o)
+                        })
+                        .collect()
+                },
+                || previous.map_or(Ok(false), |(pb, po)| absorb(pb, po)),
+            )
         });
-        let done = outs.iter().take_while(|o| o.is_some()).count();
-        let mut candidates = std::mem::take(&mut front);
-        for o in outs.into_iter().take(done).flatten() {
-            if let Some(w) = designs.as_mut() {
-                w.write_all(&o.bytes)
-                    .map_err(ExploreError::io(&designs_path))?;
-                designs_bytes += o.bytes.len() as u64;
-            }
-            summary.counts.merge(&o.counts);
-            summary.simulated += o.simulated;
-            candidates.extend(o.front);
-            plot.cloud.extend(o.cloud);
-            if o.prototype.is_some() {
-                plot.prototype = o.prototype;
-            }
-        }
-        front = reduce_front(candidates, &maximize);
-        // Whole batch on disk, then the checkpoint that points just past it.
-        if let Some(w) = designs.as_mut() {
-            w.flush().map_err(ExploreError::io(&designs_path))?;
-        }
-        let next = match batch.get(done) {
-            Some(c) => c.start,
-            None => batch.last().map_or(start, |c| c.end),
-        };
-        checkpoint_now(
-            grid,
-            opts,
-            &range,
-            designs_csv,
-            next,
-            designs_bytes,
-            &summary,
-            &front,
-            &plot,
-        )
-        .write(dir)?;
-        if done < batch.len() {
+        if cut? {
+            // The previous batch was cut short: this one is not part of the files.
             interrupted = true;
             break;
+        }
+        pending = Some((batch, outs));
+    }
+    if let Some((pb, po)) = pending.take() {
+        if absorb(pb, po)? {
+            interrupted = true;
         }
     }
     if let Some(mut w) = designs.take() {
