@@ -65,6 +65,20 @@ fn simulate(c: &mut Criterion) {
         },
     );
     g.bench_function(
+        format!(
+            "spread of {} designs x 2 modes (lanes of 4, portable)",
+            spread.len()
+        ),
+        |b| {
+            b.iter(|| {
+                black_box(scenario::tracking_many_with(
+                    black_box(&jobs),
+                    scenario::LaneKernel::Portable,
+                ))
+            });
+        },
+    );
+    g.bench_function(
         format!("spread of {} designs x 2 modes (baseline)", spread.len()),
         |b| {
             b.iter(|| {

@@ -1,12 +1,14 @@
 //! Issue 6 guard: the lockstep lanes (`scenario::tracking_many`) give every job bitwise the
 //! result of the scalar `tracking`, on 1,000 random designs over the example grid's axes
-//! (and beyond them, so that infeasible and diverging designs exercise the error paths).
+//! (and beyond them, so that infeasible and diverging designs exercise the error paths), with
+//! both lane implementations: the portable one and the AVX2 one chosen at run time (on a CPU
+//! without AVX2 both runs take the portable one).
 //!
 //! Tolerance: none. Each lane executes the same IEEE-754 operations in the same order as the
 //! scalar step (`meha_core::lanes`), so any difference is a bug, not rounding.
 
 use meha_core::params::Mode;
-use meha_core::scenario::{Metrics, tracking, tracking_many};
+use meha_core::scenario::{LaneKernel, Metrics, tracking, tracking_many_with};
 use meha_core::sizing::size_unchecked;
 use meha_core::{SimError, Sizing, Spec};
 use proptest::prelude::*;
@@ -79,17 +81,20 @@ proptest! {
             })
             .collect();
         let jobs: Vec<(&Spec, &Sizing, Mode)> = sized.iter().map(|(s, z, m)| (s, z, *m)).collect();
-        let batched = tracking_many(&jobs);
+        let auto = tracking_many_with(&jobs, LaneKernel::Auto);
+        let portable = tracking_many_with(&jobs, LaneKernel::Portable);
         let mut errors = 0;
-        for ((spec, sizing, mode), b) in jobs.iter().zip(&batched) {
+        for (((spec, sizing, mode), a), p) in jobs.iter().zip(&auto).zip(&portable) {
             let scalar = tracking(spec, sizing, *mode);
             errors += usize::from(scalar.is_err());
-            prop_assert!(
-                same(&scalar, b),
-                "{mode:?} lead {} gear {} piston {} lever {}:\n scalar {scalar:?}\n lanes  {b:?}",
-                spec.design.lead_mm, spec.design.gear_ratio, spec.design.output_piston_mm,
-                spec.design.lever_mm
-            );
+            for (kernel, b) in [("auto", a), ("portable", p)] {
+                prop_assert!(
+                    same(&scalar, b),
+                    "{kernel} {mode:?} lead {} gear {} piston {} lever {}:\n scalar {scalar:?}\n lanes  {b:?}",
+                    spec.design.lead_mm, spec.design.gear_ratio, spec.design.output_piston_mm,
+                    spec.design.lever_mm
+                );
+            }
         }
         // The sample must exercise both paths of a lane: finishing and failing.
         prop_assert!(errors < jobs.len());
@@ -132,13 +137,15 @@ fn a_lane_failing_mid_run_leaves_its_neighbours_alone() {
         .zip(&sizings)
         .map(|(s, z)| (s, z, Mode::Single))
         .collect();
-    let batched = tracking_many(&jobs);
-    match &batched[2] {
-        Err(SimError::Diverged { t, .. }) => assert!(*t > 0.1, "fails mid-run, at {t} s"),
-        other => panic!("the prototype at 0.9 × its limit should diverge: {other:?}"),
+    for kernel in [LaneKernel::Auto, LaneKernel::Portable] {
+        let batched = tracking_many_with(&jobs, kernel);
+        match &batched[2] {
+            Err(SimError::Diverged { t, .. }) => assert!(*t > 0.1, "fails mid-run, at {t} s"),
+            other => panic!("the prototype at 0.9 × its limit should diverge: {other:?}"),
+        }
+        for ((spec, sizing, mode), b) in jobs.iter().zip(&batched) {
+            assert!(same(&tracking(spec, sizing, *mode), b), "{kernel:?} {b:?}");
+        }
+        assert_eq!(batched.iter().filter(|r| r.is_ok()).count(), 3);
     }
-    for ((spec, sizing, mode), b) in jobs.iter().zip(&batched) {
-        assert!(same(&tracking(spec, sizing, *mode), b), "{b:?}");
-    }
-    assert_eq!(batched.iter().filter(|r| r.is_ok()).count(), 3);
 }

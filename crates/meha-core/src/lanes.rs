@@ -8,6 +8,7 @@
 //! divide, compare, sign or select, and the one transcendental (the Stribeck `exp`) is the
 //! standard library's per lane: a lane computes **bitwise** what the scalar path computes
 //! (tested on 1,000 random designs, `tests/lanes.rs`).
+#![allow(clippy::inline_always)] // the lane kernel is compiled with AVX2 only where inlined
 
 use std::fmt::Debug;
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
@@ -20,7 +21,6 @@ pub trait Real:
     Copy
     + Debug
     + PartialEq
-    + Default
     + Add<Output = Self>
     + Sub<Output = Self>
     + Mul<Output = Self>
@@ -31,16 +31,16 @@ pub trait Real:
     type Mask: Copy
         + Debug
         + PartialEq
-        + Default
         + BitAnd<Output = Self::Mask>
         + BitOr<Output = Self::Mask>
         + Not<Output = Self::Mask>;
     /// Number of lanes (–).
     const LANES: usize;
-    /// Every lane `x`.
-    fn splat(x: f64) -> Self;
-    /// Every lane `b`.
-    fn mask(b: bool) -> Self::Mask;
+    /// Every lane `x` (a value of the same kind as `self`, whose lanes are ignored).
+    #[must_use]
+    fn lit(self, x: f64) -> Self;
+    /// Every lane `b` (a mask of the same kind as `self`'s).
+    fn lit_mask(self, b: bool) -> Self::Mask;
     /// |x| per lane.
     #[must_use]
     fn abs(self) -> Self;
@@ -66,21 +66,21 @@ pub trait Real:
 
     /// The larger of two values per lane: `o` where `self < o`, else `self` (equal to
     /// `f64::max` for non-NaN values).
-    #[inline]
+    #[inline(always)]
     #[must_use]
     fn max(self, o: Self) -> Self {
         Self::select(self.lt(o), o, self)
     }
 
     /// The smaller of two values per lane (equal to `f64::min` for non-NaN values).
-    #[inline]
+    #[inline(always)]
     #[must_use]
     fn min(self, o: Self) -> Self {
         Self::select(o.lt(self), o, self)
     }
 
     /// `self` clamped to [`lo`, `hi`] per lane (equal to `f64::clamp`, NaN stays NaN).
-    #[inline]
+    #[inline(always)]
     #[must_use]
     fn clamp(self, lo: Self, hi: Self) -> Self {
         self.max(lo).min(hi)
@@ -91,11 +91,11 @@ impl Real for f64 {
     type Mask = bool;
     const LANES: usize = 1;
     #[inline]
-    fn splat(x: f64) -> Self {
+    fn lit(self, x: f64) -> Self {
         x
     }
     #[inline]
-    fn mask(b: bool) -> bool {
+    fn lit_mask(self, b: bool) -> bool {
         b
     }
     #[inline]
@@ -144,11 +144,11 @@ impl Real for F64x4 {
     type Mask = F64x4;
     const LANES: usize = 4;
     #[inline]
-    fn splat(x: f64) -> Self {
+    fn lit(self, x: f64) -> Self {
         F64x4::splat(x)
     }
     #[inline]
-    fn mask(b: bool) -> F64x4 {
+    fn lit_mask(self, b: bool) -> F64x4 {
         F64x4::from_bits(wide::u64x4::splat(if b { u64::MAX } else { 0 }))
     }
     #[inline]
@@ -206,18 +206,280 @@ pub fn lane_set(m: F64x4, i: usize) -> bool {
     m.to_bitmask() >> i & 1 == 1
 }
 
+/// A kind of four-lane vector: how to pack four values into lanes and unpack them (a kind
+/// may carry the proof that the CPU supports its instructions).
+pub trait Pack4: Copy {
+    /// The lane type.
+    type L: Real;
+    /// Four values as lanes.
+    fn pack(self, a: [f64; 4]) -> Self::L;
+    /// Four booleans as a mask.
+    fn pack_mask(self, a: [bool; 4]) -> <Self::L as Real>::Mask;
+    /// The lanes as values.
+    fn unpack(v: Self::L) -> [f64; 4];
+    /// The mask as booleans.
+    fn unpack_mask(m: <Self::L as Real>::Mask) -> [bool; 4];
+    /// Build lanes from four values taken from four items by `f`.
+    #[inline]
+    fn gather<T>(self, items: [&T; 4], f: impl Fn(&T) -> f64) -> Self::L {
+        self.pack(items.map(f))
+    }
+    /// A mask from four booleans taken from four items by `f`.
+    #[inline]
+    fn gather_mask<T>(self, items: [&T; 4], f: impl Fn(&T) -> bool) -> <Self::L as Real>::Mask {
+        self.pack_mask(items.map(f))
+    }
+}
+
+/// The portable kind: [`F64x4`] (SSE2 on x86-64, whatever `wide` compiles to elsewhere).
+#[derive(Debug, Clone, Copy)]
+pub struct Portable;
+
+impl Pack4 for Portable {
+    type L = F64x4;
+    #[inline]
+    fn pack(self, a: [f64; 4]) -> F64x4 {
+        F64x4::from(a)
+    }
+    #[inline]
+    fn pack_mask(self, a: [bool; 4]) -> F64x4 {
+        F64x4::from_bits(wide::u64x4::from(a.map(|x| if x { u64::MAX } else { 0 })))
+    }
+    #[inline]
+    fn unpack(v: F64x4) -> [f64; 4] {
+        v.to_array()
+    }
+    #[inline]
+    fn unpack_mask(m: F64x4) -> [bool; 4] {
+        std::array::from_fn(|i| lane_set(m, i))
+    }
+}
+
 /// Build lanes from four values taken from four items by `f`.
 #[inline]
 pub fn gather<T>(items: [&T; 4], f: impl Fn(&T) -> f64) -> F64x4 {
-    F64x4::from(items.map(f))
+    Portable.gather(items, f)
 }
 
 /// A mask from four booleans taken from four items by `f`.
 #[inline]
 pub fn gather_mask<T>(items: [&T; 4], f: impl Fn(&T) -> bool) -> F64x4 {
-    F64x4::from_bits(wide::u64x4::from(
-        items.map(|x| if f(x) { u64::MAX } else { 0 }),
-    ))
+    Portable.gather_mask(items, f)
+}
+
+#[cfg(target_arch = "x86_64")]
+pub use avx::{Avx2, Avx4, AvxMask};
+
+/// Four lanes in one AVX register, through `pulp`'s safe intrinsics: a value carries the
+/// `pulp::x86::V3` token, the proof (checked once at run time) that the CPU has AVX2 and FMA.
+/// `wide` picks its instruction set when it is compiled, so a default (x86-64 baseline) build
+/// can only reach AVX through a run-time choice like this one (`scenario::batch`).
+#[cfg(target_arch = "x86_64")]
+mod avx {
+    use super::{Pack4, Real};
+    use core::arch::x86_64::{__m256d, _CMP_GE_OQ, _CMP_GT_OQ, _CMP_LE_OQ, _CMP_LT_OQ};
+    use pulp::bytemuck::cast;
+    use pulp::x86::V3;
+    use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
+
+    /// Four `f64` lanes in an AVX register.
+    #[derive(Clone, Copy)]
+    pub struct Avx4 {
+        v: __m256d,
+        s: V3,
+    }
+
+    /// A mask of four lanes (all bits set or clear per lane) in an AVX register.
+    #[derive(Clone, Copy)]
+    pub struct AvxMask {
+        m: __m256d,
+        s: V3,
+    }
+
+    /// The AVX2 kind (with its CPU-support token).
+    #[derive(Debug, Clone, Copy)]
+    pub struct Avx2(pub V3);
+
+    impl Avx2 {
+        /// The AVX2 kind if this CPU has AVX2 and FMA.
+        pub fn detect() -> Option<Self> {
+            V3::try_new().map(Avx2)
+        }
+    }
+
+    impl std::fmt::Debug for Avx4 {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            cast::<__m256d, [f64; 4]>(self.v).fmt(f)
+        }
+    }
+    impl PartialEq for Avx4 {
+        fn eq(&self, o: &Self) -> bool {
+            cast::<__m256d, [f64; 4]>(self.v) == cast::<__m256d, [f64; 4]>(o.v)
+        }
+    }
+    impl std::fmt::Debug for AvxMask {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            cast::<__m256d, [u64; 4]>(self.m).fmt(f)
+        }
+    }
+    impl PartialEq for AvxMask {
+        fn eq(&self, o: &Self) -> bool {
+            cast::<__m256d, [u64; 4]>(self.m) == cast::<__m256d, [u64; 4]>(o.m)
+        }
+    }
+
+    macro_rules! binop {
+        ($tr:ident, $f:ident, $t:ident, $field:ident, $intr:ident) => {
+            impl $tr for $t {
+                type Output = $t;
+                #[inline(always)]
+                fn $f(self, o: $t) -> $t {
+                    $t {
+                        $field: self.s.avx.$intr(self.$field, o.$field),
+                        s: self.s,
+                    }
+                }
+            }
+        };
+    }
+    binop!(Add, add, Avx4, v, _mm256_add_pd);
+    binop!(Sub, sub, Avx4, v, _mm256_sub_pd);
+    binop!(Mul, mul, Avx4, v, _mm256_mul_pd);
+    binop!(Div, div, Avx4, v, _mm256_div_pd);
+    binop!(BitAnd, bitand, AvxMask, m, _mm256_and_pd);
+    binop!(BitOr, bitor, AvxMask, m, _mm256_or_pd);
+
+    impl Avx4 {
+        #[inline(always)]
+        fn with(self, v: __m256d) -> Self {
+            Avx4 { v, s: self.s }
+        }
+        #[inline(always)]
+        fn sign_bit(self) -> __m256d {
+            self.s.avx._mm256_set1_pd(-0.0)
+        }
+        #[inline(always)]
+        fn mask(self, m: __m256d) -> AvxMask {
+            AvxMask { m, s: self.s }
+        }
+    }
+
+    impl Neg for Avx4 {
+        type Output = Avx4;
+        #[inline(always)]
+        fn neg(self) -> Avx4 {
+            self.with(self.s.avx._mm256_xor_pd(self.v, self.sign_bit()))
+        }
+    }
+
+    impl Not for AvxMask {
+        type Output = AvxMask;
+        #[inline(always)]
+        fn not(self) -> AvxMask {
+            let ones = cast::<[u64; 4], __m256d>([u64::MAX; 4]);
+            AvxMask {
+                m: self.s.avx._mm256_xor_pd(self.m, ones),
+                s: self.s,
+            }
+        }
+    }
+
+    impl Real for Avx4 {
+        type Mask = AvxMask;
+        const LANES: usize = 4;
+        #[inline(always)]
+        fn lit(self, x: f64) -> Self {
+            self.with(self.s.avx._mm256_set1_pd(x))
+        }
+        #[inline(always)]
+        fn lit_mask(self, b: bool) -> AvxMask {
+            self.mask(cast::<[u64; 4], __m256d>([if b { u64::MAX } else { 0 }; 4]))
+        }
+        #[inline(always)]
+        fn abs(self) -> Self {
+            // Clear the sign bit, as f64::abs.
+            self.with(self.s.avx._mm256_andnot_pd(self.sign_bit(), self.v))
+        }
+        #[inline(always)]
+        fn copysign(self, sign: Self) -> Self {
+            // The magnitude bits of self, the sign bit of `sign`, as f64::copysign.
+            let b = self.sign_bit();
+            let avx = self.s.avx;
+            self.with(avx._mm256_or_pd(
+                avx._mm256_andnot_pd(b, self.v),
+                avx._mm256_and_pd(b, sign.v),
+            ))
+        }
+        #[inline(always)]
+        fn lt(self, o: Self) -> AvxMask {
+            self.mask(self.s.avx._mm256_cmp_pd::<_CMP_LT_OQ>(self.v, o.v))
+        }
+        #[inline(always)]
+        fn le(self, o: Self) -> AvxMask {
+            self.mask(self.s.avx._mm256_cmp_pd::<_CMP_LE_OQ>(self.v, o.v))
+        }
+        #[inline(always)]
+        fn gt(self, o: Self) -> AvxMask {
+            self.mask(self.s.avx._mm256_cmp_pd::<_CMP_GT_OQ>(self.v, o.v))
+        }
+        #[inline(always)]
+        fn ge(self, o: Self) -> AvxMask {
+            self.mask(self.s.avx._mm256_cmp_pd::<_CMP_GE_OQ>(self.v, o.v))
+        }
+        #[inline(always)]
+        fn select(m: AvxMask, a: Self, b: Self) -> Self {
+            a.with(m.s.avx._mm256_blendv_pd(b.v, a.v, m.m))
+        }
+        #[inline(always)]
+        fn any(m: AvxMask) -> bool {
+            m.s.avx._mm256_movemask_pd(m.m) != 0
+        }
+        #[inline]
+        fn exp_where(m: AvxMask, x: Self) -> Self {
+            let bits = m.s.avx._mm256_movemask_pd(m.m);
+            if bits == 0 {
+                return x.lit(0.0);
+            }
+            let xs = cast::<__m256d, [f64; 4]>(x.v);
+            let e: [f64; 4] =
+                std::array::from_fn(|i| if bits >> i & 1 == 1 { xs[i].exp() } else { 0.0 });
+            x.with(cast::<[f64; 4], __m256d>(e))
+        }
+        #[inline(always)]
+        fn ones(m: AvxMask) -> Self {
+            let one = Avx4 {
+                v: m.s.avx._mm256_set1_pd(1.0),
+                s: m.s,
+            };
+            Self::select(m, one, one.lit(0.0))
+        }
+    }
+
+    impl Pack4 for Avx2 {
+        type L = Avx4;
+        #[inline(always)]
+        fn pack(self, a: [f64; 4]) -> Avx4 {
+            Avx4 {
+                v: cast::<[f64; 4], __m256d>(a),
+                s: self.0,
+            }
+        }
+        #[inline(always)]
+        fn pack_mask(self, a: [bool; 4]) -> AvxMask {
+            AvxMask {
+                m: cast::<[u64; 4], __m256d>(a.map(|x| if x { u64::MAX } else { 0 })),
+                s: self.0,
+            }
+        }
+        #[inline(always)]
+        fn unpack(v: Avx4) -> [f64; 4] {
+            cast::<__m256d, [f64; 4]>(v.v)
+        }
+        #[inline(always)]
+        fn unpack_mask(m: AvxMask) -> [bool; 4] {
+            cast::<__m256d, [u64; 4]>(m.m).map(|x| x != 0)
+        }
+    }
 }
 
 #[cfg(test)]

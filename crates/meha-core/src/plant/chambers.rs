@@ -1,6 +1,7 @@
 //! Chamber pressures of one side each (eqs. 3-52..3-56, with the P_B correction of 3-56),
 //! the algebraic channel drop (sec. 3.12: "a polynomial function of the flow rate") and the
 //! internal/external leakage (eqs. 3-53, 3-54).
+#![allow(clippy::inline_always)] // the lane kernel is compiled with AVX2 only where inlined
 
 use crate::lanes::Real;
 
@@ -27,7 +28,7 @@ pub struct Circuit<R = f64> {
 
 /// Channel drop Δp(Q) = R Q + K Q|Q| (Pa), the laminar term of eq. 3-31 plus the CFD term.
 /// The same expression as `sizing::channels::pressure_drop`, for lanes too.
-#[inline]
+#[inline(always)]
 pub fn channel_drop<R: Real>(r: R, k: R, q: R) -> R {
     r * q + k * q * q.abs()
 }
@@ -46,7 +47,7 @@ pub struct Flows<R = f64> {
 impl<R: Real> Circuit<R> {
     /// Instantaneous volumes (V_A, V_B) for output-piston displacement `x` and nut position
     /// `x_ip` (m): V_o + A x − 2A_ip x_ip and V_o − A x + 2A_ip x_ip (eqs. 3-55, 3-56).
-    #[inline]
+    #[inline(always)]
     pub fn volumes(&self, x: R, x_ip: R) -> (R, R) {
         let dv = self.area_output * x - self.area_input * x_ip;
         (self.side_volume + dv, self.side_volume - dv)
@@ -56,7 +57,7 @@ impl<R: Real> Circuit<R> {
     /// (m/s), volumes `va`, `vb`, accumulator pressure `p_acc` (explicit in the leakage
     /// terms, whose time constants are hours). Eqs. 3-52..3-56, the external leakage of
     /// side B using P_B (the printed P_A is a slip).
-    #[inline]
+    #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub fn advance(
         &self,

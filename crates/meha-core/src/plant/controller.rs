@@ -1,5 +1,6 @@
 //! The motor controller's cascade (Fig. 3-10): outer position loop on the motor angle, inner
 //! speed PI, both clamped, with conditional-integration anti-windup.
+#![allow(clippy::inline_always)] // the lane kernel is compiled with AVX2 only where inlined
 
 use crate::lanes::Real;
 use serde::{Deserialize, Serialize};
@@ -84,7 +85,7 @@ impl<R: Real> ControllerState<R> {
     /// One controller sample: returns (speed command, voltage demand, voltage saturated).
     /// The speed integrator is updated later by [`ControllerState::integrate`] once the
     /// current limit is known (anti-windup needs both).
-    #[inline]
+    #[inline(always)]
     pub fn output(
         &self,
         g: &Gains<R>,
@@ -102,7 +103,7 @@ impl<R: Real> ControllerState<R> {
 
     /// Integrate with conditional anti-windup: an integrator is frozen while its loop output
     /// is saturated and the error would push it further into saturation.
-    #[inline]
+    #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub fn integrate(
         &mut self,
@@ -116,7 +117,7 @@ impl<R: Real> ControllerState<R> {
         saturated: R::Mask,
         dt: R,
     ) {
-        let zero = R::splat(0.0);
+        let zero = theta.lit(0.0);
         let e_w = w_cmd - omega;
         let freeze_speed = saturated & (e_w * v).gt(zero);
         self.int_speed = R::select(

@@ -8,6 +8,7 @@
 //! the driving force exactly), and breaks away when it exceeds F_s. A moving body whose
 //! velocity would change sign within a step is stopped at zero instead (friction cannot
 //! reverse motion), so the update never chatters, whatever the step.
+#![allow(clippy::inline_always)] // the lane kernel is compiled with AVX2 only where inlined
 
 use crate::lanes::Real;
 
@@ -30,18 +31,18 @@ const STRIBECK_BAND: f64 = 40.0;
 impl<R: Real> Stribeck<R> {
     /// Friction magnitude at speed `v` (eq. 3-51): F_c + (F_s − F_c) exp(−|v|/v_s), the
     /// exponential only evaluated in lanes of `need` within the Stribeck band.
-    #[inline]
+    #[inline(always)]
     pub fn magnitude_where(&self, v: R, need: R::Mask) -> R {
         let r = v.abs() * self.inv_vs;
-        let band = !r.gt(R::splat(STRIBECK_BAND));
+        let band = !r.gt(r.lit(STRIBECK_BAND));
         let e = R::exp_where(band & need, -r);
         R::select(band, self.fc + (self.fs - self.fc) * e, self.fc)
     }
 
     /// Friction magnitude at speed `v` (eq. 3-51).
-    #[inline]
+    #[inline(always)]
     pub fn magnitude(&self, v: R) -> R {
-        self.magnitude_where(v, R::mask(true))
+        self.magnitude_where(v, v.lit_mask(true))
     }
 }
 
@@ -62,7 +63,7 @@ impl Stribeck {
 /// but this friction), `dt_m` = step / inertia (s/kg or s/(kg·m²)). Returns (new velocity,
 /// new stuck flag, the friction force actually applied over the step, used for the energy
 /// budget). Both cases are selected per lane; a case no lane is in is not computed.
-#[inline]
+#[inline(always)]
 pub fn karnopp<R: Real>(
     f: &Stribeck<R>,
     v: R,
@@ -70,7 +71,7 @@ pub fn karnopp<R: Real>(
     drive: R,
     dt_m: R,
 ) -> (R, R::Mask, R) {
-    let zero = R::splat(0.0);
+    let zero = v.lit(0.0);
     // Stuck: held while |drive| ≤ F_s (friction = −drive); breakaway with F_s (eq. 3-51 at
     // v = 0).
     let (v_stuck, hold, fr_stuck) = if R::any(stuck) {
@@ -82,7 +83,7 @@ pub fn karnopp<R: Real>(
             R::select(hold, -drive, fr_break),
         )
     } else {
-        (zero, R::mask(false), zero)
+        (zero, v.lit_mask(false), zero)
     };
     // Sliding: a velocity that would reverse within the step stops at rest; the applied
     // friction is then what stops it.
@@ -101,7 +102,7 @@ pub fn karnopp<R: Real>(
             (v1, stop, fr)
         }
     } else {
-        (zero, R::mask(false), zero)
+        (zero, v.lit_mask(false), zero)
     };
     (
         R::select(stuck, v_stuck, v_slide),

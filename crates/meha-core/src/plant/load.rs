@@ -1,5 +1,6 @@
 //! Output piston, lever and load (eqs. 3-57, 3-58, Appendix A): exact lever kinematics
 //! precomputed as a polynomial of the deflection, so the hot loop needs no sqrt/sin/cos.
+#![allow(clippy::inline_always)] // the lane kernel is compiled with AVX2 only where inlined
 
 use crate::lanes::Real;
 use crate::sizing::transmission::lever_kinematics;
@@ -27,9 +28,10 @@ pub struct Lever<R = f64> {
 /// Estrin's scheme for a polynomial of degree ≤ 10 given u, u², u⁴, u⁸: the same value as
 /// Horner's to rounding, with a dependency chain of 4 multiply–adds instead of 10 (the lever
 /// is on the step's critical path).
-#[inline]
+#[inline(always)]
 fn estrin<R: Real, const M: usize>(c: &[R; M], u: R, u2: R, u4: R, u8: R) -> R {
-    let at = |j: usize| if j < M { c[j] } else { R::splat(0.0) };
+    let zero = u.lit(0.0);
+    let at = |j: usize| if j < M { c[j] } else { zero };
     let a01 = at(0) + at(1) * u;
     let a23 = at(2) + at(3) * u;
     let a45 = at(4) + at(5) * u;
@@ -85,7 +87,7 @@ impl Lever {
 impl<R: Real> Lever<R> {
     /// (x, dx/dδ, d²x/dδ²) at deflection δ (m, m, m): the polynomial and its two derivative
     /// polynomials (coefficients precomputed), each by Estrin's scheme.
-    #[inline]
+    #[inline(always)]
     pub fn eval(&self, delta: R) -> (R, R, R) {
         let u = delta * self.inv_range;
         let u2 = u * u;
@@ -99,7 +101,7 @@ impl<R: Real> Lever<R> {
     }
 
     /// x(δ) alone (m), as [`Lever::eval`]'s first component.
-    #[inline]
+    #[inline(always)]
     pub fn position(&self, delta: R) -> R {
         let u = delta * self.inv_range;
         let u2 = u * u;
@@ -108,16 +110,15 @@ impl<R: Real> Lever<R> {
     }
 }
 
-impl Lever<crate::lanes::F64x4> {
-    /// The levers of four designs as lanes.
-    pub fn lanes(l: [&Lever; 4]) -> Self {
-        use crate::lanes::gather;
+impl<L: Real> Lever<L> {
+    /// The levers of four designs as lanes of kind `k`.
+    pub fn lanes<K: crate::lanes::Pack4<L = L>>(k: K, l: [&Lever; 4]) -> Self {
         Self {
-            coef: std::array::from_fn(|j| gather(l, |x| x.coef[j])),
-            d1: std::array::from_fn(|j| gather(l, |x| x.d1[j])),
-            d2: std::array::from_fn(|j| gather(l, |x| x.d2[j])),
-            range: gather(l, |x| x.range),
-            inv_range: gather(l, |x| x.inv_range),
+            coef: std::array::from_fn(|j| k.gather(l, |x| x.coef[j])),
+            d1: std::array::from_fn(|j| k.gather(l, |x| x.d1[j])),
+            d2: std::array::from_fn(|j| k.gather(l, |x| x.d2[j])),
+            range: k.gather(l, |x| x.range),
+            inv_range: k.gather(l, |x| x.inv_range),
         }
     }
 }

@@ -10,6 +10,7 @@
 //! [`Plant::new`] takes every derived quantity (areas, volumes, inertias, ratios,
 //! resistances, accumulator) from [`Sizing`]; non-derived inputs (motor constants,
 //! friction, leakage, supply limits) from [`Spec`].
+#![allow(clippy::inline_always)] // the lane kernel is compiled with AVX2 only where inlined
 #![allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x > 0)` also catches NaN, on purpose
 
 pub mod chambers;
@@ -29,7 +30,7 @@ pub use state::{Power, State, StepOut};
 pub use step::step;
 
 use crate::error::SimError;
-use crate::lanes::{F64x4, Real, gather, gather_mask};
+use crate::lanes::{Pack4, Real};
 use crate::params::Spec;
 use crate::sizing::Sizing;
 use chambers::Circuit;
@@ -257,119 +258,119 @@ impl Plant {
 
 impl<R: Real> Plant<R> {
     /// Motor angle of deflection δ (rad) by exact volume continuity (rigid fluid).
-    #[inline]
+    #[inline(always)]
     pub fn motor_angle(&self, delta: R) -> R {
         self.lever.position(delta) * self.motor_per_piston
     }
 }
 
-impl Plant<F64x4> {
-    /// The plants of four designs as lanes.
-    pub fn lanes(p: [&Plant; 4]) -> Self {
+impl<L: Real> Plant<L> {
+    /// The plants of four designs as lanes of kind `k`.
+    pub fn lanes<K: Pack4<L = L>>(k: K, p: [&Plant; 4]) -> Self {
         let e = p.map(|p| &p.electrics);
         let c = p.map(|p| &p.circuit);
         let fm = p.map(|p| &p.friction_motor);
         let fo = p.map(|p| &p.friction_output);
         Self {
-            dt: gather(p, |p| p.dt),
+            dt: k.gather(p, |p| p.dt),
             electrics: Electrics {
-                resistance: gather(e, |e| e.resistance),
-                conductance: gather(e, |e| e.conductance),
-                torque_constant: gather(e, |e| e.torque_constant),
-                back_emf: gather(e, |e| e.back_emf),
-                decay: gather(e, |e| e.decay),
-                mean_weight: gather(e, |e| e.mean_weight),
-                sq_cross: gather(e, |e| e.sq_cross),
-                sq_square: gather(e, |e| e.sq_square),
+                resistance: k.gather(e, |e| e.resistance),
+                conductance: k.gather(e, |e| e.conductance),
+                torque_constant: k.gather(e, |e| e.torque_constant),
+                back_emf: k.gather(e, |e| e.back_emf),
+                decay: k.gather(e, |e| e.decay),
+                mean_weight: k.gather(e, |e| e.mean_weight),
+                sq_cross: k.gather(e, |e| e.sq_cross),
+                sq_square: k.gather(e, |e| e.sq_square),
             },
-            current_limit: gather(p, |p| p.current_limit),
+            current_limit: k.gather(p, |p| p.current_limit),
             limits: ControlLimits {
-                speed: gather(p, |p| p.limits.speed),
-                voltage: gather(p, |p| p.limits.voltage),
+                speed: k.gather(p, |p| p.limits.speed),
+                voltage: k.gather(p, |p| p.limits.voltage),
             },
             gains: Gains {
-                kp_position: gather(p, |p| p.gains.kp_position),
-                ki_position: gather(p, |p| p.gains.ki_position),
-                kp_speed: gather(p, |p| p.gains.kp_speed),
-                ki_speed: gather(p, |p| p.gains.ki_speed),
+                kp_position: k.gather(p, |p| p.gains.kp_position),
+                ki_position: k.gather(p, |p| p.gains.ki_position),
+                kp_speed: k.gather(p, |p| p.gains.kp_speed),
+                ki_speed: k.gather(p, |p| p.gains.ki_speed),
             },
-            inertia_motor: gather(p, |p| p.inertia_motor),
-            inv_inertia_motor: gather(p, |p| p.inv_inertia_motor),
-            screw: gather(p, |p| p.screw),
+            inertia_motor: k.gather(p, |p| p.inertia_motor),
+            inv_inertia_motor: k.gather(p, |p| p.inv_inertia_motor),
+            screw: k.gather(p, |p| p.screw),
             circuit: Circuit {
-                side_volume: gather(c, |c| c.side_volume),
-                bulk_modulus: gather(c, |c| c.bulk_modulus),
-                area_input: gather(c, |c| c.area_input),
-                area_output: gather(c, |c| c.area_output),
-                channel_r: gather(c, |c| c.channel_r),
-                channel_k: gather(c, |c| c.channel_k),
-                internal_leakage: gather(c, |c| c.internal_leakage),
-                external_leakage: gather(c, |c| c.external_leakage),
+                side_volume: k.gather(c, |c| c.side_volume),
+                bulk_modulus: k.gather(c, |c| c.bulk_modulus),
+                area_input: k.gather(c, |c| c.area_input),
+                area_output: k.gather(c, |c| c.area_output),
+                channel_r: k.gather(c, |c| c.channel_r),
+                channel_k: k.gather(c, |c| c.channel_k),
+                internal_leakage: k.gather(c, |c| c.internal_leakage),
+                external_leakage: k.gather(c, |c| c.external_leakage),
             },
             accumulator: Accumulator {
-                area: gather(p, |p| p.accumulator.area),
-                spring: gather(p, |p| p.accumulator.spring),
-                pressure_per_m: gather(p, |p| p.accumulator.pressure_per_m),
-                inv_area: gather(p, |p| p.accumulator.inv_area),
+                area: k.gather(p, |p| p.accumulator.area),
+                spring: k.gather(p, |p| p.accumulator.spring),
+                pressure_per_m: k.gather(p, |p| p.accumulator.pressure_per_m),
+                inv_area: k.gather(p, |p| p.accumulator.inv_area),
             },
             friction_motor: Stribeck {
-                fs: gather(fm, |f| f.fs),
-                fc: gather(fm, |f| f.fc),
-                inv_vs: gather(fm, |f| f.inv_vs),
+                fs: k.gather(fm, |f| f.fs),
+                fc: k.gather(fm, |f| f.fc),
+                inv_vs: k.gather(fm, |f| f.inv_vs),
             },
             friction_output: Stribeck {
-                fs: gather(fo, |f| f.fs),
-                fc: gather(fo, |f| f.fc),
-                inv_vs: gather(fo, |f| f.inv_vs),
+                fs: k.gather(fo, |f| f.fs),
+                fc: k.gather(fo, |f| f.fc),
+                inv_vs: k.gather(fo, |f| f.inv_vs),
             },
-            bypass_r: gather(p, |p| p.bypass_r),
-            bypass_k: gather(p, |p| p.bypass_k),
+            bypass_r: k.gather(p, |p| p.bypass_r),
+            bypass_k: k.gather(p, |p| p.bypass_k),
             load: SurfaceLoad {
-                inertia: gather(p, |p| p.load.inertia),
-                hinge_slope: gather(p, |p| p.load.hinge_slope),
-                piston_mass: gather(p, |p| p.load.piston_mass),
+                inertia: k.gather(p, |p| p.load.inertia),
+                hinge_slope: k.gather(p, |p| p.load.hinge_slope),
+                piston_mass: k.gather(p, |p| p.load.piston_mass),
             },
-            lever: Lever::lanes(p.map(|p| &p.lever)),
-            motor_per_piston: gather(p, |p| p.motor_per_piston),
-            reduction_ratio: gather(p, |p| p.reduction_ratio),
-            omega_bound: gather(p, |p| p.omega_bound),
+            lever: Lever::lanes(k, p.map(|p| &p.lever)),
+            motor_per_piston: k.gather(p, |p| p.motor_per_piston),
+            reduction_ratio: k.gather(p, |p| p.reduction_ratio),
+            omega_bound: k.gather(p, |p| p.omega_bound),
         }
     }
 }
 
-impl State<F64x4> {
-    /// The states of four runs as lanes.
-    pub fn lanes(s: [&State; 4]) -> Self {
+impl<L: Real> State<L> {
+    /// The states of four runs as lanes of kind `k`.
+    pub fn lanes<K: Pack4<L = L>>(k: K, s: [&State; 4]) -> Self {
         Self {
-            t: gather(s, |s| s.t),
-            theta: gather(s, |s| s.theta),
-            omega: gather(s, |s| s.omega),
-            motor_stuck: gather_mask(s, |s| s.motor_stuck),
-            current: gather(s, |s| s.current),
-            p_a: gather(s, |s| s.p_a),
-            p_b: gather(s, |s| s.p_b),
-            acc_compression: gather(s, |s| s.acc_compression),
-            delta: gather(s, |s| s.delta),
-            delta_rate: gather(s, |s| s.delta_rate),
-            lever_stuck: gather_mask(s, |s| s.lever_stuck),
-            arm: gather(s, |s| s.arm),
-            arm_d: gather(s, |s| s.arm_d),
+            t: k.gather(s, |s| s.t),
+            theta: k.gather(s, |s| s.theta),
+            omega: k.gather(s, |s| s.omega),
+            motor_stuck: k.gather_mask(s, |s| s.motor_stuck),
+            current: k.gather(s, |s| s.current),
+            p_a: k.gather(s, |s| s.p_a),
+            p_b: k.gather(s, |s| s.p_b),
+            acc_compression: k.gather(s, |s| s.acc_compression),
+            delta: k.gather(s, |s| s.delta),
+            delta_rate: k.gather(s, |s| s.delta_rate),
+            lever_stuck: k.gather_mask(s, |s| s.lever_stuck),
+            arm: k.gather(s, |s| s.arm),
+            arm_d: k.gather(s, |s| s.arm_d),
             ctrl: ControllerState {
-                int_position: gather(s, |s| s.ctrl.int_position),
-                int_speed: gather(s, |s| s.ctrl.int_speed),
+                int_position: k.gather(s, |s| s.ctrl.int_position),
+                int_speed: k.gather(s, |s| s.ctrl.int_speed),
             },
             roles: Roles {
-                active: gather(s, |s| s.roles.active),
-                pistons: gather(s, |s| s.roles.pistons),
-                damped: gather_mask(s, |s| s.roles.damped),
+                active: k.gather(s, |s| s.roles.active),
+                pistons: k.gather(s, |s| s.roles.pistons),
+                damped: k.gather_mask(s, |s| s.roles.damped),
             },
         }
     }
 
     /// Lane `i` as a scalar state.
-    pub fn lane(&self, i: usize) -> State {
-        let f = |x: F64x4| x.to_array()[i];
-        let b = |m: F64x4| crate::lanes::lane_set(m, i);
+    pub fn lane<K: Pack4<L = L>>(&self, i: usize) -> State {
+        let f = |x: L| K::unpack(x)[i];
+        let b = |m: L::Mask| K::unpack_mask(m)[i];
         State {
             t: f(self.t),
             theta: f(self.theta),

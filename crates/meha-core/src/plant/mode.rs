@@ -45,7 +45,7 @@ impl Partner {
 }
 
 /// What the plant step needs of the partner, as numbers and a mask (lanes may mix modes).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Roles<R: Real = f64> {
     /// Active MEHAs driving the lever (–), [`Partner::active`].
     pub active: R,

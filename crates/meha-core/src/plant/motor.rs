@@ -1,5 +1,6 @@
 //! Motor electrics (eqs. 3-5..3-7) with an exact exponential update of the current, so the
 //! fast electrical pole (L_a/R_a ≈ 35 µs for the prototype) never limits the step size.
+#![allow(clippy::inline_always)] // the lane kernel is compiled with AVX2 only where inlined
 
 use crate::lanes::Real;
 
@@ -64,7 +65,7 @@ impl<R: Real> Electrics<R> {
     /// Advance the current over one step with applied voltage `v` at motor speed `omega`,
     /// exactly solving L dI/dt = V − R I − K_m ω (eq. 3-5), then enforce the controller's
     /// current limit |I| ≤ `limit` (sec. 3.3) by lowering the applied voltage.
-    #[inline]
+    #[inline(always)]
     pub fn step(&self, i0: R, v: R, omega: R, limit: R) -> ElectricStep<R> {
         let emf = self.back_emf * omega; // eq. 3-7
         let i_ss_free = (v - emf) * self.conductance;
@@ -73,7 +74,7 @@ impl<R: Real> Electrics<R> {
         let (i1, i_ss, v) = if R::any(limited) {
             // At the limit: the end current is ±I_max, and the held voltage that reaches it.
             let i1_lim = limit.copysign(i1_free);
-            let i_ss_lim = (i1_lim - i0 * self.decay) / (R::splat(1.0) - self.decay);
+            let i_ss_lim = (i1_lim - i0 * self.decay) / (i0.lit(1.0) - self.decay);
             let v_lim = self.resistance * i_ss_lim + emf;
             (
                 R::select(limited, i1_lim, i1_free),
@@ -86,7 +87,7 @@ impl<R: Real> Electrics<R> {
         let a = i0 - i_ss;
         let mean = i_ss + a * self.mean_weight;
         let mean_square =
-            i_ss * i_ss + R::splat(2.0) * i_ss * a * self.sq_cross + a * a * self.sq_square;
+            i_ss * i_ss + i0.lit(2.0) * i_ss * a * self.sq_cross + a * a * self.sq_square;
         ElectricStep {
             current: i1,
             mean_current: mean,

@@ -4,6 +4,7 @@
 //! the fluid needed to hold it there, ΔV = (P_ac − P) V/B, is taken from the accumulator,
 //! whose spring compression (and so its pressure P_ac = k_ac x_ac / A_ac) falls accordingly.
 //! External leakage (eq. 3-54) flows the other way and compresses the spring.
+#![allow(clippy::inline_always)] // the lane kernel is compiled with AVX2 only where inlined
 
 use crate::lanes::Real;
 
@@ -34,18 +35,18 @@ impl Accumulator {
 
 impl<R: Real> Accumulator<R> {
     /// Pressure at spring compression `x` (m), eq. 3-36: k_ac x / A_ac.
-    #[inline]
+    #[inline(always)]
     pub fn pressure(&self, x: R) -> R {
         self.pressure_per_m * x
     }
 
     /// Apply the check valve of one side: if `p` (Pa) is below `p_acc`, lift it to `p_acc`
     /// and return the refeed volume (m³) for a side of volume `v` (m³) and bulk modulus `b`.
-    #[inline]
+    #[inline(always)]
     pub fn check_valve(p: &mut R, p_acc: R, v: R, b: R) -> R {
         let open = p.lt(p_acc);
         let dv = (p_acc - *p) * v / b;
         *p = R::select(open, p_acc, *p);
-        R::select(open, dv, R::splat(0.0))
+        R::select(open, dv, p_acc.lit(0.0))
     }
 }

@@ -6,7 +6,7 @@ use crate::lanes::Real;
 
 /// State of the (first) active MEHA, the lever and the partner. SI units (`R`: `f64`, or
 /// lanes of several designs).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct State<R: Real = f64> {
     /// Time (s).
     pub t: R,
@@ -48,7 +48,7 @@ impl State {
 }
 
 /// What one step reports besides the new state (for metrics, traces and energy budgets).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepOut<R: Real = f64> {
     /// Applied motor voltage (V) and mean current over the step (A).
     pub voltage: R,

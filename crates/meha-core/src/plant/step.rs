@@ -8,6 +8,7 @@
 //! Written once for `f64` and for lanes ([`crate::lanes`]): [`advance`] is branch-free and
 //! reports the divergence checks as masks; [`step`] is the scalar step that turns the first
 //! failed check into a [`SimError::Diverged`].
+#![allow(clippy::inline_always)] // the lane kernel is compiled with AVX2 only where inlined
 
 use super::Plant;
 use super::chambers::channel_drop;
@@ -41,7 +42,7 @@ pub struct Checks<R: Real> {
 
 impl<R: Real> Checks<R> {
     /// Lanes where any check failed.
-    #[inline]
+    #[inline(always)]
     pub fn failed(&self) -> R::Mask {
         self.deflection | self.volume | self.pressure | self.speed
     }
@@ -95,9 +96,9 @@ pub fn step(p: &Plant, s: &mut State, theta_cmd: f64) -> Result<StepOut, SimErro
 pub fn advance<R: Real>(p: &Plant<R>, s: &mut State<R>, theta_cmd: R) -> (StepOut<R>, Checks<R>) {
     let dt = p.dt;
     let c = &p.circuit;
-    let zero = R::splat(0.0);
-    let half = R::splat(0.5);
-    let two = R::splat(2.0);
+    let zero = dt.lit(0.0);
+    let half = dt.lit(0.5);
+    let two = dt.lit(2.0);
     let n_act = s.roles.active;
     let n_p = s.roles.pistons;
     let damped = s.roles.damped;
@@ -194,7 +195,7 @@ pub fn advance<R: Real>(p: &Plant<R>, s: &mut State<R>, theta_cmd: R) -> (StepOu
     s.p_a = pa;
     s.p_b = pb;
     s.t = s.t + dt;
-    let bound = R::splat(PRESSURE_BOUND);
+    let bound = dt.lit(PRESSURE_BOUND);
     let bad_pressure = !(pa.lt(bound) & pb.lt(bound));
     let bad_speed = !s.omega.abs().lt(p.omega_bound);
 

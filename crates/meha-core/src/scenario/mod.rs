@@ -12,7 +12,7 @@ pub mod metrics;
 pub mod run;
 pub mod trace;
 
-pub use batch::tracking_many;
+pub use batch::{LaneKernel, tracking_many, tracking_many_with};
 pub use command::{CommandUnit, Scenario, SineStart};
 pub use metrics::Metrics;
 pub use run::{GainsChoice, Run, resolve_gains, simulate, simulate_fixed_step};
