@@ -173,10 +173,9 @@ impl OutputRef {
             if let Some(rest) = name
                 .strip_prefix(m.column())
                 .and_then(|r| r.strip_prefix('_'))
+                && let Some(i) = METRICS.iter().position(|(n, _, _)| *n == rest)
             {
-                if let Some(i) = METRICS.iter().position(|(n, _, _)| *n == rest) {
-                    return Some(OutputRef::Mode(mi, i));
-                }
+                return Some(OutputRef::Mode(mi, i));
             }
         }
         None
@@ -466,11 +465,11 @@ impl<'g> Evaluator<'g> {
         for (m, mode) in row.metrics.iter().zip(modes) {
             let Some(m) = m else { continue };
             for (name, get, _) in METRICS {
-                if let Some(v) = get(m) {
-                    if !v.is_finite() {
-                        row.reasons
-                            .push(format!("{}_{name} is not finite ({v})", mode.column()));
-                    }
+                if let Some(v) = get(m)
+                    && !v.is_finite()
+                {
+                    row.reasons
+                        .push(format!("{}_{name} is not finite ({v})", mode.column()));
                 }
             }
         }
@@ -532,15 +531,15 @@ impl<'g> Evaluator<'g> {
                 match v {
                     None => failed.push(format!("{name} is not available for a constraint")),
                     Some(v) => {
-                        if let Some(lo) = c.min {
-                            if v < lo {
-                                failed.push(format!("{name} = {} (must be >= {lo})", short(v)));
-                            }
+                        if let Some(lo) = c.min
+                            && v < lo
+                        {
+                            failed.push(format!("{name} = {} (must be >= {lo})", short(v)));
                         }
-                        if let Some(hi) = c.max {
-                            if v > hi {
-                                failed.push(format!("{name} = {} (must be <= {hi})", short(v)));
-                            }
+                        if let Some(hi) = c.max
+                            && v > hi
+                        {
+                            failed.push(format!("{name} = {} (must be <= {hi})", short(v)));
                         }
                     }
                 }

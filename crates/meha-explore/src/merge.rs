@@ -233,12 +233,12 @@ pub fn merge(dirs: &[PathBuf], out: &Path, force: bool) -> Result<Summary, Explo
         .iter()
         .filter_map(|e| Some((*e.objectives.first()?, *e.objectives.get(1)?)))
         .collect();
-    if first.objectives.len() >= 2 {
-        if let Some(svg) = output::plot::render(&plot) {
-            let p = out.join(output::PARETO_SVG);
-            std::fs::write(&p, svg).map_err(ExploreError::io(&p))?;
-            files.push(output::PARETO_SVG.to_owned());
-        }
+    if first.objectives.len() >= 2
+        && let Some(svg) = output::plot::render(&plot)
+    {
+        let p = out.join(output::PARETO_SVG);
+        std::fs::write(&p, svg).map_err(ExploreError::io(&p))?;
+        files.push(output::PARETO_SVG.to_owned());
     }
     files.push(output::SUMMARY_JSON.to_owned());
 

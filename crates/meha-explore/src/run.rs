@@ -245,22 +245,23 @@ impl Ctx<'_> {
                 if Some(i) == self.prototype {
                     out.prototype = xy().filter(|(x, y)| x.is_finite() && y.is_finite());
                 }
-                if row.status == Status::Ok && i % self.stride == 0 {
-                    if let Some((x, y)) = xy() {
-                        out.cloud.push((i, x, y));
-                    }
+                if row.status == Status::Ok
+                    && i % self.stride == 0
+                    && let Some((x, y)) = xy()
+                {
+                    out.cloud.push((i, x, y));
                 }
             }
-            if row.status == Status::Ok {
-                if let Some(obj) = row.objectives.clone() {
-                    let mut line = Vec::new();
-                    out_csv::write_row(self.grid, &row, &mut line);
-                    out.front.push(FrontEntry {
-                        index: i,
-                        objectives: obj,
-                        line,
-                    });
-                }
+            if row.status == Status::Ok
+                && let Some(obj) = row.objectives.clone()
+            {
+                let mut line = Vec::new();
+                out_csv::write_row(self.grid, &row, &mut line);
+                out.front.push(FrontEntry {
+                    index: i,
+                    objectives: obj,
+                    line,
+                });
             }
         }
         out.front = reduce_front(std::mem::take(&mut out.front), &self.maximize);
@@ -702,10 +703,10 @@ pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
         }
         pending = Some((batch, outs));
     }
-    if let Some((pb, po)) = pending.take() {
-        if absorb(pb, po)? {
-            interrupted = true;
-        }
+    if let Some((pb, po)) = pending.take()
+        && absorb(pb, po)?
+    {
+        interrupted = true;
     }
     if let Some(mut w) = designs.take() {
         w.flush().map_err(ExploreError::io(&designs_path))?;

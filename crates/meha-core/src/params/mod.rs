@@ -152,15 +152,15 @@ impl Spec {
             ("dt_s", self.simulation.dt_s),
             ("duration_s", self.simulation.duration_s),
         ] {
-            if let Some(v) = v {
-                if !(v.is_finite() && v > 0.0 && v <= 1e4) {
-                    return Err(ParamError::OutOfRange {
-                        section: "simulation",
-                        key,
-                        value: v,
-                        range: "(0, 10000]".into(),
-                    });
-                }
+            if let Some(v) = v
+                && !(v.is_finite() && v > 0.0 && v <= 1e4)
+            {
+                return Err(ParamError::OutOfRange {
+                    section: "simulation",
+                    key,
+                    value: v,
+                    range: "(0, 10000]".into(),
+                });
             }
         }
         Ok(())

@@ -717,14 +717,14 @@ impl<'r> Sim<'r> {
         let y_cmd = y_cmd_of(self.unit, self.inc, self.n_nom, self.a_cmd);
         let acc = &mut self.acc;
 
-        if let (Some(r), Some(kf)) = (self.reference.as_ref(), self.fault_k) {
-            if k >= kf {
-                let y_ref = match self.unit {
-                    CommandUnit::Deg => r.delta.to_degrees(),
-                    CommandUnit::Increments => (r.theta / self.n_nom).to_degrees(),
-                };
-                acc.fault_dev = acc.fault_dev.max((y - y_ref).abs());
-            }
+        if let (Some(r), Some(kf)) = (self.reference.as_ref(), self.fault_k)
+            && k >= kf
+        {
+            let y_ref = match self.unit {
+                CommandUnit::Deg => r.delta.to_degrees(),
+                CommandUnit::Increments => (r.theta / self.n_nom).to_degrees(),
+            };
+            acc.fault_dev = acc.fault_dev.max((y - y_ref).abs());
         }
         if k + 1 > self.w0 {
             let e = y_cmd - y;
@@ -743,17 +743,17 @@ impl<'r> Sim<'r> {
             acc.ci -= y_cmd * s1;
         }
         let mut trace = trace;
-        if k + 1 > self.w0 {
-            if let Some(tr) = trace.as_deref_mut() {
-                let e = &mut tr.energy;
-                let pw = &out.power;
-                e.electrical_j += pw.electrical * dt;
-                e.resistive_j += pw.resistive * dt;
-                e.friction_input_j += pw.friction_input * dt;
-                e.friction_output_j += pw.friction_output * dt;
-                e.throttling_j += pw.throttling * dt;
-                e.mechanical_j += pw.mechanical * dt;
-            }
+        if k + 1 > self.w0
+            && let Some(tr) = trace.as_deref_mut()
+        {
+            let e = &mut tr.energy;
+            let pw = &out.power;
+            e.electrical_j += pw.electrical * dt;
+            e.resistive_j += pw.resistive * dt;
+            e.friction_input_j += pw.friction_input * dt;
+            e.friction_output_j += pw.friction_output * dt;
+            e.throttling_j += pw.throttling * dt;
+            e.mechanical_j += pw.mechanical * dt;
         }
         if self.is_step && t >= self.step_at {
             let st = &mut self.st;
@@ -777,20 +777,20 @@ impl<'r> Sim<'r> {
             st.y_prev = ys;
             st.t_prev = t;
         }
-        if let Some(tr) = trace {
-            if (k + 1) % self.every == 0 {
-                record(
-                    tr,
-                    &self.plant,
-                    &self.s,
-                    self.unit,
-                    self.a_cmd,
-                    out.voltage,
-                    0.0,
-                    out.p_acc,
-                    self.inc,
-                );
-            }
+        if let Some(tr) = trace
+            && (k + 1).is_multiple_of(self.every)
+        {
+            record(
+                tr,
+                &self.plant,
+                &self.s,
+                self.unit,
+                self.a_cmd,
+                out.voltage,
+                0.0,
+                out.p_acc,
+                self.inc,
+            );
         }
         self.k = k + 1;
         Ok(())
