@@ -59,9 +59,23 @@ fn simulate(c: &mut Criterion) {
         .flat_map(|(s, z)| PAIR.map(|m| (s, z, m)))
         .collect();
     g.bench_function(
-        format!("spread of {} designs x 2 modes (lanes of 4)", spread.len()),
+        format!("spread of {} designs x 2 modes (lanes, auto)", spread.len()),
         |b| {
             b.iter(|| black_box(scenario::tracking_many(black_box(&jobs))));
+        },
+    );
+    g.bench_function(
+        format!(
+            "spread of {} designs x 2 modes (lanes of 4, AVX2)",
+            spread.len()
+        ),
+        |b| {
+            b.iter(|| {
+                black_box(scenario::tracking_many_with(
+                    black_box(&jobs),
+                    scenario::LaneKernel::Avx2,
+                ))
+            });
         },
     );
     g.bench_function(

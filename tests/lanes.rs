@@ -1,8 +1,8 @@
 //! Issue 6 guard: the lockstep lanes (`scenario::tracking_many`) give every job bitwise the
 //! result of the scalar `tracking`, on 1,000 random designs over the example grid's axes
 //! (and beyond them, so that infeasible and diverging designs exercise the error paths), with
-//! both lane implementations: the portable one and the AVX2 one chosen at run time (on a CPU
-//! without AVX2 both runs take the portable one).
+//! every lane implementation: AVX-512 (8 lanes), AVX2 (4) and portable (4), as far as the CPU
+//! has them (a kernel the CPU lacks falls back to the next one).
 //!
 //! Tolerance: none. Each lane executes the same IEEE-754 operations in the same order as the
 //! scalar step (`meha_core::lanes`), so any difference is a bug, not rounding.
@@ -82,12 +82,13 @@ proptest! {
             .collect();
         let jobs: Vec<(&Spec, &Sizing, Mode)> = sized.iter().map(|(s, z, m)| (s, z, *m)).collect();
         let auto = tracking_many_with(&jobs, LaneKernel::Auto);
+        let avx2 = tracking_many_with(&jobs, LaneKernel::Avx2);
         let portable = tracking_many_with(&jobs, LaneKernel::Portable);
         let mut errors = 0;
-        for (((spec, sizing, mode), a), p) in jobs.iter().zip(&auto).zip(&portable) {
+        for ((((spec, sizing, mode), a), x), p) in jobs.iter().zip(&auto).zip(&avx2).zip(&portable) {
             let scalar = tracking(spec, sizing, *mode);
             errors += usize::from(scalar.is_err());
-            for (kernel, b) in [("auto", a), ("portable", p)] {
+            for (kernel, b) in [("auto", a), ("avx2", x), ("portable", p)] {
                 prop_assert!(
                     same(&scalar, b),
                     "{kernel} {mode:?} lead {} gear {} piston {} lever {}:\n scalar {scalar:?}\n lanes  {b:?}",
@@ -102,9 +103,10 @@ proptest! {
 }
 
 /// A lane that fails mid-run is reported with the scalar path's error (time, state, value)
-/// and does not disturb the three lanes beside it. The failing run: the prototype at an
+/// and does not disturb the lanes beside it (one group of eight with AVX-512, two of four
+/// otherwise). The failing run: the prototype at an
 /// explicit step of 0.9 × its linear stability limit, where the nonlinear plant blows up
-/// after ≈ 0.18 s; its neighbours are designs that finish at that step.
+/// after ≈ 0.18 s; its neighbours are seven designs that finish at that step.
 #[test]
 fn a_lane_failing_mid_run_leaves_its_neighbours_alone() {
     let mut proto = Spec::prototype();
@@ -123,12 +125,12 @@ fn a_lane_failing_mid_run_leaves_its_neighbours_alone() {
             s
         })
         .filter(|s| tracking(s, &size_unchecked(s), Mode::Single).is_ok())
-        .take(3)
+        .take(7)
         .collect();
     assert_eq!(
         specs.len(),
-        3,
-        "three designs of the spread finish at {dt} s"
+        7,
+        "seven designs of the spread finish at {dt} s"
     );
     specs.insert(2, proto);
     let sizings: Vec<Sizing> = specs.iter().map(size_unchecked).collect();
@@ -137,7 +139,7 @@ fn a_lane_failing_mid_run_leaves_its_neighbours_alone() {
         .zip(&sizings)
         .map(|(s, z)| (s, z, Mode::Single))
         .collect();
-    for kernel in [LaneKernel::Auto, LaneKernel::Portable] {
+    for kernel in [LaneKernel::Auto, LaneKernel::Avx2, LaneKernel::Portable] {
         let batched = tracking_many_with(&jobs, kernel);
         match &batched[2] {
             Err(SimError::Diverged { t, .. }) => assert!(*t > 0.1, "fails mid-run, at {t} s"),
@@ -146,6 +148,6 @@ fn a_lane_failing_mid_run_leaves_its_neighbours_alone() {
         for ((spec, sizing, mode), b) in jobs.iter().zip(&batched) {
             assert!(same(&tracking(spec, sizing, *mode), b), "{kernel:?} {b:?}");
         }
-        assert_eq!(batched.iter().filter(|r| r.is_ok()).count(), 3);
+        assert_eq!(batched.iter().filter(|r| r.is_ok()).count(), 7);
     }
 }

@@ -206,28 +206,55 @@ pub fn lane_set(m: F64x4, i: usize) -> bool {
     m.to_bitmask() >> i & 1 == 1
 }
 
-/// A kind of four-lane vector: how to pack four values into lanes and unpack them (a kind
-/// may carry the proof that the CPU supports its instructions).
-pub trait Pack4: Copy {
+/// Most lanes of any kind (–).
+pub const MAX_LANES: usize = 8;
+
+/// A kind of lane vector: how many lanes, how to pack values into lanes and unpack them (a
+/// kind may carry the proof that the CPU supports its instructions). Slices have `N` items.
+pub trait Pack: Copy {
+    /// Lanes (–), at most [`MAX_LANES`].
+    const N: usize;
     /// The lane type.
     type L: Real;
-    /// Four values as lanes.
-    fn pack(self, a: [f64; 4]) -> Self::L;
-    /// Four booleans as a mask.
-    fn pack_mask(self, a: [bool; 4]) -> <Self::L as Real>::Mask;
-    /// The lanes as values.
-    fn unpack(v: Self::L) -> [f64; 4];
-    /// The mask as booleans.
-    fn unpack_mask(m: <Self::L as Real>::Mask) -> [bool; 4];
-    /// Build lanes from four values taken from four items by `f`.
+    /// `N` values as lanes.
+    fn pack(self, a: &[f64]) -> Self::L;
+    /// `N` booleans as a mask.
+    fn pack_mask(self, a: &[bool]) -> <Self::L as Real>::Mask;
+    /// The lanes into `out` (`N` values).
+    fn unpack(v: Self::L, out: &mut [f64]);
+    /// The mask into `out` (`N` booleans).
+    fn unpack_mask(m: <Self::L as Real>::Mask, out: &mut [bool]);
+    /// Lanes of the values `f` takes from `N` items.
     #[inline]
-    fn gather<T>(self, items: [&T; 4], f: impl Fn(&T) -> f64) -> Self::L {
-        self.pack(items.map(f))
+    fn gather<T>(self, items: &[&T], f: impl Fn(&T) -> f64) -> Self::L {
+        let mut buf = [0.0; MAX_LANES];
+        for (b, x) in buf.iter_mut().zip(items) {
+            *b = f(x);
+        }
+        self.pack(&buf[..Self::N])
     }
-    /// A mask from four booleans taken from four items by `f`.
+    /// A mask of the booleans `f` takes from `N` items.
     #[inline]
-    fn gather_mask<T>(self, items: [&T; 4], f: impl Fn(&T) -> bool) -> <Self::L as Real>::Mask {
-        self.pack_mask(items.map(f))
+    fn gather_mask<T>(self, items: &[&T], f: impl Fn(&T) -> bool) -> <Self::L as Real>::Mask {
+        let mut buf = [false; MAX_LANES];
+        for (b, x) in buf.iter_mut().zip(items) {
+            *b = f(x);
+        }
+        self.pack_mask(&buf[..Self::N])
+    }
+    /// Lane `i` of `v`.
+    #[inline]
+    fn lane(v: Self::L, i: usize) -> f64 {
+        let mut buf = [0.0; MAX_LANES];
+        Self::unpack(v, &mut buf[..Self::N]);
+        buf[i]
+    }
+    /// Lane `i` of `m`.
+    #[inline]
+    fn lane_mask(m: <Self::L as Real>::Mask, i: usize) -> bool {
+        let mut buf = [false; MAX_LANES];
+        Self::unpack_mask(m, &mut buf[..Self::N]);
+        buf[i]
     }
 }
 
@@ -235,40 +262,34 @@ pub trait Pack4: Copy {
 #[derive(Debug, Clone, Copy)]
 pub struct Portable;
 
-impl Pack4 for Portable {
+impl Pack for Portable {
+    const N: usize = 4;
     type L = F64x4;
     #[inline]
-    fn pack(self, a: [f64; 4]) -> F64x4 {
-        F64x4::from(a)
+    fn pack(self, a: &[f64]) -> F64x4 {
+        F64x4::from([a[0], a[1], a[2], a[3]])
     }
     #[inline]
-    fn pack_mask(self, a: [bool; 4]) -> F64x4 {
-        F64x4::from_bits(wide::u64x4::from(a.map(|x| if x { u64::MAX } else { 0 })))
+    fn pack_mask(self, a: &[bool]) -> F64x4 {
+        let m = |x: bool| if x { u64::MAX } else { 0 };
+        F64x4::from_bits(wide::u64x4::from([m(a[0]), m(a[1]), m(a[2]), m(a[3])]))
     }
     #[inline]
-    fn unpack(v: F64x4) -> [f64; 4] {
-        v.to_array()
+    fn unpack(v: F64x4, out: &mut [f64]) {
+        out.copy_from_slice(&v.to_array());
     }
     #[inline]
-    fn unpack_mask(m: F64x4) -> [bool; 4] {
-        std::array::from_fn(|i| lane_set(m, i))
+    fn unpack_mask(m: F64x4, out: &mut [bool]) {
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = lane_set(m, i);
+        }
     }
-}
-
-/// Build lanes from four values taken from four items by `f`.
-#[inline]
-pub fn gather<T>(items: [&T; 4], f: impl Fn(&T) -> f64) -> F64x4 {
-    Portable.gather(items, f)
-}
-
-/// A mask from four booleans taken from four items by `f`.
-#[inline]
-pub fn gather_mask<T>(items: [&T; 4], f: impl Fn(&T) -> bool) -> F64x4 {
-    Portable.gather_mask(items, f)
 }
 
 #[cfg(target_arch = "x86_64")]
 pub use avx::{Avx2, Avx4, AvxMask};
+#[cfg(target_arch = "x86_64")]
+pub use avx512::{Avx8, Avx8Mask, Avx512};
 
 /// Four lanes in one AVX register, through `pulp`'s safe intrinsics: a value carries the
 /// `pulp::x86::V3` token, the proof (checked once at run time) that the CPU has AVX2 and FMA.
@@ -276,7 +297,7 @@ pub use avx::{Avx2, Avx4, AvxMask};
 /// can only reach AVX through a run-time choice like this one (`scenario::batch`).
 #[cfg(target_arch = "x86_64")]
 mod avx {
-    use super::{Pack4, Real};
+    use super::{Pack, Real};
     use core::arch::x86_64::{__m256d, _CMP_GE_OQ, _CMP_GT_OQ, _CMP_LE_OQ, _CMP_LT_OQ};
     use pulp::bytemuck::cast;
     use pulp::x86::V3;
@@ -455,29 +476,261 @@ mod avx {
         }
     }
 
-    impl Pack4 for Avx2 {
+    impl Pack for Avx2 {
+        const N: usize = 4;
         type L = Avx4;
         #[inline(always)]
-        fn pack(self, a: [f64; 4]) -> Avx4 {
+        fn pack(self, a: &[f64]) -> Avx4 {
             Avx4 {
-                v: cast::<[f64; 4], __m256d>(a),
+                v: cast::<[f64; 4], __m256d>([a[0], a[1], a[2], a[3]]),
                 s: self.0,
             }
         }
         #[inline(always)]
-        fn pack_mask(self, a: [bool; 4]) -> AvxMask {
+        fn pack_mask(self, a: &[bool]) -> AvxMask {
+            let m = |x: bool| if x { u64::MAX } else { 0 };
             AvxMask {
-                m: cast::<[u64; 4], __m256d>(a.map(|x| if x { u64::MAX } else { 0 })),
+                m: cast::<[u64; 4], __m256d>([m(a[0]), m(a[1]), m(a[2]), m(a[3])]),
                 s: self.0,
             }
         }
         #[inline(always)]
-        fn unpack(v: Avx4) -> [f64; 4] {
-            cast::<__m256d, [f64; 4]>(v.v)
+        fn unpack(v: Avx4, out: &mut [f64]) {
+            out.copy_from_slice(&cast::<__m256d, [f64; 4]>(v.v));
         }
         #[inline(always)]
-        fn unpack_mask(m: AvxMask) -> [bool; 4] {
-            cast::<__m256d, [u64; 4]>(m.m).map(|x| x != 0)
+        fn unpack_mask(m: AvxMask, out: &mut [bool]) {
+            for (o, x) in out.iter_mut().zip(cast::<__m256d, [u64; 4]>(m.m)) {
+                *o = x != 0;
+            }
+        }
+    }
+}
+
+/// Eight lanes in one AVX-512 register, through `pulp`'s safe intrinsics (the value carries
+/// the `pulp::x86::V4` token: AVX-512 F/BW/CD/DQ/VL, checked once at run time). Masks are
+/// AVX-512 mask registers.
+#[cfg(target_arch = "x86_64")]
+mod avx512 {
+    use super::{Pack, Real};
+    use core::arch::x86_64::{__m512d, __mmask8, _CMP_GE_OQ, _CMP_GT_OQ, _CMP_LE_OQ, _CMP_LT_OQ};
+    use pulp::bytemuck::cast;
+    use pulp::x86::V4;
+    use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
+
+    /// Eight `f64` lanes in an AVX-512 register.
+    #[derive(Clone, Copy)]
+    pub struct Avx8 {
+        v: __m512d,
+        s: V4,
+    }
+
+    /// A mask of eight lanes (one bit per lane).
+    #[derive(Clone, Copy)]
+    pub struct Avx8Mask {
+        k: __mmask8,
+        s: V4,
+    }
+
+    /// The AVX-512 kind (with its CPU-support token).
+    #[derive(Debug, Clone, Copy)]
+    pub struct Avx512(pub V4);
+
+    impl Avx512 {
+        /// The AVX-512 kind if this CPU has AVX-512 F/BW/CD/DQ/VL.
+        pub fn detect() -> Option<Self> {
+            V4::try_new().map(Avx512)
+        }
+    }
+
+    impl std::fmt::Debug for Avx8 {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            cast::<__m512d, [f64; 8]>(self.v).fmt(f)
+        }
+    }
+    impl PartialEq for Avx8 {
+        fn eq(&self, o: &Self) -> bool {
+            cast::<__m512d, [f64; 8]>(self.v) == cast::<__m512d, [f64; 8]>(o.v)
+        }
+    }
+    impl std::fmt::Debug for Avx8Mask {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            write!(f, "{:08b}", self.k)
+        }
+    }
+    impl PartialEq for Avx8Mask {
+        fn eq(&self, o: &Self) -> bool {
+            self.k == o.k
+        }
+    }
+
+    macro_rules! binop {
+        ($tr:ident, $f:ident, $intr:ident) => {
+            impl $tr for Avx8 {
+                type Output = Avx8;
+                #[inline(always)]
+                fn $f(self, o: Avx8) -> Avx8 {
+                    self.with(self.s.avx512f.$intr(self.v, o.v))
+                }
+            }
+        };
+    }
+    binop!(Add, add, _mm512_add_pd);
+    binop!(Sub, sub, _mm512_sub_pd);
+    binop!(Mul, mul, _mm512_mul_pd);
+    binop!(Div, div, _mm512_div_pd);
+
+    impl BitAnd for Avx8Mask {
+        type Output = Avx8Mask;
+        #[inline(always)]
+        fn bitand(self, o: Avx8Mask) -> Avx8Mask {
+            Avx8Mask {
+                k: self.k & o.k,
+                s: self.s,
+            }
+        }
+    }
+    impl BitOr for Avx8Mask {
+        type Output = Avx8Mask;
+        #[inline(always)]
+        fn bitor(self, o: Avx8Mask) -> Avx8Mask {
+            Avx8Mask {
+                k: self.k | o.k,
+                s: self.s,
+            }
+        }
+    }
+    impl Not for Avx8Mask {
+        type Output = Avx8Mask;
+        #[inline(always)]
+        fn not(self) -> Avx8Mask {
+            Avx8Mask {
+                k: !self.k,
+                s: self.s,
+            }
+        }
+    }
+
+    impl Avx8 {
+        #[inline(always)]
+        fn with(self, v: __m512d) -> Self {
+            Avx8 { v, s: self.s }
+        }
+        #[inline(always)]
+        fn sign_bit(self) -> __m512d {
+            self.s.avx512f._mm512_set1_pd(-0.0)
+        }
+        #[inline(always)]
+        fn mask(self, k: __mmask8) -> Avx8Mask {
+            Avx8Mask { k, s: self.s }
+        }
+    }
+
+    impl Neg for Avx8 {
+        type Output = Avx8;
+        #[inline(always)]
+        fn neg(self) -> Avx8 {
+            self.with(self.s.avx512dq._mm512_xor_pd(self.v, self.sign_bit()))
+        }
+    }
+
+    impl Real for Avx8 {
+        type Mask = Avx8Mask;
+        const LANES: usize = 8;
+        #[inline(always)]
+        fn lit(self, x: f64) -> Self {
+            self.with(self.s.avx512f._mm512_set1_pd(x))
+        }
+        #[inline(always)]
+        fn lit_mask(self, b: bool) -> Avx8Mask {
+            self.mask(if b { 0xff } else { 0 })
+        }
+        #[inline(always)]
+        fn abs(self) -> Self {
+            // Clear the sign bit, as f64::abs.
+            self.with(self.s.avx512dq._mm512_andnot_pd(self.sign_bit(), self.v))
+        }
+        #[inline(always)]
+        fn copysign(self, sign: Self) -> Self {
+            // The magnitude bits of self, the sign bit of `sign`, as f64::copysign.
+            let b = self.sign_bit();
+            let dq = self.s.avx512dq;
+            self.with(dq._mm512_or_pd(dq._mm512_andnot_pd(b, self.v), dq._mm512_and_pd(b, sign.v)))
+        }
+        #[inline(always)]
+        fn lt(self, o: Self) -> Avx8Mask {
+            self.mask(self.s.avx512f._mm512_cmp_pd_mask::<_CMP_LT_OQ>(self.v, o.v))
+        }
+        #[inline(always)]
+        fn le(self, o: Self) -> Avx8Mask {
+            self.mask(self.s.avx512f._mm512_cmp_pd_mask::<_CMP_LE_OQ>(self.v, o.v))
+        }
+        #[inline(always)]
+        fn gt(self, o: Self) -> Avx8Mask {
+            self.mask(self.s.avx512f._mm512_cmp_pd_mask::<_CMP_GT_OQ>(self.v, o.v))
+        }
+        #[inline(always)]
+        fn ge(self, o: Self) -> Avx8Mask {
+            self.mask(self.s.avx512f._mm512_cmp_pd_mask::<_CMP_GE_OQ>(self.v, o.v))
+        }
+        #[inline(always)]
+        fn select(m: Avx8Mask, a: Self, b: Self) -> Self {
+            // mask_blend takes its second operand where the mask bit is set.
+            a.with(m.s.avx512f._mm512_mask_blend_pd(m.k, b.v, a.v))
+        }
+        #[inline(always)]
+        fn any(m: Avx8Mask) -> bool {
+            m.k != 0
+        }
+        #[inline]
+        fn exp_where(m: Avx8Mask, x: Self) -> Self {
+            if m.k == 0 {
+                return x.lit(0.0);
+            }
+            let xs = cast::<__m512d, [f64; 8]>(x.v);
+            let e: [f64; 8] =
+                std::array::from_fn(|i| if m.k >> i & 1 == 1 { xs[i].exp() } else { 0.0 });
+            x.with(cast::<[f64; 8], __m512d>(e))
+        }
+        #[inline(always)]
+        fn ones(m: Avx8Mask) -> Self {
+            let one = Avx8 {
+                v: m.s.avx512f._mm512_set1_pd(1.0),
+                s: m.s,
+            };
+            Self::select(m, one, one.lit(0.0))
+        }
+    }
+
+    impl Pack for Avx512 {
+        const N: usize = 8;
+        type L = Avx8;
+        #[inline(always)]
+        fn pack(self, a: &[f64]) -> Avx8 {
+            let mut b = [0.0; 8];
+            b.copy_from_slice(a);
+            Avx8 {
+                v: cast::<[f64; 8], __m512d>(b),
+                s: self.0,
+            }
+        }
+        #[inline(always)]
+        fn pack_mask(self, a: &[bool]) -> Avx8Mask {
+            let k = a
+                .iter()
+                .enumerate()
+                .fold(0u8, |k, (i, &x)| k | (u8::from(x) << i));
+            Avx8Mask { k, s: self.0 }
+        }
+        #[inline(always)]
+        fn unpack(v: Avx8, out: &mut [f64]) {
+            out.copy_from_slice(&cast::<__m512d, [f64; 8]>(v.v));
+        }
+        #[inline(always)]
+        fn unpack_mask(m: Avx8Mask, out: &mut [bool]) {
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = m.k >> i & 1 == 1;
+            }
         }
     }
 }
@@ -532,7 +785,7 @@ mod tests {
                 );
             }
         }
-        let m = gather_mask([&1, &2, &3, &4], |x| x % 2 == 0);
+        let m = Portable.gather_mask(&[&1, &2, &3, &4], |x| x % 2 == 0);
         assert!(!lane_set(m, 0) && lane_set(m, 1) && !lane_set(m, 2) && lane_set(m, 3));
     }
 }

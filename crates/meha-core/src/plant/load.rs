@@ -111,8 +111,8 @@ impl<R: Real> Lever<R> {
 }
 
 impl<L: Real> Lever<L> {
-    /// The levers of four designs as lanes of kind `k`.
-    pub fn lanes<K: crate::lanes::Pack4<L = L>>(k: K, l: [&Lever; 4]) -> Self {
+    /// The levers of `K::N` designs as lanes of kind `k`.
+    pub fn lanes<K: crate::lanes::Pack<L = L>>(k: K, l: &[&Lever]) -> Self {
         Self {
             coef: std::array::from_fn(|j| k.gather(l, |x| x.coef[j])),
             d1: std::array::from_fn(|j| k.gather(l, |x| x.d1[j])),

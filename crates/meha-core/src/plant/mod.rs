@@ -30,7 +30,7 @@ pub use state::{Power, State, StepOut};
 pub use step::step;
 
 use crate::error::SimError;
-use crate::lanes::{Pack4, Real};
+use crate::lanes::{Pack, Real};
 use crate::params::Spec;
 use crate::sizing::Sizing;
 use chambers::Circuit;
@@ -265,23 +265,19 @@ impl<R: Real> Plant<R> {
 }
 
 impl<L: Real> Plant<L> {
-    /// The plants of four designs as lanes of kind `k`.
-    pub fn lanes<K: Pack4<L = L>>(k: K, p: [&Plant; 4]) -> Self {
-        let e = p.map(|p| &p.electrics);
-        let c = p.map(|p| &p.circuit);
-        let fm = p.map(|p| &p.friction_motor);
-        let fo = p.map(|p| &p.friction_output);
+    /// The plants of `K::N` designs as lanes of kind `k`.
+    pub fn lanes<K: Pack<L = L>>(k: K, p: &[&Plant]) -> Self {
         Self {
             dt: k.gather(p, |p| p.dt),
             electrics: Electrics {
-                resistance: k.gather(e, |e| e.resistance),
-                conductance: k.gather(e, |e| e.conductance),
-                torque_constant: k.gather(e, |e| e.torque_constant),
-                back_emf: k.gather(e, |e| e.back_emf),
-                decay: k.gather(e, |e| e.decay),
-                mean_weight: k.gather(e, |e| e.mean_weight),
-                sq_cross: k.gather(e, |e| e.sq_cross),
-                sq_square: k.gather(e, |e| e.sq_square),
+                resistance: k.gather(p, |p| p.electrics.resistance),
+                conductance: k.gather(p, |p| p.electrics.conductance),
+                torque_constant: k.gather(p, |p| p.electrics.torque_constant),
+                back_emf: k.gather(p, |p| p.electrics.back_emf),
+                decay: k.gather(p, |p| p.electrics.decay),
+                mean_weight: k.gather(p, |p| p.electrics.mean_weight),
+                sq_cross: k.gather(p, |p| p.electrics.sq_cross),
+                sq_square: k.gather(p, |p| p.electrics.sq_square),
             },
             current_limit: k.gather(p, |p| p.current_limit),
             limits: ControlLimits {
@@ -298,14 +294,14 @@ impl<L: Real> Plant<L> {
             inv_inertia_motor: k.gather(p, |p| p.inv_inertia_motor),
             screw: k.gather(p, |p| p.screw),
             circuit: Circuit {
-                side_volume: k.gather(c, |c| c.side_volume),
-                bulk_modulus: k.gather(c, |c| c.bulk_modulus),
-                area_input: k.gather(c, |c| c.area_input),
-                area_output: k.gather(c, |c| c.area_output),
-                channel_r: k.gather(c, |c| c.channel_r),
-                channel_k: k.gather(c, |c| c.channel_k),
-                internal_leakage: k.gather(c, |c| c.internal_leakage),
-                external_leakage: k.gather(c, |c| c.external_leakage),
+                side_volume: k.gather(p, |p| p.circuit.side_volume),
+                bulk_modulus: k.gather(p, |p| p.circuit.bulk_modulus),
+                area_input: k.gather(p, |p| p.circuit.area_input),
+                area_output: k.gather(p, |p| p.circuit.area_output),
+                channel_r: k.gather(p, |p| p.circuit.channel_r),
+                channel_k: k.gather(p, |p| p.circuit.channel_k),
+                internal_leakage: k.gather(p, |p| p.circuit.internal_leakage),
+                external_leakage: k.gather(p, |p| p.circuit.external_leakage),
             },
             accumulator: Accumulator {
                 area: k.gather(p, |p| p.accumulator.area),
@@ -314,14 +310,14 @@ impl<L: Real> Plant<L> {
                 inv_area: k.gather(p, |p| p.accumulator.inv_area),
             },
             friction_motor: Stribeck {
-                fs: k.gather(fm, |f| f.fs),
-                fc: k.gather(fm, |f| f.fc),
-                inv_vs: k.gather(fm, |f| f.inv_vs),
+                fs: k.gather(p, |p| p.friction_motor.fs),
+                fc: k.gather(p, |p| p.friction_motor.fc),
+                inv_vs: k.gather(p, |p| p.friction_motor.inv_vs),
             },
             friction_output: Stribeck {
-                fs: k.gather(fo, |f| f.fs),
-                fc: k.gather(fo, |f| f.fc),
-                inv_vs: k.gather(fo, |f| f.inv_vs),
+                fs: k.gather(p, |p| p.friction_output.fs),
+                fc: k.gather(p, |p| p.friction_output.fc),
+                inv_vs: k.gather(p, |p| p.friction_output.inv_vs),
             },
             bypass_r: k.gather(p, |p| p.bypass_r),
             bypass_k: k.gather(p, |p| p.bypass_k),
@@ -330,7 +326,7 @@ impl<L: Real> Plant<L> {
                 hinge_slope: k.gather(p, |p| p.load.hinge_slope),
                 piston_mass: k.gather(p, |p| p.load.piston_mass),
             },
-            lever: Lever::lanes(k, p.map(|p| &p.lever)),
+            lever: Lever::lanes(k, &p.iter().map(|p| &p.lever).collect::<Vec<_>>()),
             motor_per_piston: k.gather(p, |p| p.motor_per_piston),
             reduction_ratio: k.gather(p, |p| p.reduction_ratio),
             omega_bound: k.gather(p, |p| p.omega_bound),
@@ -339,8 +335,8 @@ impl<L: Real> Plant<L> {
 }
 
 impl<L: Real> State<L> {
-    /// The states of four runs as lanes of kind `k`.
-    pub fn lanes<K: Pack4<L = L>>(k: K, s: [&State; 4]) -> Self {
+    /// The states of `K::N` runs as lanes of kind `k`.
+    pub fn lanes<K: Pack<L = L>>(k: K, s: &[&State]) -> Self {
         Self {
             t: k.gather(s, |s| s.t),
             theta: k.gather(s, |s| s.theta),
@@ -368,9 +364,9 @@ impl<L: Real> State<L> {
     }
 
     /// Lane `i` as a scalar state.
-    pub fn lane<K: Pack4<L = L>>(&self, i: usize) -> State {
-        let f = |x: L| K::unpack(x)[i];
-        let b = |m: L::Mask| K::unpack_mask(m)[i];
+    pub fn lane<K: Pack<L = L>>(&self, i: usize) -> State {
+        let f = |x: L| K::lane(x, i);
+        let b = |m: L::Mask| K::lane_mask(m, i);
         State {
             t: f(self.t),
             theta: f(self.theta),

@@ -9,22 +9,20 @@ use super::metrics::Metrics;
 use super::run::{Acc, Run, Sim};
 use super::tracking_run;
 use crate::error::SimError;
-use crate::lanes::{Pack4, Portable, Real};
+use crate::lanes::{Pack, Portable, Real};
 use crate::params::{Mode, Spec};
 use crate::plant::step::{Checks, advance};
 use crate::plant::{Plant, State};
 use crate::sizing::Sizing;
 use std::collections::BTreeMap;
 
-/// Lanes per lockstep group.
-pub const LANES: usize = 4;
-
 /// [`tracking`](super::tracking) of every job `(spec, sizing, mode)`, results in job order:
 /// bitwise the results of calling `tracking` on each job, for any grouping of the jobs.
 ///
 /// Jobs whose runs have the same step schedule (step, transient step, step counts; all jobs
-/// on the default 4e-5 s step share one) are advanced four at a time in lanes; a remainder of
-/// fewer than four, and runs the lanes do not cover (faults), run one by one.
+/// on the default 4e-5 s step share one) are advanced together in lanes — eight at a time
+/// with AVX-512, four with AVX2 or the portable kernel; a remainder too small for a group,
+/// and runs the lanes do not cover (faults), run one by one.
 pub fn tracking_many(jobs: &[(&Spec, &Sizing, Mode)]) -> Vec<Result<Metrics, SimError>> {
     tracking_many_with(jobs, LaneKernel::Auto)
 }
@@ -63,14 +61,25 @@ pub fn tracking_many_with(
             }
         }
     }
+    let kernel = kernel.resolve();
     for members in groups.values() {
-        for group in members.chunks(LANES) {
-            if let Ok(idx) = <[usize; LANES]>::try_from(group) {
-                let lanes = idx.map(|j| sims[j].take().expect("each job is taken once"));
-                for (j, r) in idx.into_iter().zip(run_lanes(lanes, kernel)) {
-                    out[j] = Some(r);
-                }
+        let mut rest: &[usize] = members;
+        while rest.len() >= 4 {
+            // The widest group that is full: 8 lanes on AVX-512, else 4.
+            let width = if rest.len() >= 8 && kernel.widest() == 8 {
+                8
+            } else {
+                4
+            };
+            let (group, tail) = rest.split_at(width);
+            let lanes: Vec<Sim<'_>> = group
+                .iter()
+                .map(|&j| sims[j].take().expect("each job is taken once"))
+                .collect();
+            for (&j, r) in group.iter().zip(kernel.run(lanes)) {
+                out[j] = Some(r);
             }
+            rest = tail;
         }
     }
     for (j, sim) in sims.into_iter().enumerate() {
@@ -113,49 +122,107 @@ const DEG_PER_RAD: f64 = 180.0 / std::f64::consts::PI;
 /// Which lane implementation [`tracking_many_with`] uses. Every choice gives the same bits.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum LaneKernel {
-    /// AVX2 when the CPU has it (checked once at run time), else portable.
+    /// The widest this CPU has (checked once at run time): AVX-512 (8 lanes), AVX2 (4),
+    /// else portable.
     #[default]
     Auto,
-    /// `wide::f64x4` as compiled for the build target (SSE2 on a default x86-64 build).
+    /// AVX2 (4 lanes) if the CPU has it, else portable.
+    Avx2,
+    /// `wide::f64x4` as compiled for the build target (4 lanes; SSE2 on a default x86-64
+    /// build).
     Portable,
 }
 
-/// Four runs with the same step schedule in lockstep, on the best lanes this CPU has.
-fn run_lanes(sims: [Sim<'_>; LANES], kernel: LaneKernel) -> [Result<Metrics, SimError>; LANES] {
+/// A kernel with its CPU support resolved.
+#[derive(Clone, Copy)]
+enum Kernel {
+    Portable,
     #[cfg(target_arch = "x86_64")]
-    if kernel == LaneKernel::Auto {
-        if let Some(avx) = crate::lanes::Avx2::detect() {
-            // The whole loop compiled with AVX2 enabled (pulp's `vectorize`): one AVX register
-            // per quantity instead of two SSE2 registers.
-            return avx.0.vectorize(
-                #[inline(always)]
-                move || lockstep(avx, sims),
-            );
+    Avx2(crate::lanes::Avx2),
+    #[cfg(target_arch = "x86_64")]
+    Avx512(crate::lanes::Avx512, crate::lanes::Avx2),
+}
+
+impl LaneKernel {
+    fn resolve(self) -> Kernel {
+        #[cfg(target_arch = "x86_64")]
+        {
+            let avx2 = crate::lanes::Avx2::detect();
+            match (self, avx2) {
+                (LaneKernel::Auto, Some(a2)) => {
+                    if let Some(a512) = crate::lanes::Avx512::detect() {
+                        return Kernel::Avx512(a512, a2);
+                    }
+                    return Kernel::Avx2(a2);
+                }
+                (LaneKernel::Avx2, Some(a2)) => return Kernel::Avx2(a2),
+                _ => {}
+            }
+        }
+        let _ = self;
+        Kernel::Portable
+    }
+}
+
+impl Kernel {
+    /// Lanes of the widest group.
+    fn widest(self) -> usize {
+        match self {
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx512(..) => 8,
+            _ => 4,
         }
     }
-    let _ = kernel;
-    lockstep(Portable, sims)
+
+    /// Run `sims` (4 or, with AVX-512, 8 of them) in lockstep. The loop is compiled with the
+    /// kernel's instruction set enabled (pulp's `vectorize`), which is why everything it calls
+    /// is `#[inline(always)]`.
+    fn run(self, sims: Vec<Sim<'_>>) -> Vec<Result<Metrics, SimError>> {
+        match self {
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx512(a512, a2) => {
+                if sims.len() == 8 {
+                    a512.0.vectorize(
+                        #[inline(always)]
+                        move || lockstep(a512, sims),
+                    )
+                } else {
+                    a2.0.vectorize(
+                        #[inline(always)]
+                        move || lockstep(a2, sims),
+                    )
+                }
+            }
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx2(a2) => a2.0.vectorize(
+                #[inline(always)]
+                move || lockstep(a2, sims),
+            ),
+            Kernel::Portable => lockstep(Portable, sims),
+        }
+    }
 }
 
 /// The lockstep loop for lanes of kind `k`: `Sim::advance` for a crest-started sine in
 /// degrees, with `f64` replaced by lanes.
 #[allow(clippy::inline_always)]
 #[inline(always)]
-fn lockstep<K: Pack4>(k: K, sims: [Sim<'_>; LANES]) -> [Result<Metrics, SimError>; LANES] {
-    let r = sims.each_ref();
-    let plant = Plant::lanes(k, r.map(|s| &s.plant));
-    let plant_tr = Plant::lanes(k, r.map(|s| &s.plant_tr));
-    let init: [State; LANES] = r.map(|s| s.s);
-    let mut s = State::lanes(k, init.each_ref());
-    let amplitude = k.gather(r, |s| match s.run.scenario {
+fn lockstep<K: Pack>(k: K, sims: Vec<Sim<'_>>) -> Vec<Result<Metrics, SimError>> {
+    debug_assert_eq!(sims.len(), K::N);
+    let r: Vec<&Sim<'_>> = sims.iter().collect();
+    let plant = Plant::lanes(k, &r.iter().map(|s| &s.plant).collect::<Vec<_>>());
+    let plant_tr = Plant::lanes(k, &r.iter().map(|s| &s.plant_tr).collect::<Vec<_>>());
+    let init: Vec<State> = r.iter().map(|s| s.s).collect();
+    let mut s = State::lanes(k, &init.iter().collect::<Vec<_>>());
+    let amplitude = k.gather(&r, |s| match s.run.scenario {
         Scenario::Sine { amplitude, .. } => amplitude,
         _ => 0.0,
     });
-    let (rot_c, rot_s) = (k.gather(r, |s| s.rot_c), k.gather(r, |s| s.rot_s));
-    let (tr_c, tr_s) = (k.gather(r, |s| s.rot_tr.0), k.gather(r, |s| s.rot_tr.1));
-    let dt = k.gather(r, |s| s.dt);
-    let (mut ec, mut es) = (k.gather(r, |s| s.ec), k.gather(r, |s| s.es));
-    let mut theta_cmd = k.gather(r, |s| s.theta_cmd);
+    let (rot_c, rot_s) = (k.gather(&r, |s| s.rot_c), k.gather(&r, |s| s.rot_s));
+    let (tr_c, tr_s) = (k.gather(&r, |s| s.rot_tr.0), k.gather(&r, |s| s.rot_tr.1));
+    let dt = k.gather(&r, |s| s.dt);
+    let (mut ec, mut es) = (k.gather(&r, |s| s.ec), k.gather(&r, |s| s.es));
+    let mut theta_cmd = k.gather(&r, |s| s.theta_cmd);
     let (n_tr, n_steps, w0) = (sims[0].n_tr, sims[0].n_steps, sims[0].w0);
     let rad = dt.lit(RAD_PER_DEG);
     let deg = dt.lit(DEG_PER_RAD);
@@ -165,7 +232,7 @@ fn lockstep<K: Pack4>(k: K, sims: [Sim<'_>; LANES]) -> [Result<Metrics, SimError
     let mut p_max = dt.lit(f64::NEG_INFINITY);
     let mut p_min = dt.lit(f64::INFINITY);
     let (mut energy, mut yr, mut yi, mut cr, mut ci) = (zero, zero, zero, zero, zero);
-    let mut errors: [Option<SimError>; LANES] = Default::default();
+    let mut errors: Vec<Option<SimError>> = vec![None; K::N];
     let mut alive = dt.lit_mask(true);
 
     for k_step in 0..n_steps {
@@ -209,74 +276,67 @@ fn lockstep<K: Pack4>(k: K, sims: [Sim<'_>; LANES]) -> [Result<Metrics, SimError
         }
     }
 
-    let lane = |v: K::L, i: usize| K::unpack(v)[i];
-    let mut sims = sims.map(Some);
-    std::array::from_fn(|i| {
-        if let Some(e) = errors[i].take() {
-            return Err(e);
-        }
-        let mut sim = sims[i].take().expect("each lane is finished once");
-        sim.acc = Acc {
-            n: n_steps - w0,
-            sum_e2: lane(sum_e2, i),
-            max_e: lane(max_e, i),
-            peak_i: lane(peak_i, i),
-            peak_v: lane(peak_v, i),
-            sat: lane(sat, i) as usize,
-            p_max: lane(p_max, i),
-            p_min: lane(p_min, i),
-            energy: lane(energy, i),
-            yr: lane(yr, i),
-            yi: lane(yi, i),
-            cr: lane(cr, i),
-            ci: lane(ci, i),
-            ..Acc::new()
-        };
-        sim.s = s.lane::<K>(i);
-        sim.k = n_steps;
-        Ok(sim.finish())
-    })
+    let lane = |v: K::L, i: usize| K::lane(v, i);
+    sims.into_iter()
+        .zip(errors)
+        .enumerate()
+        .map(|(i, (mut sim, error))| {
+            if let Some(e) = error {
+                return Err(e);
+            }
+            sim.acc = Acc {
+                n: n_steps - w0,
+                sum_e2: lane(sum_e2, i),
+                max_e: lane(max_e, i),
+                peak_i: lane(peak_i, i),
+                peak_v: lane(peak_v, i),
+                sat: lane(sat, i) as usize,
+                p_max: lane(p_max, i),
+                p_min: lane(p_min, i),
+                energy: lane(energy, i),
+                yr: lane(yr, i),
+                yi: lane(yi, i),
+                cr: lane(cr, i),
+                ci: lane(ci, i),
+                ..Acc::new()
+            };
+            sim.s = s.lane::<K>(i);
+            sim.k = n_steps;
+            Ok(sim.finish())
+        })
+        .collect()
 }
 
 /// Record the scalar step's error for each lane in `failed` and restart those lanes from
 /// their initial state, so that they keep computing finite values (ignored) while the others
 /// finish.
 #[cold]
-fn record_failures<K: Pack4>(
+fn record_failures<K: Pack>(
     k: K,
     failed: <K::L as Real>::Mask,
     checks: &Checks<K::L>,
     t0: K::L,
     s: &mut State<K::L>,
-    init: &[State; LANES],
-    errors: &mut [Option<SimError>; LANES],
+    init: &[State],
+    errors: &mut [Option<SimError>],
 ) {
-    let mut states: [State; LANES] = std::array::from_fn(|i| s.lane::<K>(i));
-    let failed = K::unpack_mask(failed);
-    let (deflection, volume) = (
-        K::unpack_mask(checks.deflection),
-        K::unpack_mask(checks.volume),
-    );
-    let (pressure, speed) = (
-        K::unpack_mask(checks.pressure),
-        K::unpack_mask(checks.speed),
-    );
-    let (va, vb, t0) = (K::unpack(checks.va), K::unpack(checks.vb), K::unpack(t0));
-    for i in 0..LANES {
-        if !failed[i] {
+    let mut states: Vec<State> = (0..K::N).map(|i| s.lane::<K>(i)).collect();
+    for (i, state) in states.iter_mut().enumerate() {
+        if !K::lane_mask(failed, i) {
             continue;
         }
         let c = Checks::<f64> {
-            deflection: deflection[i],
-            volume: volume[i],
-            va: va[i],
-            vb: vb[i],
-            pressure: pressure[i],
-            speed: speed[i],
+            deflection: K::lane_mask(checks.deflection, i),
+            volume: K::lane_mask(checks.volume, i),
+            va: K::lane(checks.va, i),
+            vb: K::lane(checks.vb, i),
+            pressure: K::lane_mask(checks.pressure, i),
+            speed: K::lane_mask(checks.speed, i),
         };
-        errors[i] = c.error(t0[i], &states[i]);
-        states[i] = init[i];
-        states[i].t = t0[i];
+        let t = K::lane(t0, i);
+        errors[i] = c.error(t, state);
+        *state = init[i];
+        state.t = t;
     }
-    *s = State::lanes(k, states.each_ref());
+    *s = State::lanes(k, &states.iter().collect::<Vec<_>>());
 }
