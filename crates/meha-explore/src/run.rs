@@ -655,58 +655,81 @@ pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
             .write(dir)?;
             Ok(done < batch.len())
         };
-    // Batch b is evaluated while batch b − 1 is written (rayon::join: the writer holds one
-    // worker only as long as it writes), so no core waits for the disk.
-    let mut pending: Option<(&[Range<u64>], BatchOut)> = None;
-    for (b, batch) in all.chunks(batch_chunks).enumerate() {
-        if opts
-            .cancel
-            .as_ref()
-            .is_some_and(|c| c.load(Ordering::SeqCst))
-            || opts.stop_after_batches.is_some_and(|n| b as u64 >= n)
-        {
+    // Chunks are evaluated by the pool in a sliding window, in any order, and absorbed here in
+    // index order a batch at a time (write + checkpoint): no core waits at a batch boundary
+    // for the last chunk of the batch or for the disk. At most about one batch of finished
+    // chunks is held (the window), whatever the grid size.
+    let todo: &[Range<u64>] = match opts.stop_after_batches {
+        Some(n) if (n as usize).saturating_mul(batch_chunks) < all.len() => {
             interrupted = true;
-            break;
+            &all[..n as usize * batch_chunks]
         }
-        // A chunk not started when Ctrl-C arrives is skipped; only the prefix of finished
-        // chunks is kept, so the files stay a prefix of the full ones (at a chunk boundary).
-        let cancelled = || {
-            opts.cancel
+        _ => &all,
+    };
+    // Set when the run stops early (I/O error, Ctrl-C): the chunks still queued return at once.
+    let stop = AtomicBool::new(false);
+    let cancelled = || {
+        stop.load(Ordering::SeqCst)
+            || opts
+                .cancel
                 .as_ref()
                 .is_some_and(|c| c.load(Ordering::SeqCst))
+    };
+    let window = batch_chunks.max(4 * pool.current_num_threads());
+    let mut failure: Option<ExploreError> = None;
+    pool.in_place_scope(|scope| {
+        let (tx, rx) = std::sync::mpsc::channel::<(usize, Option<ChunkOut>)>();
+        let spawn = |i: usize| {
+            let tx = tx.clone();
+            let (ctx, bar, c) = (&ctx, &bar, todo[i].clone());
+            scope.spawn(move |_| {
+                // A chunk not started when Ctrl-C arrives is skipped; only the prefix of
+                // finished chunks is kept, so the files stay a prefix of the full ones.
+                let o = (!cancelled()).then(|| ctx.chunk(c));
+                if let (Some(b), Some(o)) = (bar, &o) {
+                    b.inc(o.counts.total());
+                }
+                let _ = tx.send((i, o));
+            });
         };
-        let previous = pending.take();
-        let (outs, cut) = pool.install(|| {
-            rayon::join(
-                || -> BatchOut {
-                    batch
-                        .par_iter()
-                        .map(|c| {
-                            if cancelled() {
-                                return None;
-                            }
-                            let o = ctx.chunk(c.clone());
-                            if let Some(b) = &bar {
-                                b.inc(o.counts.total());
-                            }
-                            Some(o)
-                        })
-                        .collect()
-                },
-                || previous.map_or(Ok(false), |(pb, po)| absorb(pb, po)),
-            )
-        });
-        if cut? {
-            // The previous batch was cut short: this one is not part of the files.
-            interrupted = true;
-            break;
+        let mut next = 0;
+        while next < todo.len() && next < window {
+            spawn(next);
+            next += 1;
         }
-        pending = Some((batch, outs));
-    }
-    if let Some((pb, po)) = pending.take()
-        && absorb(pb, po)?
-    {
-        interrupted = true;
+        let mut waiting: std::collections::BTreeMap<usize, Option<ChunkOut>> =
+            std::collections::BTreeMap::new();
+        let mut batch: BatchOut = Vec::with_capacity(batch_chunks);
+        let (mut batch_start, mut absorbed) = (0, 0);
+        'receive: while absorbed < todo.len() {
+            let Ok((i, o)) = rx.recv() else { break };
+            waiting.insert(i, o);
+            while let Some(o) = waiting.remove(&absorbed) {
+                batch.push(o);
+                absorbed += 1;
+                if next < todo.len() {
+                    spawn(next);
+                    next += 1;
+                }
+                if batch.len() == batch_chunks || absorbed == todo.len() {
+                    match absorb(&todo[batch_start..absorbed], std::mem::take(&mut batch)) {
+                        Ok(false) => batch_start = absorbed,
+                        Ok(true) => {
+                            interrupted = true;
+                            break 'receive;
+                        }
+                        Err(e) => {
+                            failure = Some(e);
+                            break 'receive;
+                        }
+                    }
+                }
+            }
+        }
+        stop.store(true, Ordering::SeqCst);
+    });
+    if let Some(e) = failure {
+        return Err(e);
     }
     if let Some(mut w) = designs.take() {
         w.flush().map_err(ExploreError::io(&designs_path))?;
