@@ -1,14 +1,17 @@
 //! One plant code for one design or for several in lockstep lanes (issue 6).
 //!
 //! The plant step (`plant::step`) is written once, generic over [`Real`]: `f64` is one
-//! design, [`F64x4`] (`wide::f64x4`, two SSE2 or one AVX register) is four designs advanced
-//! together. Every branch of the model (Karnopp stick/slip, current limit, anti-windup,
+//! design; a lane vector is several designs advanced together. Lane kinds ([`Pack`]):
+//! [`Portable`] ([`F64x4`] = `wide::f64x4`, four lanes in whatever `wide` compiles to, two SSE2
+//! registers on a default x86-64 build) and, on x86-64 CPUs that have them (checked at run
+//! time), `Avx2` (four lanes in an AVX register) and `Avx512` (eight lanes in an AVX-512
+//! register). Every branch of the model (Karnopp stick/slip, current limit, anti-windup,
 //! check valves, the damped partner) is a lane mask and a [`Real::select`], so the lanes never
 //! diverge in control flow. Every operation is an IEEE-754 lane-wise add, subtract, multiply,
 //! divide, compare, sign or select, and the one transcendental (the Stribeck `exp`) is the
 //! standard library's per lane: a lane computes **bitwise** what the scalar path computes
 //! (tested on 1,000 random designs, `tests/lanes.rs`).
-#![allow(clippy::inline_always)] // the lane kernel is compiled with AVX2 only where inlined
+#![allow(clippy::inline_always)] // the lane kernels get AVX only where they are inlined
 
 use std::fmt::Debug;
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};

@@ -1,7 +1,7 @@
 //! Chamber pressures of one side each (eqs. 3-52..3-56, with the P_B correction of 3-56),
 //! the algebraic channel drop (sec. 3.12: "a polynomial function of the flow rate") and the
 //! internal/external leakage (eqs. 3-53, 3-54).
-#![allow(clippy::inline_always)] // the lane kernel is compiled with AVX2 only where inlined
+#![allow(clippy::inline_always)] // the lane kernels get AVX only where they are inlined
 
 use crate::lanes::Real;
 

@@ -1,6 +1,6 @@
 //! The motor controller's cascade (Fig. 3-10): outer position loop on the motor angle, inner
 //! speed PI, both clamped, with conditional-integration anti-windup.
-#![allow(clippy::inline_always)] // the lane kernel is compiled with AVX2 only where inlined
+#![allow(clippy::inline_always)] // the lane kernels get AVX only where they are inlined
 
 use crate::lanes::Real;
 use serde::{Deserialize, Serialize};

@@ -8,7 +8,7 @@
 //! the driving force exactly), and breaks away when it exceeds F_s. A moving body whose
 //! velocity would change sign within a step is stopped at zero instead (friction cannot
 //! reverse motion), so the update never chatters, whatever the step.
-#![allow(clippy::inline_always)] // the lane kernel is compiled with AVX2 only where inlined
+#![allow(clippy::inline_always)] // the lane kernels get AVX only where they are inlined
 
 use crate::lanes::Real;
 

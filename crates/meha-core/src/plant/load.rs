@@ -1,6 +1,6 @@
 //! Output piston, lever and load (eqs. 3-57, 3-58, Appendix A): exact lever kinematics
 //! precomputed as a polynomial of the deflection, so the hot loop needs no sqrt/sin/cos.
-#![allow(clippy::inline_always)] // the lane kernel is compiled with AVX2 only where inlined
+#![allow(clippy::inline_always)] // the lane kernels get AVX only where they are inlined
 
 use crate::lanes::Real;
 use crate::sizing::transmission::lever_kinematics;

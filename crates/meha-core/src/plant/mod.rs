@@ -10,7 +10,7 @@
 //! [`Plant::new`] takes every derived quantity (areas, volumes, inertias, ratios,
 //! resistances, accumulator) from [`Sizing`]; non-derived inputs (motor constants,
 //! friction, leakage, supply limits) from [`Spec`].
-#![allow(clippy::inline_always)] // the lane kernel is compiled with AVX2 only where inlined
+#![allow(clippy::inline_always)] // the lane kernels get AVX only where they are inlined
 #![allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x > 0)` also catches NaN, on purpose
 
 pub mod chambers;

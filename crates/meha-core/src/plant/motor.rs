@@ -1,6 +1,6 @@
 //! Motor electrics (eqs. 3-5..3-7) with an exact exponential update of the current, so the
 //! fast electrical pole (L_a/R_a ≈ 35 µs for the prototype) never limits the step size.
-#![allow(clippy::inline_always)] // the lane kernel is compiled with AVX2 only where inlined
+#![allow(clippy::inline_always)] // the lane kernels get AVX only where they are inlined
 
 use crate::lanes::Real;
 

@@ -4,7 +4,7 @@
 //! the fluid needed to hold it there, ΔV = (P_ac − P) V/B, is taken from the accumulator,
 //! whose spring compression (and so its pressure P_ac = k_ac x_ac / A_ac) falls accordingly.
 //! External leakage (eq. 3-54) flows the other way and compresses the spring.
-#![allow(clippy::inline_always)] // the lane kernel is compiled with AVX2 only where inlined
+#![allow(clippy::inline_always)] // the lane kernels get AVX only where they are inlined
 
 use crate::lanes::Real;
 

@@ -8,7 +8,7 @@
 //! Written once for `f64` and for lanes ([`crate::lanes`]): [`advance`] is branch-free and
 //! reports the divergence checks as masks; [`step`] is the scalar step that turns the first
 //! failed check into a [`SimError::Diverged`].
-#![allow(clippy::inline_always)] // the lane kernel is compiled with AVX2 only where inlined
+#![allow(clippy::inline_always)] // the lane kernels get AVX only where they are inlined
 
 use super::Plant;
 use super::chambers::channel_drop;

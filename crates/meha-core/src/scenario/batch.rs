@@ -1,6 +1,6 @@
 //! [`tracking`](super::tracking) of many (design, mode) jobs at once: jobs whose step
-//! schedules match run in lockstep lanes of four ([`crate::lanes`], issue 6); the others
-//! one by one. Each job's result is bitwise the one `tracking` returns for it
+//! schedules match run in lockstep lanes of four or eight ([`crate::lanes`], issue 6); the
+//! others one by one. Each job's result is bitwise the one `tracking` returns for it
 //! (`tests/lanes.rs`): the lanes run the same generic plant step, the same command and the same
 //! metric accumulation, lane by lane.
 
