@@ -16,6 +16,7 @@ use crate::pareto;
 use rayon::prelude::*;
 use std::io::Write;
 use std::ops::Range;
+use std::panic::AssertUnwindSafe;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -677,16 +678,21 @@ pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
     };
     let window = batch_chunks.max(4 * pool.current_num_threads());
     let mut failure: Option<ExploreError> = None;
+    let mut panicked = None;
     pool.in_place_scope(|scope| {
-        let (tx, rx) = std::sync::mpsc::channel::<(usize, Option<ChunkOut>)>();
+        let (tx, rx) = std::sync::mpsc::channel::<(usize, std::thread::Result<Option<ChunkOut>>)>();
         let spawn = |i: usize| {
             let tx = tx.clone();
             let (ctx, bar, c) = (&ctx, &bar, todo[i].clone());
             scope.spawn(move |_| {
                 // A chunk not started when Ctrl-C arrives is skipped; only the prefix of
-                // finished chunks is kept, so the files stay a prefix of the full ones.
-                let o = (!cancelled()).then(|| ctx.chunk(c));
-                if let (Some(b), Some(o)) = (bar, &o) {
+                // finished chunks is kept, so the files stay a prefix of the full ones. A
+                // panic outside the per-design guard is handed to the receiver, which would
+                // otherwise wait for this chunk forever.
+                let o = std::panic::catch_unwind(AssertUnwindSafe(|| {
+                    (!cancelled()).then(|| ctx.chunk(c))
+                }));
+                if let (Some(b), Ok(Some(o))) = (bar, &o) {
                     b.inc(o.counts.total());
                 }
                 let _ = tx.send((i, o));
@@ -703,6 +709,13 @@ pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
         let (mut batch_start, mut absorbed) = (0, 0);
         'receive: while absorbed < todo.len() {
             let Ok((i, o)) = rx.recv() else { break };
+            let o = match o {
+                Ok(o) => o,
+                Err(payload) => {
+                    panicked = Some(payload);
+                    break 'receive;
+                }
+            };
             waiting.insert(i, o);
             while let Some(o) = waiting.remove(&absorbed) {
                 batch.push(o);
@@ -728,6 +741,9 @@ pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
         }
         stop.store(true, Ordering::SeqCst);
     });
+    if let Some(payload) = panicked {
+        std::panic::resume_unwind(payload);
+    }
     if let Some(e) = failure {
         return Err(e);
     }
