@@ -84,7 +84,7 @@ pub fn tracking_many_with(
     }
     for (j, sim) in sims.into_iter().enumerate() {
         if let Some(sim) = sim {
-            out[j] = Some(run_one(sim));
+            out[j] = Some(sim.run(None));
         }
     }
     out.into_iter()
@@ -104,14 +104,6 @@ fn lane_ready(sim: &Sim<'_>) -> bool {
                 ..
             }
         )
-}
-
-/// The scalar run, as `simulate` does it.
-fn run_one(mut sim: Sim<'_>) -> Result<Metrics, SimError> {
-    while !sim.done() {
-        sim.advance(None)?;
-    }
-    Ok(sim.finish())
 }
 
 /// `f64::to_radians`' factor.
@@ -227,11 +219,7 @@ fn lockstep<K: Pack>(k: K, sims: Vec<Sim<'_>>) -> Vec<Result<Metrics, SimError>>
     let rad = dt.lit(RAD_PER_DEG);
     let deg = dt.lit(DEG_PER_RAD);
 
-    let zero = dt.lit(0.0);
-    let (mut sum_e2, mut max_e, mut peak_i, mut peak_v, mut sat) = (zero, zero, zero, zero, zero);
-    let mut p_max = dt.lit(f64::NEG_INFINITY);
-    let mut p_min = dt.lit(f64::INFINITY);
-    let (mut energy, mut yr, mut yi, mut cr, mut ci) = (zero, zero, zero, zero, zero);
+    let mut acc = Acc::new(dt);
     let mut errors: Vec<Option<SimError>> = vec![None; K::N];
     let mut alive = dt.lit_mask(true);
 
@@ -259,24 +247,10 @@ fn lockstep<K: Pack>(k: K, sims: Vec<Sim<'_>>) -> Vec<Result<Metrics, SimError>>
         let a_cmd = amplitude * c1;
         theta_cmd = plant.motor_angle(a_cmd * rad);
         if k_step + 1 > w0 {
-            let y = s.delta * deg;
-            let e = a_cmd - y;
-            sum_e2 = sum_e2 + e * e;
-            max_e = max_e.max(e.abs());
-            peak_i = peak_i.max(s.current.abs());
-            peak_v = peak_v.max(out.voltage.abs());
-            sat = sat + K::L::ones(out.saturated);
-            p_max = p_max.max(s.p_a.max(s.p_b).max(out.partner_p_high));
-            p_min = p_min.min(s.p_a.min(s.p_b).min(out.partner_p_low));
-            energy = energy + out.power.electrical * dt;
-            yr = yr + y * c1;
-            yi = yi - y * s1;
-            cr = cr + a_cmd * c1;
-            ci = ci - a_cmd * s1;
+            acc.sample(s.delta * deg, a_cmd, c1, s1, &s, &out, dt);
         }
     }
 
-    let lane = |v: K::L, i: usize| K::lane(v, i);
     sims.into_iter()
         .zip(errors)
         .enumerate()
@@ -284,22 +258,7 @@ fn lockstep<K: Pack>(k: K, sims: Vec<Sim<'_>>) -> Vec<Result<Metrics, SimError>>
             if let Some(e) = error {
                 return Err(e);
             }
-            sim.acc = Acc {
-                n: n_steps - w0,
-                sum_e2: lane(sum_e2, i),
-                max_e: lane(max_e, i),
-                peak_i: lane(peak_i, i),
-                peak_v: lane(peak_v, i),
-                sat: lane(sat, i) as usize,
-                p_max: lane(p_max, i),
-                p_min: lane(p_min, i),
-                energy: lane(energy, i),
-                yr: lane(yr, i),
-                yi: lane(yi, i),
-                cr: lane(cr, i),
-                ci: lane(ci, i),
-                ..Acc::new()
-            };
+            sim.acc = acc.lane::<K>(i);
             sim.s = s.lane::<K>(i);
             sim.k = n_steps;
             Ok(sim.finish())

@@ -6,8 +6,9 @@ use super::command::{CommandUnit, Scenario, SineStart, interpolate};
 use super::metrics::Metrics;
 use super::trace::Trace;
 use crate::error::{ParamError, SimError};
+use crate::lanes::{Pack, Real};
 use crate::params::{GainRule, Mode, Spec};
-use crate::plant::{self, Gains, INCREMENTS_PER_REV, Partner, Plant, State, stability};
+use crate::plant::{self, Gains, INCREMENTS_PER_REV, Partner, Plant, State, StepOut, stability};
 use crate::sizing::Sizing;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -201,43 +202,99 @@ pub fn auto_gains(spec: &Spec, sizing: &Sizing, mode: Mode) -> Gains {
     make(best.1)
 }
 
-/// Online metric accumulators.
+/// Online metric accumulators of the scored window, for one run (`f64`) or for lanes of
+/// runs (`scenario::batch`): both add their samples with [`Acc::sample`].
 #[derive(Debug, Clone, Copy)]
-pub(super) struct Acc {
+pub(super) struct Acc<R: Real = f64> {
     pub(super) n: usize,
-    pub(super) sum_e2: f64,
-    pub(super) max_e: f64,
-    pub(super) peak_i: f64,
-    pub(super) peak_v: f64,
-    pub(super) sat: usize,
-    pub(super) p_max: f64,
-    pub(super) p_min: f64,
-    pub(super) energy: f64,
+    pub(super) sum_e2: R,
+    pub(super) max_e: R,
+    pub(super) peak_i: R,
+    pub(super) peak_v: R,
+    /// Steps at the voltage or current limit (–, a whole number).
+    pub(super) sat: R,
+    pub(super) p_max: R,
+    pub(super) p_min: R,
+    pub(super) energy: R,
     // Phasors Σ y e^{−iωt} of output and command.
-    pub(super) yr: f64,
-    pub(super) yi: f64,
-    pub(super) cr: f64,
-    pub(super) ci: f64,
-    pub(super) fault_dev: f64,
+    pub(super) yr: R,
+    pub(super) yi: R,
+    pub(super) cr: R,
+    pub(super) ci: R,
+    pub(super) fault_dev: R,
 }
 
-impl Acc {
-    pub(super) fn new() -> Self {
+impl<R: Real> Acc<R> {
+    /// Empty accumulators (of the lane kind of `like`).
+    pub(super) fn new(like: R) -> Self {
+        let zero = like.lit(0.0);
         Self {
             n: 0,
-            sum_e2: 0.0,
-            max_e: 0.0,
-            peak_i: 0.0,
-            peak_v: 0.0,
-            sat: 0,
-            p_max: f64::NEG_INFINITY,
-            p_min: f64::INFINITY,
-            energy: 0.0,
-            yr: 0.0,
-            yi: 0.0,
-            cr: 0.0,
-            ci: 0.0,
-            fault_dev: 0.0,
+            sum_e2: zero,
+            max_e: zero,
+            peak_i: zero,
+            peak_v: zero,
+            sat: zero,
+            p_max: like.lit(f64::NEG_INFINITY),
+            p_min: like.lit(f64::INFINITY),
+            energy: zero,
+            yr: zero,
+            yi: zero,
+            cr: zero,
+            ci: zero,
+            fault_dev: zero,
+        }
+    }
+
+    /// Add one step of the scored window: measured `y` and commanded `y_cmd` signal (deg),
+    /// the command's phasor (`c1`, `s1`) at the end of the step, the state after it, what the
+    /// step reported and its length `dt` (s).
+    #[allow(clippy::inline_always, clippy::too_many_arguments)]
+    #[inline(always)]
+    pub(super) fn sample(
+        &mut self,
+        y: R,
+        y_cmd: R,
+        c1: R,
+        s1: R,
+        s: &State<R>,
+        out: &StepOut<R>,
+        dt: R,
+    ) {
+        let e = y_cmd - y;
+        self.n += 1;
+        self.sum_e2 = self.sum_e2 + e * e;
+        self.max_e = self.max_e.max(e.abs());
+        self.peak_i = self.peak_i.max(s.current.abs());
+        self.peak_v = self.peak_v.max(out.voltage.abs());
+        self.sat = self.sat + R::ones(out.saturated);
+        self.p_max = self.p_max.max(s.p_a.max(s.p_b).max(out.partner_p_high));
+        self.p_min = self.p_min.min(s.p_a.min(s.p_b).min(out.partner_p_low));
+        self.energy = self.energy + out.power.electrical * dt;
+        self.yr = self.yr + y * c1;
+        self.yi = self.yi - y * s1;
+        self.cr = self.cr + y_cmd * c1;
+        self.ci = self.ci - y_cmd * s1;
+    }
+
+    /// Lane `i` of lane accumulators of kind `K`.
+    pub(super) fn lane<K: Pack<L = R>>(&self, i: usize) -> Acc {
+        let f = |x: R| K::lane(x, i);
+        Acc {
+            n: self.n,
+            sum_e2: f(self.sum_e2),
+            max_e: f(self.max_e),
+            peak_i: f(self.peak_i),
+            peak_v: f(self.peak_v),
+            sat: f(self.sat),
+            p_max: f(self.p_max),
+            p_min: f(self.p_min),
+            energy: f(self.energy),
+            yr: f(self.yr),
+            yi: f(self.yi),
+            cr: f(self.cr),
+            ci: f(self.ci),
+            fault_dev: f(self.fault_dev),
         }
     }
 }
@@ -285,21 +342,14 @@ pub fn simulate(
     if let Some(tr) = trace.as_deref_mut() {
         sim.start_trace(tr);
     }
-    while !sim.done() {
-        sim.advance(trace.as_deref_mut())?;
-    }
-    Ok(sim.finish())
+    sim.run(trace)
 }
 
 /// [`simulate`] without a trace and with one step size for the whole run: the transient of a
 /// crest-started sine at the window's step instead of [`TRANSIENT_DT_FACTOR`] × it. The
 /// setting before issue 6 (the benches' baseline; the transient study's reference).
 pub fn simulate_fixed_step(spec: &Spec, sizing: &Sizing, run: &Run) -> Result<Metrics, SimError> {
-    let mut sim = Sim::new(spec, sizing, run, false)?;
-    while !sim.done() {
-        sim.advance(None)?;
-    }
-    Ok(sim.finish())
+    Sim::new(spec, sizing, run, false)?.run(None)
 }
 
 /// One run in progress: the prepared plant, state, command and metric accumulators.
@@ -609,7 +659,7 @@ impl<'r> Sim<'r> {
             band: SETTLING_BAND * step_target.abs(),
             sign: if step_target < 0.0 { -1.0 } else { 1.0 },
             every: 1,
-            acc: Acc::new(),
+            acc: Acc::new(0.0),
             st: StepAcc {
                 target: step_target,
                 y_prev: 0.0,
@@ -687,6 +737,15 @@ impl<'r> Sim<'r> {
         self.k >= self.n_steps
     }
 
+    /// `advance` until `done`, then `finish` (recording into `trace` when given).
+    #[inline]
+    pub(super) fn run(mut self, mut trace: Option<&mut Trace>) -> Result<Metrics, SimError> {
+        while !self.done() {
+            self.advance(trace.as_deref_mut())?;
+        }
+        Ok(self.finish())
+    }
+
     /// One step of the plant (and the fault-free reference), the command and the metrics.
     #[inline]
     pub(super) fn advance(&mut self, trace: Option<&mut Trace>) -> Result<(), SimError> {
@@ -727,20 +786,7 @@ impl<'r> Sim<'r> {
             acc.fault_dev = acc.fault_dev.max((y - y_ref).abs());
         }
         if k + 1 > self.w0 {
-            let e = y_cmd - y;
-            acc.n += 1;
-            acc.sum_e2 += e * e;
-            acc.max_e = acc.max_e.max(e.abs());
-            acc.peak_i = acc.peak_i.max(s.current.abs());
-            acc.peak_v = acc.peak_v.max(out.voltage.abs());
-            acc.sat += usize::from(out.saturated);
-            acc.p_max = acc.p_max.max(s.p_a.max(s.p_b).max(out.partner_p_high));
-            acc.p_min = acc.p_min.min(s.p_a.min(s.p_b).min(out.partner_p_low));
-            acc.energy += out.power.electrical * dt;
-            acc.yr += y * c1;
-            acc.yi -= y * s1;
-            acc.cr += y_cmd * c1;
-            acc.ci -= y_cmd * s1;
+            acc.sample(y, y_cmd, c1, s1, s, &out, dt);
         }
         let mut trace = trace;
         if k + 1 > self.w0
@@ -805,7 +851,7 @@ impl<'r> Sim<'r> {
             max_error_deg: acc.max_e,
             peak_current_a: acc.peak_i,
             peak_voltage_v: acc.peak_v,
-            saturated_fraction: acc.sat as f64 / n,
+            saturated_fraction: acc.sat / n,
             peak_pressure_pa: acc.p_max,
             min_pressure_pa: acc.p_min,
             dt_s: dt,
