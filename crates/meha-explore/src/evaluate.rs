@@ -313,7 +313,8 @@ impl<'g> Evaluator<'g> {
     /// Evaluate the designs of `range` (within the grid), rows in index order: bitwise the
     /// rows of [`Evaluator::evaluate`] for each index. With the default simulator, the
     /// simulations of the whole range are run together by
-    /// [`meha_core::scenario::tracking_many`] (lockstep lanes of four designs, issue 6).
+    /// [`meha_core::scenario::tracking_many`] (lockstep lanes of four or eight designs,
+    /// issue 6).
     /// Never panics: a panic inside the model is caught and recorded as status `error`
     /// (a panic inside the lanes re-evaluates the range design by design, so that only the
     /// design that panics is marked).
@@ -322,19 +323,7 @@ impl<'g> Evaluator<'g> {
             .map(|i| guarded(i, self.grid.modes().len(), || self.prepare(i)))
             .collect();
         if !self.batched {
-            return stages
-                .into_iter()
-                .map(|st| match st {
-                    Stage::Done(row) => row,
-                    Stage::Simulate { row, spec, sizing } => {
-                        let modes = self.grid.modes();
-                        guarded(row.index, modes.len(), || {
-                            self.complete(row, |m| (self.simulate)(&spec, &sizing, modes[m]))
-                        })
-                        .into_row()
-                    }
-                })
-                .collect();
+            return self.one_by_one(stages);
         }
         let modes = self.grid.modes();
         let jobs: Vec<(&meha_core::Spec, &Sizing, Mode)> = stages
@@ -349,18 +338,7 @@ impl<'g> Evaluator<'g> {
         drop(jobs);
         let Ok(results) = results else {
             // Re-run one design at a time to find the one that panics.
-            return stages
-                .into_iter()
-                .map(|st| match st {
-                    Stage::Done(row) => row,
-                    Stage::Simulate { row, spec, sizing } => {
-                        guarded(row.index, modes.len(), || {
-                            self.complete(row, |m| tracking(&spec, &sizing, modes[m]))
-                        })
-                        .into_row()
-                    }
-                })
-                .collect();
+            return self.one_by_one(stages);
         };
         let mut results = results.into_iter();
         stages
@@ -374,6 +352,22 @@ impl<'g> Evaluator<'g> {
                     })
                     .into_row()
                 }
+            })
+            .collect()
+    }
+
+    /// Finish `stages` design by design with the simulator of this evaluator (`tracking`
+    /// unless another was set), each guarded against panics.
+    fn one_by_one(&self, stages: Vec<Stage>) -> Vec<Row> {
+        let modes = self.grid.modes();
+        stages
+            .into_iter()
+            .map(|st| match st {
+                Stage::Done(row) => row,
+                Stage::Simulate { row, spec, sizing } => guarded(row.index, modes.len(), || {
+                    self.complete(row, |m| (self.simulate)(&spec, &sizing, modes[m]))
+                })
+                .into_row(),
             })
             .collect()
     }
