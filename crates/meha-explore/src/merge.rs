@@ -256,14 +256,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path, force: bool) -> Result<Summary, Explo
     summary.pareto_size = front.len() as u64;
     summary.files = files;
     summary.complete = true;
-    summary.run = output::summary::RunInfo {
-        threads: None,
-        wall_time_s: wall,
-        designs_per_s: summary.counts.total() as f64 / wall,
-        simulated_designs_per_s: summary.simulated as f64 / wall,
-        simulations_per_s: (summary.simulated * summary.modes.len() as u64) as f64 / wall,
-        merged_shards: shards.len() as u64,
-    };
+    summary.run = output::summary::RunInfo::measured(&summary, None, wall, shards.len() as u64);
     summary.write(out)?;
     Ok(summary)
 }

@@ -781,14 +781,8 @@ pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
     summary.pareto_size = front.len() as u64;
     summary.complete = !interrupted;
     let wall = t0.elapsed().as_secs_f64();
-    summary.run = output::summary::RunInfo {
-        threads: Some(pool.current_num_threads()),
-        wall_time_s: wall,
-        designs_per_s: summary.counts.total() as f64 / wall,
-        simulated_designs_per_s: summary.simulated as f64 / wall,
-        simulations_per_s: (summary.simulated * summary.modes.len() as u64) as f64 / wall,
-        merged_shards: 0,
-    };
+    summary.run =
+        output::summary::RunInfo::measured(&summary, Some(pool.current_num_threads()), wall, 0);
     summary.write(dir)?;
     if !interrupted {
         let p = dir.join(CHECKPOINT_JSON);

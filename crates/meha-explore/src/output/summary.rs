@@ -104,6 +104,28 @@ pub struct RunInfo {
     pub merged_shards: u64,
 }
 
+impl RunInfo {
+    /// The figures of a run of `summary`'s designs in `wall_time_s` seconds on `threads`
+    /// threads (`None` for a merge) from `merged_shards` shards (0 for a direct run).
+    pub fn measured(
+        summary: &Summary,
+        threads: Option<usize>,
+        wall_time_s: f64,
+        merged_shards: u64,
+    ) -> RunInfo {
+        let simulated = summary.simulated as f64;
+        RunInfo {
+            threads,
+            wall_time_s,
+            designs_per_s: summary.counts.total() as f64 / wall_time_s,
+            simulated_designs_per_s: simulated / wall_time_s,
+            simulations_per_s: (summary.simulated * summary.modes.len() as u64) as f64
+                / wall_time_s,
+            merged_shards,
+        }
+    }
+}
+
 /// The content of `summary.json`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
