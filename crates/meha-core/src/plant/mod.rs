@@ -118,6 +118,7 @@ impl Plant {
             }));
         }
         let inv_vs = 1.0 / d.stribeck_velocity_m_per_s;
+        let inertia_motor = Self::motor_dof_inertia(spec, sizing);
         let input = Stribeck {
             fs: d.input_static_friction_n,
             fc: d.input_kinetic_friction_n,
@@ -138,15 +139,8 @@ impl Plant {
                 voltage: spec.limits.supply_voltage_v,
             },
             gains,
-            inertia_motor: m.inertia_kg_m2
-                + sizing.inertia_gear_train_kg_m2
-                + sizing.inertia_ballscrew_kg_m2
-                + sizing.inertia_input_pistons_kg_m2,
-            inv_inertia_motor: 1.0
-                / (m.inertia_kg_m2
-                    + sizing.inertia_gear_train_kg_m2
-                    + sizing.inertia_ballscrew_kg_m2
-                    + sizing.inertia_input_pistons_kg_m2),
+            inertia_motor,
+            inv_inertia_motor: 1.0 / inertia_motor,
             screw,
             circuit: Circuit {
                 side_volume: sizing.side_volume_m3,
@@ -191,11 +185,15 @@ impl Plant {
         let n = sizing.reduction_ratio_nominal;
         let lever_j = sizing.load_inertia_kg_m2
             + partner.pistons() * sizing.output_piston_mass_kg * sizing.lever_m * sizing.lever_m;
+        Self::motor_dof_inertia(spec, sizing) + lever_j / partner.active() / (n * n)
+    }
+
+    /// Inertia of the motor DOF: J_m + J_g + J_b + J_ip (kg·m²), eqs. 3-8, 3-40..3-42.
+    fn motor_dof_inertia(spec: &Spec, sizing: &Sizing) -> f64 {
         spec.motor.inertia_kg_m2
             + sizing.inertia_gear_train_kg_m2
             + sizing.inertia_ballscrew_kg_m2
             + sizing.inertia_input_pistons_kg_m2
-            + lever_j / partner.active() / (n * n)
     }
 
     /// Deflection of motor angle θ (rad): the inverse of [`Plant::motor_angle`] (Newton).
