@@ -280,6 +280,7 @@ pub fn merge_with(
         let r = crate::report::write(out, opts)?;
         summary.run.report_s = r.seconds;
         summary.run.front_analysis_s = r.front_analysis_s;
+        summary.run.bode_s = r.bode_s;
         summary.write(out)?;
     }
     Ok(summary)

@@ -849,6 +849,7 @@ pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
         )?;
         summary.run.report_s = r.seconds;
         summary.run.front_analysis_s = r.front_analysis_s;
+        summary.run.bode_s = r.bode_s;
         summary.write(dir)?;
     }
     if !interrupted {

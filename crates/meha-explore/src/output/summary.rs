@@ -106,9 +106,12 @@ pub struct RunInfo {
     /// not included in `wall_time_s`.
     #[serde(default)]
     pub report_s: f64,
-    /// Of which the traces and sensitivities of the front designs (s).
+    /// Of which the analysis of the front designs: traces, sensitivities and Bode plots (s).
     #[serde(default)]
     pub front_analysis_s: f64,
+    /// Of which, within the front analysis, the frequency responses of the Bode plots (s).
+    #[serde(default)]
+    pub bode_s: f64,
 }
 
 impl RunInfo {
@@ -131,6 +134,7 @@ impl RunInfo {
             merged_shards,
             report_s: 0.0,
             front_analysis_s: 0.0,
+            bode_s: 0.0,
         }
     }
 }
@@ -228,6 +232,7 @@ impl Summary {
             &mut s.run.simulations_per_s,
             &mut s.run.report_s,
             &mut s.run.front_analysis_s,
+            &mut s.run.bode_s,
         ] {
             if !v.is_finite() {
                 *v = 0.0;

@@ -15,16 +15,12 @@ pub fn warnings(model: &Model<'_>) -> Vec<String> {
     if n == 0 {
         return Vec::new();
     }
-    for axis in model.grid.axes() {
-        if axis.values.len() < 2 {
+    for (a, axis) in model.grid.axes().iter().enumerate() {
+        // A grid's smallest and largest axis values; a search's variable bounds.
+        let (lo, hi) = model.grid.bounds(a);
+        if lo.total_cmp(&hi).is_ge() {
             continue;
         }
-        let lo = axis.values.iter().copied().fold(f64::INFINITY, f64::min);
-        let hi = axis
-            .values
-            .iter()
-            .copied()
-            .fold(f64::NEG_INFINITY, f64::max);
         let d = display(axis.key);
         for (end, bound, side, word) in [
             ("lowest", lo, "−1 %", "below"),

@@ -1,6 +1,6 @@
 //! What the page shows for one front design when it is clicked: its variables, objectives
 //! and metrics, a sizing summary, the metrics per mode, the limits its neighbours run into,
-//! and its tracking traces — as JSON the page's script renders.
+//! its tracking traces and its Bode plot — as JSON the page's script renders.
 
 use super::Model;
 use crate::outputs::{METRICS, SIZING_OUTPUTS};
@@ -94,7 +94,7 @@ pub fn front_json(model: &Model<'_>) -> Vec<Value> {
                 "modes": {"head": head, "rows": mode_rows},
                 "blocked": d.map(|d| d.blocked.clone()),
                 "traces": d.map(|d| d.traces.iter().map(trace_json).collect::<Vec<_>>()),
-                "bode": Value::Null,
+                "bode": k.and_then(|k| model.bode.get(k)).map(super::bode::to_json),
             })
         })
         .collect()

@@ -6,9 +6,9 @@
 
 use super::front::Details;
 use super::scan::{FailKind, Scan};
+use super::space::Space;
 use super::table::Table;
 use crate::evaluate::Row;
-use crate::grid::Grid;
 pub use crate::units::thousands;
 use crate::units::{Display, display, sig};
 use serde_json::{Value, json};
@@ -70,7 +70,7 @@ fn hover_lines(items: &[(Display, usize)]) -> String {
 /// The columns a front point's hover and the front table show: index, axes, objectives,
 /// then the key metrics and any later-added columns (bandwidths, tracking margin) the file
 /// has.
-pub fn front_columns(grid: &Grid, table: &Table) -> Vec<String> {
+pub fn front_columns(grid: &Space<'_>, table: &Table) -> Vec<String> {
     let mut cols: Vec<String> = grid.axes().iter().map(|a| a.key.to_owned()).collect();
     for o in grid.objectives() {
         if !cols.contains(&o.name) {
@@ -105,7 +105,7 @@ pub fn front_columns(grid: &Grid, table: &Table) -> Vec<String> {
 
 /// The front in objective space over the density of the `ok` designs.
 pub fn front(
-    grid: &Grid,
+    grid: &Space<'_>,
     table: &Table,
     scan: Option<&Scan>,
     prototype: Option<&Row>,
@@ -295,7 +295,7 @@ pub fn front(
 
 /// Parallel coordinates of the variables and objectives: a sample of the `ok` designs in
 /// grey, the front on top in red.
-pub fn parcoords(grid: &Grid, table: &Table, scan: Option<&Scan>) -> Option<Value> {
+pub fn parcoords(grid: &Space<'_>, table: &Table, scan: Option<&Scan>) -> Option<Value> {
     let axes = grid.axes();
     if axes.is_empty() {
         return None;
@@ -307,8 +307,14 @@ pub fn parcoords(grid: &Grid, table: &Table, scan: Option<&Scan>) -> Option<Valu
     let mut note = String::new();
     if let Some(s) = scan {
         let (take, stride) = stride_sample(s.ok_index.len(), PARCOORDS_MAX);
+        let na = axes.len();
         for &k in &take {
-            let vals = grid.values_at(s.ok_index[k]).unwrap_or_default();
+            let vals = grid
+                .values(
+                    s.ok_index[k],
+                    s.ok_values.get(k * na..(k + 1) * na).map(<[f64]>::to_vec),
+                )
+                .unwrap_or_default();
             for (a, x) in vals.iter().enumerate() {
                 columns[a].push(*x);
             }
@@ -407,7 +413,7 @@ pub fn failures(scan: &Scan) -> Option<Value> {
 
 /// Where each of the most frequent limits bites: the share of designs at each value of each
 /// axis that violate it.
-pub fn bites(grid: &Grid, scan: &Scan) -> Option<Value> {
+pub fn bites(grid: &Space<'_>, scan: &Scan) -> Option<Value> {
     let axes = grid.axes();
     if axes.is_empty() || scan.failures.is_empty() {
         return None;
@@ -424,6 +430,11 @@ pub fn bites(grid: &Grid, scan: &Scan) -> Option<Value> {
     });
     for (a, axis_def) in axes.iter().enumerate() {
         let d = display(axis_def.key);
+        let binned = if grid.binned(a) {
+            format!(" (in {} bins)", axis_def.values.len())
+        } else {
+            String::new()
+        };
         let n = if a == 0 {
             String::new()
         } else {
@@ -447,10 +458,10 @@ pub fn bites(grid: &Grid, scan: &Scan) -> Option<Value> {
                 "x": axis_def.values.iter().map(|x| v(x * d.factor)).collect::<Vec<_>>(),
                 "y": y, "xaxis": format!("x{n}"), "yaxis": format!("y{n}"),
                 "marker": {"size": 5}, "line": {"color": PALETTE[fi % PALETTE.len()]},
-                "hovertemplate": format!("{} = %{{x}} {}<br>%{{y:.3~r}} % violate {}<extra></extra>", d.label, d.unit, f.label()),
+                "hovertemplate": format!("{} = %{{x}} {}{binned}<br>%{{y:.3~r}} % violate {}<extra></extra>", d.label, d.unit, f.label()),
             }));
         }
-        layout[format!("xaxis{n}")] = axis(&d.title());
+        layout[format!("xaxis{n}")] = axis(&format!("{}{binned}", d.title()));
         let mut ya = axis("% of designs");
         ya["range"] = json!([0, 105]);
         layout[format!("yaxis{n}")] = ya;
@@ -466,7 +477,7 @@ pub const PALETTE: [&str; 10] = [
 
 /// One heat map per objective: the elasticity of the objective to each variable, per
 /// analysed front design.
-pub fn sensitivity(grid: &Grid, details: &[Details]) -> Option<Value> {
+pub fn sensitivity(grid: &Space<'_>, details: &[Details]) -> Option<Value> {
     if details.is_empty() || grid.axes().is_empty() {
         return None;
     }

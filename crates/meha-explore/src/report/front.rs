@@ -11,8 +11,8 @@
 //! objective is not used: the difference is one-sided on the other neighbour (and says
 //! which limit blocked the side), or undefined when both fail or `x` or `f` is 0.
 
+use super::space::Space;
 use crate::evaluate::{Candidate, Evaluator, Row, Status};
-use crate::grid::Grid;
 use crate::outputs::OutputRef;
 use meha_core::scenario::{self, Trace};
 use meha_core::sizing::size_unchecked;
@@ -124,11 +124,13 @@ fn usable(row: &Row, refs: &[OutputRef]) -> Result<Vec<f64>, String> {
     }
 }
 
-/// Analyse the front designs `indices` of `grid` (`base[k]`: their objective values, in the
-/// grid's objective order) on `threads` threads. Deterministic for any thread count.
+/// Analyse the front designs `indices` of `grid` (`values[k]`: their variable values,
+/// `base[k]`: their objective values, in the objective order) on `threads` threads.
+/// Deterministic for any thread count.
 pub fn analyse(
-    grid: &Grid,
+    grid: &Space<'_>,
     indices: &[u64],
+    values: &[Vec<f64>],
     base: &[Vec<f64>],
     threads: usize,
 ) -> Result<Vec<Details>, crate::ExploreError> {
@@ -148,9 +150,8 @@ pub fn analyse(
     // Every neighbour of every design: (design k, axis a, side, value, the candidate).
     let mut jobs: Vec<(usize, usize, Side, f64, Candidate)> = Vec::new();
     let mut specs = Vec::with_capacity(indices.len());
-    for (k, &i) in indices.iter().enumerate() {
-        let spec = grid.spec_at(i)?;
-        let values = grid.values_at(i)?;
+    for (k, (&i, values)) in indices.iter().zip(values).enumerate() {
+        let spec = grid.spec(i, values)?;
         for (a, &x) in values.iter().enumerate() {
             if x == 0.0 {
                 continue;
@@ -302,7 +303,7 @@ pub fn combine(
 /// The design of `grid` with every axis at the thesis prototype's value (the prototype
 /// itself when it is on the grid), evaluated: its row, or `None` when an axis has no
 /// prototype value.
-pub fn prototype(grid: &Grid) -> Option<Row> {
+pub fn prototype(grid: &Space<'_>) -> Option<Row> {
     let proto = meha_core::Spec::prototype();
     let values = grid
         .axes()
@@ -320,6 +321,7 @@ pub fn prototype(grid: &Grid) -> Option<Row> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::grid::Grid;
     use std::path::Path;
 
     /// The report's elasticity is the central difference of the explorer's own rows: for
@@ -368,8 +370,10 @@ mod tests {
         let rows = crate::run::evaluate_range(&g, 0..g.len(), 1).unwrap();
         let row = rows.iter().find(|r| r.status == Status::Ok).unwrap();
         let base = row.objectives.clone().unwrap();
-        let d = analyse(&g, &[row.index], std::slice::from_ref(&base), 2).unwrap();
-        let d1 = analyse(&g, &[row.index], std::slice::from_ref(&base), 1).unwrap();
+        let sp = Space::of_grid(&g);
+        let vals = vec![g.values_at(row.index).unwrap()];
+        let d = analyse(&sp, &[row.index], &vals, std::slice::from_ref(&base), 2).unwrap();
+        let d1 = analyse(&sp, &[row.index], &vals, std::slice::from_ref(&base), 1).unwrap();
         assert_eq!(d, d1, "the analysis depends on the thread count");
         let d = &d[0];
         assert_eq!(d.traces.len(), g.modes().len());

@@ -1,7 +1,7 @@
 //! The page: sections in reading order, the data as one JSON script element, plotly.js and
 //! the page's own script inline. Sections whose data is absent are left out.
 
-use super::{Model, bounds, details, figures};
+use super::{Model, bounds, details, figures, history};
 use crate::units::{cell, display};
 use serde_json::{Map, Value, json};
 use std::fmt::Write as _;
@@ -79,18 +79,33 @@ fn provenance(model: &Model<'_>) -> String {
         ("meha version".into(), s.meha_version.clone()),
         (
             "designs".into(),
-            format!(
-                "{} in the grid; {} evaluated (index {}..{}){}",
-                s.grid.designs,
-                c.total(),
-                s.range.0,
-                s.range.1,
-                if s.complete {
-                    ""
-                } else {
-                    " — the run is incomplete"
-                }
-            ),
+            match &s.search {
+                Some(x) => format!(
+                    "a budget of {} evaluations; {} evaluated in {} generations of {} \
+                     (numbered by evaluation){}",
+                    s.grid.designs,
+                    c.total(),
+                    x.generations,
+                    x.population,
+                    if s.complete {
+                        ""
+                    } else {
+                        " — the run is incomplete"
+                    }
+                ),
+                None => format!(
+                    "{} in the grid; {} evaluated (index {}..{}){}",
+                    s.grid.designs,
+                    c.total(),
+                    s.range.0,
+                    s.range.1,
+                    if s.complete {
+                        ""
+                    } else {
+                        " — the run is incomplete"
+                    }
+                ),
+            },
         ),
         (
             "by status".into(),
@@ -145,10 +160,12 @@ fn provenance(model: &Model<'_>) -> String {
         (
             "front analysis".into(),
             format!(
-                "{} of {} front designs (traces in every mode, ±1 % neighbours) in {:.2} s",
+                "{} of {} front designs (traces and Bode plots in every mode, ±1 % \
+                 neighbours) in {:.2} s, of which the Bode plots {:.2} s",
                 model.details.len(),
                 model.front.rows.len(),
-                model.front_analysis_s
+                model.front_analysis_s,
+                model.bode_s
             ),
         ),
     ];
@@ -187,6 +204,10 @@ pub fn page(model: &Model<'_>) -> String {
         "sensitivity-plot",
         figures::sensitivity(grid, model.details),
     );
+    if let Some(info) = &s.search {
+        put("history-plot", history::progress(info));
+        put("generations-plot", history::designs(model));
+    }
     let has = |id: &str| figs.contains_key(id);
     let (has_front, has_par, has_fail, has_bites, has_sens) = (
         has("front-plot"),
@@ -257,6 +278,9 @@ pub fn page(model: &Model<'_>) -> String {
     if has_front {
         h.push_str("<h2 id='front'>Pareto front</h2>\n<p class='note'>Hover a point for its variables and metrics; click a front point (or a table row) for its sizing, traces and sensitivities. Click legend entries to show rejected designs by reason.</p>\n<div id='front-plot'></div>\n");
     }
+    if let Some(section) = history::section(model) {
+        h.push_str(&section);
+    }
     let _ = write!(
         h,
         "<h2 id='table'>Front designs</h2>\n<p class='note'>{} designs, sorted by {}; click a column to sort, a row to see the design.</p>\n{}\n",
@@ -268,7 +292,7 @@ pub fn page(model: &Model<'_>) -> String {
         ),
         front_table(model)
     );
-    h.push_str("<h2 id='details-section'>Selected front design</h2>\n<div id='details'><p class='note'>No front design.</p></div>\n<div id='trace-plot'></div>\n<div id='bode-plot' style='display:none'></div>\n");
+    h.push_str("<h2 id='details-section'>Selected front design</h2>\n<div id='details'><p class='note'>No front design.</p></div>\n<div id='trace-plot'></div>\n<div id='bode-plot' style='display:none'></div>\n<p class='note' id='bode-note' style='display:none'>Bode plot: the linearised closed loop δ/δ_cmd in each mode with the gains of its tracking run (as <code>meha-explore response --linear-only</code>); markers: the row's three bandwidths (linear, small-signal ±4°, large-signal ± the requirement's amplitude); dashed: −3 dB, −45° (the bandwidth criterion) and the requirement's frequency.</p>\n");
     if has_sens {
         h.push_str("<h2 id='sensitivity'>Sensitivity</h2>\n<p class='note'>E = (∂f/∂x)·x/f: the % change of each objective per % change of each variable at each front design, by central differences of ±1 % evaluated like every grid design (one-sided where a neighbour fails a limit; blank where undefined). A star marks a one-sided value or one where the two sides disagree (a jump or kink between the neighbours, e.g. a regime change): hover a cell for why.</p>\n<div id='sensitivity-plot'></div>\n");
     }

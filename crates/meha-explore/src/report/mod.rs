@@ -1,29 +1,38 @@
 //! `report.html`: one self-contained page a designer reads in a browser, written into every
-//! run's output directory (a grid run, a merge; searches call the same [`write()`]) and
-//! regenerated from the files by `meha-explore report OUT_DIR`.
+//! run's output directory (a grid run, a merge, a search) and regenerated from the files by
+//! `meha-explore report OUT_DIR`.
 //!
 //! The page works offline: plotly.js is embedded from the `plotly` crate (feature
 //! `plotly_embed_js`, about 4.6 MB of the file), the figures and data are JSON in the page,
 //! and nothing is fetched. Sections appear when their data exists (a `designs.csv` for the
 //! density view and the failure analysis; further columns as later features add them).
 //!
-//! What is read: `summary.json` (which names the grid file and its SHA-256), the grid file
-//! itself (refused if it changed: the front designs' specs are rebuilt from it),
+//! What is read: `summary.json` (which names the grid or search file and its SHA-256), that
+//! file itself (refused if it changed: the front designs' specs are rebuilt from it),
 //! `pareto.csv`, and `designs.csv` in one parallel streaming pass ([`scan`]). What is
-//! computed: the tracking traces and the sensitivities of the front designs ([`front`]) and
-//! the thesis prototype's row. Nothing else of the grid is re-evaluated.
+//! computed: the tracking traces and the sensitivities of the front designs ([`front`]),
+//! their frequency responses ([`bode`]) and the thesis prototype's row. Nothing else of the
+//! run is re-evaluated.
+//!
+//! A grid's designs are its indices; a search's are the values in its rows ([`space`]). A
+//! search's report adds its history ([`history`]).
 
+pub mod bode;
 pub mod bounds;
 pub mod details;
 pub mod figures;
 pub mod front;
+pub mod history;
 pub mod html;
 pub mod scan;
+pub mod space;
 pub mod table;
 
 use crate::error::ExploreError;
 use crate::grid::Grid;
 use crate::output::{self, Summary};
+use crate::schema::{Method, Schema};
+use space::Space;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -51,8 +60,10 @@ pub struct ReportInfo {
     pub bytes: u64,
     /// Wall time of the whole report (s).
     pub seconds: f64,
-    /// Of which the traces and sensitivities of the front designs (s).
+    /// Of which the analysis of the front designs: traces, sensitivities, Bode plots (s).
     pub front_analysis_s: f64,
+    /// Of which, within the front analysis, the frequency responses (s).
+    pub bode_s: f64,
     /// Of which the pass over `designs.csv` (s).
     pub scan_s: f64,
 }
@@ -61,14 +72,18 @@ pub struct ReportInfo {
 pub struct Model<'a> {
     /// The run's summary.
     pub summary: &'a Summary,
-    /// The grid (re-read, same SHA-256).
-    pub grid: &'a Grid,
+    /// The searched space: the grid (re-read, same SHA-256) or the search's variables.
+    pub grid: &'a Space<'a>,
     /// `pareto.csv`.
     pub front: &'a table::Table,
     /// The pass over `designs.csv`, when the run wrote it.
     pub scan: Option<&'a scan::Scan>,
     /// Analysed front designs; `detail_rows[k]` is the pareto row of `details[k]`.
     pub details: &'a [front::Details],
+    /// Frequency responses of the analysed designs, `bode[k]` of `details[k]`.
+    pub bode: &'a [bode::DesignBode],
+    /// Time of the frequency responses (s; part of `front_analysis_s`).
+    pub bode_s: f64,
     /// Pareto rows of the analysed designs.
     pub detail_rows: &'a [usize],
     /// The prototype's row (its axes on this grid's base design).
@@ -79,6 +94,12 @@ pub struct Model<'a> {
 
 /// Read the grid file a summary names (or `path`), refusing one whose SHA-256 differs.
 pub fn load_grid(summary: &Summary, path: Option<&Path>) -> Result<Grid, ExploreError> {
+    Ok(Grid::from_schema(load_schema(summary, path)?)?)
+}
+
+/// Read the file (grid or search) a summary names (or `path`), refusing one whose SHA-256
+/// differs.
+pub fn load_schema(summary: &Summary, path: Option<&Path>) -> Result<Schema, ExploreError> {
     let p = path.map_or_else(|| PathBuf::from(&summary.grid.file), Path::to_path_buf);
     if !p.is_file() {
         return Err(ExploreError::Refused(format!(
@@ -89,7 +110,7 @@ pub fn load_grid(summary: &Summary, path: Option<&Path>) -> Result<Grid, Explore
             std::env::current_dir().map_or_else(|_| "here".into(), |d| d.display().to_string())
         )));
     }
-    let grid = Grid::from_path(&p)?;
+    let grid = Schema::from_path(&p)?;
     if grid.sha256() != summary.grid.sha256 {
         return Err(ExploreError::Refused(format!(
             "grid file {} changed since the run (sha256 now {}, the run's {}): the report \
@@ -115,17 +136,13 @@ pub fn even_sample(n: usize, max: usize) -> Vec<usize> {
     v
 }
 
-/// Write `dir/report.html` from the files of the run in `dir` (the grid file re-read from
-/// the path `summary.json` names, or `opts.grid`).
+/// Write `dir/report.html` from the files of the run in `dir` (the grid or search file
+/// re-read from the path `summary.json` names, or `opts.grid`).
 pub fn write(dir: &Path, opts: &ReportOptions) -> Result<ReportInfo, ExploreError> {
     let summary = Summary::read(dir)?;
     if summary.search.is_some() {
-        return Err(ExploreError::Refused(format!(
-            "{}: a search's directory: report.html is written for grids only so far (a \
-             search's results are its pareto.csv, designs.csv, summary.json with the \
-             per-generation history, pareto.svg and convergence.svg)",
-            dir.display()
-        )));
+        let schema = load_schema(&summary, opts.grid.as_deref())?;
+        return write_for_search(dir, &schema, opts);
     }
     let grid = load_grid(&summary, opts.grid.as_deref())?;
     write_for(dir, &grid, opts)
@@ -138,8 +155,40 @@ pub fn write_for(
     grid: &Grid,
     opts: &ReportOptions,
 ) -> Result<ReportInfo, ExploreError> {
+    write_space(dir, &Space::of_grid(grid), opts)
+}
+
+/// [`write()`] for a search's directory with its file in hand; refused when `schema` is not
+/// a search's file or not the file of the run in `dir`.
+pub fn write_for_search(
+    dir: &Path,
+    schema: &Schema,
+    opts: &ReportOptions,
+) -> Result<ReportInfo, ExploreError> {
+    if schema.search().method == Method::Grid {
+        return Err(ExploreError::Refused(format!(
+            "{}: describes a grid, not a search",
+            schema.path().display()
+        )));
+    }
+    write_space(dir, &Space::of_search(schema), opts)
+}
+
+fn write_space(
+    dir: &Path,
+    grid: &Space<'_>,
+    opts: &ReportOptions,
+) -> Result<ReportInfo, ExploreError> {
     let t0 = Instant::now();
     let summary = Summary::read(dir)?;
+    if summary.search.is_some() != grid.is_search() {
+        return Err(ExploreError::Refused(format!(
+            "{}: a {} run, not a {}",
+            dir.display(),
+            if grid.is_search() { "grid" } else { "search" },
+            if grid.is_search() { "search" } else { "grid" }
+        )));
+    }
     if grid.sha256() != summary.grid.sha256 {
         return Err(ExploreError::Refused(format!(
             "{}: a run of another grid (sha256 {}, not {})",
@@ -160,6 +209,7 @@ pub fn write_for(
     let t_front = Instant::now();
     let detail_rows = even_sample(front.rows.len(), MAX_DETAILS);
     let mut indices = Vec::new();
+    let mut values = Vec::new();
     let mut base = Vec::new();
     for &r in &detail_rows {
         let bad = || {
@@ -169,7 +219,14 @@ pub fn write_for(
                 r + 2
             ))
         };
-        indices.push(front.index(r).filter(|&i| i < grid.len()).ok_or_else(bad)?);
+        let i = front.index(r).ok_or_else(bad)?;
+        let row_values = grid
+            .axes()
+            .iter()
+            .map(|a| front.num(r, a.key))
+            .collect::<Option<Vec<f64>>>();
+        values.push(grid.values(i, row_values).ok_or_else(bad)?);
+        indices.push(i);
         base.push(
             grid.objectives()
                 .iter()
@@ -178,7 +235,10 @@ pub fn write_for(
                 .ok_or_else(bad)?,
         );
     }
-    let details = front::analyse(grid, &indices, &base, opts.threads)?;
+    let details = front::analyse(grid, &indices, &values, &base, opts.threads)?;
+    let t_bode = Instant::now();
+    let bode = bode::analyse(grid, &front, &detail_rows, &indices, &values, opts.threads)?;
+    let bode_s = t_bode.elapsed().as_secs_f64();
     let prototype = front::prototype(grid);
     let front_analysis_s = t_front.elapsed().as_secs_f64();
     let model = Model {
@@ -187,6 +247,8 @@ pub fn write_for(
         front: &front,
         scan: scan.as_ref(),
         details: &details,
+        bode: &bode,
+        bode_s,
         detail_rows: &detail_rows,
         prototype: prototype.as_ref(),
         front_analysis_s,
@@ -201,6 +263,7 @@ pub fn write_for(
         bytes: page.len() as u64,
         seconds: t0.elapsed().as_secs_f64(),
         front_analysis_s,
+        bode_s,
         scan_s,
     })
 }

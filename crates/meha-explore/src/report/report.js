@@ -1,5 +1,6 @@
 // The report page: draws the figures of the embedded JSON with plotly.js, fills the
-// details of a front design on click (plot or table), sorts the front table. No network.
+// details of a front design on click (plot or table: variables, traces, Bode plot), sorts
+// the front table. No network.
 (function () {
   "use strict";
   const R = JSON.parse(document.getElementById("meha-data").textContent);
@@ -44,18 +45,77 @@
     return Plotly.react("trace-plot", data, layout, config);
   }
 
+  // Two panels on one log-frequency axis: gain (dB) over phase (°), a line per mode; the
+  // row's three bandwidths as markers on each curve (hover: which, in Hz), the criterion's
+  // −3 dB and −45° and the requirement's frequency dashed.
   function bodePlot(d) {
-    if (!d.bode) return Promise.resolve();
+    const b = d.bode;
+    if (!b) return Promise.resolve();
+    const colors = ["#1f77b4", "#2ca02c", "#9467bd"];
+    const kinds = [
+      { symbol: "circle", color: "#17becf" },
+      { symbol: "diamond", color: "#ff7f0e" },
+      { symbol: "square", color: "#8c564b" },
+    ];
+    // Linear interpolation in log f of y over b.f at x.
+    const at = (y, x) => {
+      const f = b.f;
+      if (x <= f[0]) return y[0];
+      for (let i = 1; i < f.length; i++) {
+        if (x <= f[i]) {
+          const w = Math.log(x / f[i - 1]) / Math.log(f[i] / f[i - 1]);
+          return y[i - 1] + w * (y[i] - y[i - 1]);
+        }
+      }
+      return y[y.length - 1];
+    };
     const data = [];
-    d.bode.forEach((b, m) => {
-      data.push({ type: "scatter", mode: "lines", x: b.f, y: b.mag, name: "gain (" + b.mode + ")", xaxis: "x", yaxis: "y" });
-      data.push({ type: "scatter", mode: "lines", x: b.f, y: b.phase, name: "phase (" + b.mode + ")", xaxis: "x", yaxis: "y2" });
+    const notes = [];
+    b.modes.forEach((m, k) => {
+      if (m.error) { notes.push(m.mode + ": " + m.error); return; }
+      const c = colors[k % colors.length];
+      data.push({ x: b.f, y: m.gain_db, name: m.mode, legendgroup: m.mode, line: { color: c }, xaxis: "x", yaxis: "y",
+        hovertemplate: "%{x:.3~r} Hz: %{y:.2f} dB<extra>" + esc(m.mode) + "</extra>" });
+      data.push({ x: b.f, y: m.phase_deg, name: m.mode, legendgroup: m.mode, showlegend: false, line: { color: c }, xaxis: "x", yaxis: "y2",
+        hovertemplate: "%{x:.3~r} Hz: %{y:.1f}°<extra>" + esc(m.mode) + "</extra>" });
+      m.bandwidths.forEach((w, j) => {
+        if (w.hz === null || w.hz === undefined) return;
+        const mk = { symbol: kinds[j].symbol, color: kinds[j].color, size: 11, line: { color: "black", width: 1 } };
+        const text = esc(w.label) + " (" + esc(m.mode) + "): " + fmt(w.hz) + " Hz";
+        data.push({ x: [w.hz], y: [at(m.gain_db, w.hz)], mode: "markers", marker: mk, name: w.label, legendgroup: "bw" + j,
+          showlegend: k === 0, xaxis: "x", yaxis: "y", hovertemplate: text + "<br>%{y:.2f} dB<extra></extra>" });
+        data.push({ x: [w.hz], y: [at(m.phase_deg, w.hz)], mode: "markers", marker: mk, name: w.label, legendgroup: "bw" + j,
+          showlegend: false, xaxis: "x", yaxis: "y2", hovertemplate: text + "<br>%{y:.1f}°<extra></extra>" });
+      });
+      if (m.phase_margin_deg !== null) notes.push(m.mode + ": phase margin " + fmt(m.phase_margin_deg) + "° at " + fmt(m.crossover_hz) + " Hz");
     });
+    // Reference lines as traces (data coordinates on the log axis).
+    const ok = b.modes.filter((m) => !m.error);
+    const span = (key) => {
+      const all = [].concat(...ok.map((m) => m[key])).filter((v) => Number.isFinite(v));
+      return all.length ? [Math.min(...all), Math.max(...all)] : [0, 1];
+    };
+    const [g0, g1] = span("gain_db");
+    const [p0, p1] = span("phase_deg");
+    const f0 = b.f[0], f1 = b.f[b.f.length - 1];
+    const dash = { color: "#888", dash: "dash", width: 1 };
+    const ref = (x, y, yaxis, name, show) => ({ x: x, y: y, yaxis: yaxis, xaxis: "x", name: name, legendgroup: name, showlegend: show, line: dash, hoverinfo: "skip" });
+    data.push(ref([f0, f1], [-3.0103, -3.0103], "y", "−3 dB / −45° (criterion)", true));
+    data.push(ref([f0, f1], [-45, -45], "y2", "−3 dB / −45° (criterion)", false));
+    if (b.requirement_hz >= f0 && b.requirement_hz <= f1) {
+      const rq = { color: "#444", dash: "dot", width: 1 };
+      data.push(Object.assign(ref([b.requirement_hz, b.requirement_hz], [Math.min(g0, -3.0103), Math.max(g1, 0)], "y", "requirement " + fmt(b.requirement_hz) + " Hz", true), { line: rq }));
+      data.push(Object.assign(ref([b.requirement_hz, b.requirement_hz], [Math.min(p0, -45), Math.max(p1, 0)], "y2", "requirement " + fmt(b.requirement_hz) + " Hz", false), { line: rq }));
+    }
+    data.forEach((t) => { t.type = "scatter"; if (!t.mode) t.mode = "lines"; });
+    const ax = (title) => ({ title: { text: title }, exponentformat: "none", automargin: true });
+    const xa = ax("frequency (Hz)");
+    xa.type = "log";
     const layout = {
-      title: { text: "Design " + d.index + ": frequency response" },
+      title: { text: "Design " + d.index + ": Bode plot of the linearised closed loop δ/δ_cmd" + (notes.length ? "<br><sub>" + esc(notes.join("; ")) + "</sub>" : "") },
       grid: { rows: 2, columns: 1, pattern: "coupled" },
-      xaxis: { type: "log", title: { text: "frequency (Hz)" } },
-      yaxis: { title: { text: "gain (dB)" } }, yaxis2: { title: { text: "phase (°)" } }, height: 520,
+      xaxis: xa, yaxis: ax("gain (dB)"), yaxis2: ax("phase (°)"),
+      height: 620, hovermode: "closest", legend: { orientation: "h", y: -0.12 },
     };
     return Plotly.react("bode-plot", data, layout, config);
   }
@@ -76,6 +136,8 @@
     el.innerHTML = h;
     document.getElementById("trace-plot").style.display = d.traces ? "" : "none";
     document.getElementById("bode-plot").style.display = d.bode ? "" : "none";
+    const bn = document.getElementById("bode-note");
+    if (bn) bn.style.display = d.bode ? "" : "none";
     window.mehaSelected = d.index;
     return Promise.all([d.traces ? tracePlot(d) : null, bodePlot(d)]);
   }
@@ -111,6 +173,14 @@
     if (front && front.on) {
       front.on("plotly_click", (ev) => {
         const p = ev.points.find((q) => q.data.uid === "front");
+        if (p) select(p.pointIndex);
+      });
+    }
+    // A search's history: its front points are the front's rows, in order.
+    const gens = document.getElementById("generations-plot");
+    if (gens && gens.on) {
+      gens.on("plotly_click", (ev) => {
+        const p = ev.points.find((q) => q.data.uid === "front-generations");
         if (p) select(p.pointIndex);
       });
     }

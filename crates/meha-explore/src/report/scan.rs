@@ -6,12 +6,12 @@
 //! The file is split into byte ranges at line starts and the ranges are read in parallel
 //! (rayon, csv `ByteRecord`s, no row kept): 1.3 GB and 1.5 M rows for `examples/grid.toml`.
 //! Ranges are merged in file order, so the result does not depend on the thread count.
-//! Axis positions come from the index column (the grid's mixed radix), not from parsing
-//! the value cells.
+//! A grid's axis positions come from the index column (the grid's mixed radix), not from
+//! parsing the value cells; a search's from its value cells ([`Positions`]), and a search's
+//! scan also keeps every `ok` design's values and generation (its budget is small).
 
+use super::space::{Positions, Space};
 use crate::error::ExploreError;
-use crate::grid::Grid;
-use crate::output::csv as out_csv;
 use rayon::prelude::*;
 use std::collections::HashMap;
 use std::io::{BufRead, BufReader, Read, Seek, SeekFrom};
@@ -72,6 +72,11 @@ pub struct Scan {
     pub ok_index: Vec<u64>,
     /// Objectives of every `ok` design, `ok_index.len() × n_objectives`, row-major.
     pub ok_objectives: Vec<f64>,
+    /// A search's: variable values of every `ok` design, `ok_index.len() × n_variables`,
+    /// row-major (empty for a grid, whose values follow from the index).
+    pub ok_values: Vec<f64>,
+    /// A search's: the generation of every `ok` design (empty for a grid).
+    pub ok_generation: Vec<u64>,
     /// Rejected designs with both plotted objectives: (index, failure position in
     /// `failures` of its first reason, x, y).
     pub rejected: Vec<(u64, usize, f64, f64)>,
@@ -152,6 +157,8 @@ struct Part {
     per_axis: Vec<Vec<u64>>,
     ok_index: Vec<u64>,
     ok_objectives: Vec<f64>,
+    ok_values: Vec<f64>,
+    ok_generation: Vec<u64>,
     rejected: Vec<(u64, String, f64, f64)>,
     failures: HashMap<String, PartFailure>,
 }
@@ -174,14 +181,27 @@ struct Layout {
     status: usize,
     reasons: usize,
     objectives: Vec<usize>,
+    /// Positions per axis.
     radix: Vec<u64>,
+    /// A search's: the columns of the variables, how their values become positions, and
+    /// the generation column (empty / `None` for a grid).
+    values: Vec<usize>,
+    positions: Vec<Positions>,
+    generation: Option<usize>,
 }
 
 impl Layout {
-    fn positions(&self, mut index: u64, out: &mut [usize]) {
-        for (slot, &n) in out.iter_mut().zip(&self.radix).rev() {
-            *slot = (index % n) as usize;
-            index /= n;
+    /// The axis positions of the design `index` whose row is `rec`.
+    fn positions(&self, mut index: u64, rec: &csv::ByteRecord, out: &mut [usize]) {
+        if self.values.is_empty() {
+            for (slot, &n) in out.iter_mut().zip(&self.radix).rev() {
+                *slot = (index % n) as usize;
+                index /= n;
+            }
+        } else {
+            for ((slot, &c), p) in out.iter_mut().zip(&self.values).zip(&self.positions) {
+                *slot = p.of(parse_f64(&rec[c]).unwrap_or(f64::NAN));
+            }
         }
     }
 }
@@ -239,7 +259,7 @@ fn read_range(
                 ))
             })?;
         part.rows += 1;
-        layout.positions(index, &mut pos);
+        layout.positions(index, &rec, &mut pos);
         for (a, &p) in pos.iter().enumerate() {
             part.per_axis[a][p] += 1;
         }
@@ -249,6 +269,17 @@ fn read_range(
             for &c in &layout.objectives {
                 part.ok_objectives
                     .push(parse_f64(&rec[c]).unwrap_or(f64::NAN));
+            }
+            for &c in &layout.values {
+                part.ok_values.push(parse_f64(&rec[c]).unwrap_or(f64::NAN));
+            }
+            if let Some(c) = layout.generation {
+                part.ok_generation.push(
+                    std::str::from_utf8(&rec[c])
+                        .ok()
+                        .and_then(|s| s.parse().ok())
+                        .unwrap_or(0),
+                );
             }
             continue;
         }
@@ -291,9 +322,9 @@ fn read_range(
     Ok(part)
 }
 
-/// Scan `path` (a `designs.csv` of `grid`) with `threads` threads (0 = one per core).
-/// Refuses a file whose header is not the grid's.
-pub fn scan(path: &Path, grid: &Grid, threads: usize) -> Result<Scan, ExploreError> {
+/// Scan `path` (a `designs.csv` of `grid`, a grid's or a search's) with `threads` threads
+/// (0 = one per core). Refuses a file whose header is not the run's.
+pub fn scan(path: &Path, grid: &Space<'_>, threads: usize) -> Result<Scan, ExploreError> {
     let bad = |why: String| ExploreError::Refused(format!("{}: {why}", path.display()));
     let f = std::fs::File::open(path).map_err(ExploreError::io(path))?;
     let len = f.metadata().map_err(ExploreError::io(path))?.len();
@@ -301,13 +332,13 @@ pub fn scan(path: &Path, grid: &Grid, threads: usize) -> Result<Scan, ExploreErr
     let mut header = Vec::new();
     r.read_until(b'\n', &mut header)
         .map_err(ExploreError::io(path))?;
-    let expected = out_csv::header_line(grid.schema());
+    let expected = grid.header_line();
     if header != expected {
         return Err(bad(
             "its header is not the columns of this grid (another grid or meha version)".into(),
         ));
     }
-    let names = out_csv::header(grid.schema());
+    let names = grid.header();
     let col = |n: &str| names.iter().position(|c| c == n);
     let layout = Layout {
         status: col("status").unwrap_or(0),
@@ -317,7 +348,21 @@ pub fn scan(path: &Path, grid: &Grid, threads: usize) -> Result<Scan, ExploreErr
             .iter()
             .map(|o| col(&o.name).ok_or_else(|| bad(format!("no column {}", o.name))))
             .collect::<Result<_, _>>()?,
-        radix: grid.axes().iter().map(|a| a.values.len() as u64).collect(),
+        radix: grid.positions().iter().map(|p| p.len() as u64).collect(),
+        values: if grid.is_search() {
+            grid.axes()
+                .iter()
+                .map(|a| col(a.key).ok_or_else(|| bad(format!("no column {}", a.key))))
+                .collect::<Result<_, _>>()?
+        } else {
+            Vec::new()
+        },
+        positions: grid.positions().to_vec(),
+        generation: if grid.is_search() {
+            col(crate::search_run::csv::GENERATION)
+        } else {
+            None
+        },
     };
     // Range starts at line starts: the first line that starts at or after each cut.
     let body = header.len() as u64;
@@ -369,6 +414,8 @@ fn merge(parts: Vec<Part>, radix: &[u64]) -> Scan {
         }
         out.ok_index.extend(p.ok_index);
         out.ok_objectives.extend(p.ok_objectives);
+        out.ok_values.extend(p.ok_values);
+        out.ok_generation.extend(p.ok_generation);
         // Keys in the order of their first design (deterministic for any split).
         let mut keys: Vec<(&String, &PartFailure)> = p.failures.iter().collect();
         keys.sort_by_key(|(_, v)| v.first);
@@ -415,6 +462,8 @@ fn merge(parts: Vec<Part>, radix: &[u64]) -> Scan {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::grid::Grid;
+    use crate::output::csv as out_csv;
 
     #[test]
     fn reasons_become_limit_keys() {
@@ -476,8 +525,9 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("designs.csv");
         std::fs::write(&p, &text).unwrap();
-        let a = scan(&p, &g, 1).unwrap();
-        let b = scan(&p, &g, 3).unwrap();
+        let space = Space::of_grid(&g);
+        let a = scan(&p, &space, 1).unwrap();
+        let b = scan(&p, &space, 3).unwrap();
         assert_eq!(a.rows, g.len());
         assert_eq!(a.ok_index, b.ok_index);
         let ok = rows
@@ -506,6 +556,9 @@ mod tests {
             reasons: 5,
             objectives: vec![6, 6 + crate::outputs::SIZING_OUTPUTS.len() + 2],
             radix: vec![4, 3, 2],
+            values: Vec::new(),
+            positions: Vec::new(),
+            generation: None,
         };
         let bad = |s: String| ExploreError::Refused(s);
         let mut parts = Vec::new();

@@ -1,6 +1,7 @@
 //! A search run to an output directory: the files of a grid run (`designs.csv` with a
-//! `generation` column, `pareto.csv`, `summary.json` with its `search` object, `pareto.svg`)
-//! and `convergence.svg`, the hypervolume over the evaluations.
+//! `generation` column, `pareto.csv`, `summary.json` with its `search` object, `pareto.svg`,
+//! `report.html` with the search's history) and `convergence.svg`, the hypervolume over the
+//! evaluations.
 //!
 //! **Checkpoints.** Before the first generation, after the generation that completes
 //! [`RunOptions::batch_designs`] evaluations since the last checkpoint, and when the run
@@ -344,12 +345,31 @@ pub fn run(schema: &Schema, opts: &RunOptions) -> Result<Summary, ExploreError> 
         std::fs::write(&p, svg).map_err(ExploreError::io(&p))?;
         files.push(output::CONVERGENCE_SVG.to_owned());
     }
+    let report = opts.report && !interrupted;
+    if report {
+        files.push(output::REPORT_HTML.to_owned());
+    }
     files.push(output::SUMMARY_JSON.to_owned());
     summary.files = files;
     summary.complete = !interrupted;
     let wall = t0.elapsed().as_secs_f64();
     summary.run = RunInfo::measured(&summary, Some(pool.current_num_threads()), wall, 0);
     summary.write(dir)?;
+    if report {
+        // As a grid's: from the files just written, its time not in `wall_time_s`.
+        let r = crate::report::write_for_search(
+            dir,
+            schema,
+            &crate::report::ReportOptions {
+                grid: None,
+                threads: pool.current_num_threads(),
+            },
+        )?;
+        summary.run.report_s = r.seconds;
+        summary.run.front_analysis_s = r.front_analysis_s;
+        summary.run.bode_s = r.bode_s;
+        summary.write(dir)?;
+    }
     if interrupted {
         return Err(ExploreError::Interrupted {
             done: summary.counts.total(),
