@@ -65,12 +65,9 @@ fn a_search_writes_its_files_and_refuses_shards() {
     assert!(stdout.contains("hypervolume"), "{stdout}");
     let svg = std::fs::read_to_string(out.join("convergence.svg")).unwrap();
     assert!(svg.contains("hypervolume"));
-    // No report.html for a search yet; `report` says so instead of a grid error.
-    assert!(!out.join("report.html").exists());
-    let r = mx(&["report", "meha-out/cli-search"], tmp.path());
-    let err = String::from_utf8_lossy(&r.stderr);
-    assert_eq!(r.status.code(), Some(2), "{err}");
-    assert!(err.contains("written for grids only"), "{err}");
+    // A search writes report.html too (its content: tests/report_search.rs).
+    assert!(out.join("report.html").is_file(), "stdout {stdout}");
+    assert!(stdout.contains("report.html"), "{stdout}");
     let r = mx(&["s.toml", "--shard", "1/4", "--out", "shard"], tmp.path());
     let err = String::from_utf8_lossy(&r.stderr);
     assert_eq!(r.status.code(), Some(2), "{err}");
@@ -79,7 +76,8 @@ fn a_search_writes_its_files_and_refuses_shards() {
 }
 
 /// Ctrl-C and SIGTERM: the run stops at a generation boundary with its checkpoint, exit 130,
-/// `"complete": false`; `--resume` finishes it, byte-identical to an uninterrupted run.
+/// `"complete": false`; `--resume` finishes it, byte-identical to an uninterrupted run
+/// (`--no-report`: the files compared are the search's; its report has its own test).
 ///
 /// Deterministic as the grid's test: the run writes `summary.json` after installing its
 /// handler and before its first generation; the test freezes it (SIGSTOP) as soon as that
@@ -92,7 +90,15 @@ fn ctrl_c_and_sigterm_checkpoint_at_a_generation_and_resume_to_the_same_bytes() 
     let tmp = tempfile::tempdir().unwrap();
     std::fs::write(tmp.path().join("s.toml"), SEARCH).unwrap();
     let r = mx(
-        &["s.toml", "--out", "whole", "-q", "--threads", "2"],
+        &[
+            "s.toml",
+            "--out",
+            "whole",
+            "-q",
+            "--threads",
+            "2",
+            "--no-report",
+        ],
         tmp.path(),
     );
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
@@ -100,7 +106,15 @@ fn ctrl_c_and_sigterm_checkpoint_at_a_generation_and_resume_to_the_same_bytes() 
         let name = format!("stopped{sig}");
         let out = tmp.path().join(&name);
         let mut child = Command::new(meha_explore_bin())
-            .args(["s.toml", "--out", &name, "-q", "--threads", "1"])
+            .args([
+                "s.toml",
+                "--out",
+                &name,
+                "-q",
+                "--threads",
+                "1",
+                "--no-report",
+            ])
             .current_dir(tmp.path())
             .spawn()
             .unwrap();
@@ -137,7 +151,10 @@ fn ctrl_c_and_sigterm_checkpoint_at_a_generation_and_resume_to_the_same_bytes() 
         let text = std::fs::read_to_string(out.join("designs.csv")).unwrap();
         assert_eq!(text.lines().count() as u64, done + 1);
         assert!(out.join(".checkpoint.json").is_file());
-        let r = mx(&["s.toml", "--out", &name, "-q", "--resume"], tmp.path());
+        let r = mx(
+            &["s.toml", "--out", &name, "-q", "--resume", "--no-report"],
+            tmp.path(),
+        );
         assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
         assert_same_run(&tmp.path().join("whole"), &out);
     }

@@ -28,6 +28,8 @@ fn schema(text: &str) -> Schema {
 fn opts(dir: &Path, threads: usize) -> RunOptions {
     let mut o = RunOptions::new(dir);
     o.threads = threads;
+    // These runs compare the search's files; its report is tested in tests/report_search.rs.
+    o.report = false;
     o
 }
 
