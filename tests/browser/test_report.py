@@ -3,13 +3,15 @@ Playwright's own browser downloads are never used).
 
 One run of examples/small.toml writes the report; the page must draw every figure with no
 console error and no network request, show as many front points as pareto.csv has rows, show
-a front design's variables on hover and on click, and leave screenshots in
-target/report-screenshots/ for a person to look at.
+a front design's variables on hover and on click with its Bode plot, and leave screenshots in
+target/report-screenshots/ for a person to look at. A small search's report must do the same
+and show its history.
 """
 
 from __future__ import annotations
 
 import csv
+import json
 import os
 import pathlib
 import shutil
@@ -59,38 +61,86 @@ def run_dir(tmp_path_factory: pytest.TempPathFactory) -> pathlib.Path:
     return out
 
 
+# 96 evaluations of three variables (two continuous) in two modes, with the nonlinear
+# bandwidth searches (the default): three bandwidths per mode to mark on the Bode plot.
+SEARCH = """[grid]
+name = "browser-search"
+description = "a small search for the browser test"
+[search]
+method = "nsga2"
+population = 16
+generations = 6
+seed = 4
+[simulation]
+modes = ["active-active", "active-damped"]
+[design]
+lead_mm = { min = 1.0, max = 3.0 }
+gear_ratio = { min = 1.5, max = 3.0 }
+lever_mm = { start = 20, stop = 30, step = 2.5 }
+"""
+
+
 @pytest.fixture(scope="module")
-def page_session(run_dir: pathlib.Path):
-    # Playwright starts Chromium with a fresh temporary profile (its --user-data-dir) and
-    # its own --headless; the other flags are the ones that work on this machine.
+def search_dir(tmp_path_factory: pytest.TempPathFactory) -> pathlib.Path:
+    base = tmp_path_factory.mktemp("search")
+    (base / "s.toml").write_text(SEARCH)
+    out = base / "out"
+    subprocess.run([_bin(), "s.toml", "--out", str(out), "--quiet"], cwd=base, check=True)
+    assert (out / "report.html").is_file()
+    return out
+
+
+@pytest.fixture(scope="module")
+def browser():
+    # One Playwright and one Chromium for the module (Playwright's sync API cannot run two at
+    # once); Chromium gets a fresh temporary profile (its --user-data-dir) and its own
+    # --headless; the other flags are the ones that work on this machine.
     with playwright.sync_playwright() as p:
-        browser = p.chromium.launch(
+        b = p.chromium.launch(
             executable_path=_chromium(),
             headless=True,
             args=[f for f in FLAGS if f != "--headless"],
         )
-        context = browser.new_context(viewport={"width": 1300, "height": 900})
-        requests: list[str] = []
-        errors: list[str] = []
+        yield b
+        b.close()
 
-        # Record every request; let only the report file itself through.
-        def route(r):
-            requests.append(r.request.url)
-            if r.request.url.startswith("file://"):
-                r.continue_()
-            else:
-                r.abort()
 
-        context.route("**/*", route)
-        page = context.new_page()
-        page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
-        page.on("pageerror", lambda e: errors.append(str(e)))
-        page.on("requestfailed", lambda r: errors.append(f"request failed: {r.url}"))
-        page.goto((run_dir / "report.html").as_uri())
-        page.wait_for_function("window.mehaReady === true", timeout=60_000)
-        yield page, requests, errors
-        context.close()
-        browser.close()
+def _open(browser, report: pathlib.Path):
+    """A fresh context showing `report`: (page, requests, console errors)."""
+    context = browser.new_context(viewport={"width": 1300, "height": 900})
+    requests: list[str] = []
+    errors: list[str] = []
+
+    # Record every request; let only the report file itself through.
+    def route(r):
+        requests.append(r.request.url)
+        if r.request.url.startswith("file://"):
+            r.continue_()
+        else:
+            r.abort()
+
+    context.route("**/*", route)
+    page = context.new_page()
+    page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    page.on("requestfailed", lambda r: errors.append(f"request failed: {r.url}"))
+    page.goto(report.as_uri())
+    page.wait_for_function("window.mehaReady === true", timeout=60_000)
+    return context, (page, requests, errors)
+
+
+@pytest.fixture(scope="module")
+def page_session(browser, run_dir: pathlib.Path):
+    context, session = _open(browser, run_dir / "report.html")
+    yield session
+    context.close()
+
+
+@pytest.fixture(scope="module")
+def search_session(browser, search_dir: pathlib.Path):
+    context, session = _open(browser, search_dir / "report.html")
+    yield session
+    context.close()
 
 
 def _pareto(run_dir: pathlib.Path) -> list[dict[str, str]]:
@@ -175,4 +225,135 @@ def test_hover_and_click_show_the_design_variables(page_session, run_dir):
     page.locator("#details-section").scroll_into_view_if_needed()
     page.wait_for_timeout(300)
     page.screenshot(path=str(SHOTS / "details.png"))
+    assert errors == [], errors
+
+
+def _front_point(page, plot: str, uid: str) -> dict:
+    """Screen position of the point of trace `uid` in `plot` farthest from its neighbours."""
+    return page.evaluate(
+        """([plot, uid]) => {
+        const g = Array.from(document.querySelectorAll('#' + plot + ' .scatterlayer .trace'))
+            .find(t => t.__data__ && t.__data__[0].trace.uid === uid);
+        const c = Array.from(g.querySelectorAll('path.point')).map(p => {
+            const r = p.getBoundingClientRect();
+            return {x: r.x + r.width / 2, y: r.y + r.height / 2};
+        });
+        let best = 0, gap = -1;
+        c.forEach((p, i) => {
+            const d = Math.min(...c.filter((_, j) => j !== i).map(q => Math.hypot(p.x - q.x, p.y - q.y)), 1e9);
+            if (d > gap) { gap = d; best = i; }
+        });
+        return {k: best, x: c[best].x, y: c[best].y, gap: gap, n: c.length};
+    }""",
+        [plot, uid],
+    )
+
+
+def _bode_traces(page) -> dict:
+    """What the Bode plot draws: its curves per panel and its bandwidth markers."""
+    return page.evaluate(
+        """() => {
+        const el = document.getElementById('bode-plot');
+        if (!el || !el.data || el.style.display === 'none') return null;
+        const lines = el.data.filter(t => t.mode === 'lines' && t.legendgroup && !t.legendgroup.startsWith('−'));
+        return {
+            gain: el.data.filter(t => t.yaxis === 'y' && t.x.length > 2).length,
+            phase: el.data.filter(t => t.yaxis === 'y2' && t.x.length > 2).length,
+            marks: el.data.filter(t => t.mode === 'markers').map(t => t.x[0]),
+            xtype: el.layout.xaxis.type,
+            titles: [el.layout.yaxis.title.text, el.layout.yaxis2.title.text, el.layout.xaxis.title.text],
+            drawn: el.querySelectorAll('.main-svg').length,
+        };
+    }"""
+    )
+
+
+def _assert_bode(page, row: dict[str, str], modes: list[str]) -> None:
+    b = _bode_traces(page)
+    assert b is not None, "no Bode plot shown"
+    assert b["drawn"] > 0
+    # One gain and one phase curve per mode (plus the −3 dB / −45° lines), log frequency,
+    # units on the axes.
+    assert b["gain"] >= len(modes) and b["phase"] >= len(modes), b
+    assert b["xtype"] == "log"
+    assert b["titles"] == ["gain (dB)", "phase (°)", "frequency (Hz)"], b
+    # The row's bandwidths are marked (each on both panels), at their values.
+    want = sorted(
+        float(row[f"{m}_{c}"])
+        for m in modes
+        for c in ["bandwidth_linear_hz", "bandwidth_small_signal_hz", "bandwidth_large_signal_hz"]
+        if row.get(f"{m}_{c}")
+    )
+    assert want, "the row has no bandwidth"
+    got = sorted(b["marks"])
+    assert len(got) == 2 * len(want), (got, want)
+    for w, g in zip(want, got[::2]):
+        # The page carries 4 significant digits.
+        assert abs(g - w) <= 1e-3 * w, (g, w)
+
+
+def test_grid_click_shows_a_bode_plot(page_session, run_dir):
+    page, _, errors = page_session
+    rows = _pareto(run_dir)
+    page.locator("#front-plot").scroll_into_view_if_needed()
+    box = _front_point(page, "front-plot", "front")
+    page.mouse.click(box["x"], box["y"])
+    row = rows[box["k"]]
+    page.wait_for_function("(i) => window.mehaSelected === i", arg=int(row["index"]), timeout=10_000)
+    page.wait_for_timeout(300)
+    _assert_bode(page, row, ["active_damped", "active_active"])
+    SHOTS.mkdir(parents=True, exist_ok=True)
+    page.locator("#bode-plot").scroll_into_view_if_needed()
+    page.locator("#bode-plot").screenshot(path=str(SHOTS / "bode-grid.png"))
+    assert errors == [], errors
+
+
+def test_search_report_draws_its_history_without_errors_or_network(search_session, search_dir):
+    page, requests, errors = search_session
+    SHOTS.mkdir(parents=True, exist_ok=True)
+    page.screenshot(path=str(SHOTS / "search-full.png"), full_page=True)
+    for fig in ["front-plot", "history-plot", "generations-plot", "parcoords-plot", "sensitivity-plot", "trace-plot"]:
+        assert page.locator(f"#{fig} .main-svg").count() > 0, f"{fig} was not drawn"
+    # The history: one point per generation (the hypervolume trace's markers).
+    summary = json.loads((search_dir / "summary.json").read_text())
+    gens = len(summary["search"]["history"])
+    drawn = page.evaluate(
+        "() => document.getElementById('history-plot').data[0].x.length"
+    )
+    assert drawn == gens == 6
+    page.locator("#history").scroll_into_view_if_needed()
+    page.wait_for_timeout(200)
+    page.locator("#history-plot").screenshot(path=str(SHOTS / "search-history.png"))
+    page.locator("#generations-plot").screenshot(path=str(SHOTS / "search-generations.png"))
+    assert errors == [], errors
+    assert [u for u in requests if not u.startswith("file://")] == []
+    assert len(requests) == 1, requests
+
+
+def test_search_click_shows_variables_and_a_bode_plot(search_session, search_dir):
+    page, _, errors = search_session
+    rows = _pareto(search_dir)
+    assert page.evaluate(
+        """() => Array.from(document.querySelectorAll('#front-plot .scatterlayer .trace'))
+            .find(t => t.__data__ && t.__data__[0].trace.uid === 'front')
+            .querySelectorAll('path.point').length"""
+    ) == len(rows) > 0
+    page.locator("#front-plot").scroll_into_view_if_needed()
+    box = _front_point(page, "front-plot", "front")
+    page.mouse.click(box["x"], box["y"])
+    row = rows[box["k"]]
+    page.wait_for_function("(i) => window.mehaSelected === i", arg=int(row["index"]), timeout=10_000)
+    details = page.locator("#details").inner_text()
+    assert f"Front design {row['index']}" in details
+    # Continuous variables: the page shows 5 significant digits.
+    for key in ["lead_mm", "gear_ratio", "lever_mm"]:
+        v = float(row[key])
+        assert f"{float(f'{v:.5g}'):g}" in details, (key, details)
+    page.wait_for_timeout(300)
+    _assert_bode(page, row, ["active_damped", "active_active"])
+    page.locator("#details-section").scroll_into_view_if_needed()
+    page.wait_for_timeout(200)
+    page.screenshot(path=str(SHOTS / "search-details.png"))
+    page.locator("#bode-plot").scroll_into_view_if_needed()
+    page.locator("#bode-plot").screenshot(path=str(SHOTS / "bode-search.png"))
     assert errors == [], errors

@@ -94,6 +94,8 @@ pub fn front_columns(grid: &Space<'_>, table: &Table) -> Vec<String> {
         "bandwidth_small_signal_hz",
         "bandwidth_large_signal_hz",
         "tracking_margin",
+        // A search's: the generation that evaluated the design.
+        crate::search_run::csv::GENERATION,
     ] {
         if table.col(extra).is_some() && !cols.iter().any(|c| c == extra) {
             cols.push(extra.to_owned());
@@ -425,7 +427,8 @@ pub fn bites(grid: &Space<'_>, scan: &Scan) -> Option<Value> {
         "title": {"text": "Where each limit bites: share of the designs at each axis value that violate it"},
         "grid": {"rows": rows, "columns": cols, "pattern": "independent"},
         "height": 300 * rows + 140,
-        "legend": {"orientation": "h", "y": -0.12},
+        // Below the axis titles of the last row (one row: the plot is half as tall).
+        "legend": {"orientation": "h", "y": -0.24 / rows as f64},
         "hovermode": "closest",
     });
     for (a, axis_def) in axes.iter().enumerate() {

@@ -161,7 +161,7 @@ fn provenance(model: &Model<'_>) -> String {
             "front analysis".into(),
             format!(
                 "{} of {} front designs (traces and Bode plots in every mode, ±1 % \
-                 neighbours) in {:.2} s, of which the Bode plots {:.2} s",
+                 neighbours) in {:.2} s, of which the Bode plots {:.3} s",
                 model.details.len(),
                 model.front.rows.len(),
                 model.front_analysis_s,

@@ -80,7 +80,8 @@
         hovertemplate: "%{x:.3~r} Hz: %{y:.1f}°<extra>" + esc(m.mode) + "</extra>" });
       m.bandwidths.forEach((w, j) => {
         if (w.hz === null || w.hz === undefined) return;
-        const mk = { symbol: kinds[j].symbol, color: kinds[j].color, size: 11, line: { color: "black", width: 1 } };
+        // Filled by the kind of bandwidth, ringed in the mode's colour.
+        const mk = { symbol: kinds[j].symbol, color: kinds[j].color, size: 11, line: { color: c, width: 2.5 } };
         const text = esc(w.label) + " (" + esc(m.mode) + "): " + fmt(w.hz) + " Hz";
         data.push({ x: [w.hz], y: [at(m.gain_db, w.hz)], mode: "markers", marker: mk, name: w.label, legendgroup: "bw" + j,
           showlegend: k === 0, xaxis: "x", yaxis: "y", hovertemplate: text + "<br>%{y:.2f} dB<extra></extra>" });

@@ -11,7 +11,8 @@
 
 use crate::error::ExploreError;
 use crate::grid::{Axis, Grid};
-use crate::schema::{Constraint, Objective, Schema};
+use crate::schema::{Constraint, Domain, Objective, Schema};
+use crate::search::variable::lattice_count;
 use meha_core::Spec;
 use meha_core::params::Mode;
 
@@ -117,11 +118,17 @@ impl<'a> Space<'a> {
         let mut positions = Vec::new();
         for v in schema.variables() {
             let (lo, hi) = v.domain.bounds();
-            let (values, pos) = match v.domain.values() {
-                Some(values) if values.len() <= MAX_LEVELS => {
-                    (values.clone(), Positions::Nearest(values))
-                }
-                _ => {
+            // Counted before any value is listed (an integer range may have millions).
+            let levels = match &v.domain {
+                Domain::Values(x) => Some(x.len() as f64),
+                Domain::Lattice { start, stop, step } => Some(lattice_count(*start, *stop, *step)),
+                Domain::Integer { min, max } => Some(max - min + 1.0),
+                Domain::Continuous { .. } => None,
+            };
+            let few = levels.is_some_and(|n| n <= MAX_LEVELS as f64);
+            let (values, pos) = match v.domain.values().filter(|_| few) {
+                Some(values) => (values.clone(), Positions::Nearest(values)),
+                None => {
                     let w = (hi - lo) / BINS as f64;
                     (
                         (0..BINS).map(|i| lo + (i as f64 + 0.5) * w).collect(),
