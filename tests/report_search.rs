@@ -84,11 +84,11 @@ fn a_search_writes_its_report_with_history_and_bode_plots() {
     assert_eq!(history.len(), 5);
     let h = &data["figures"]["history-plot"]["data"];
     let hv = nums(&h[0]["y"]);
-    let size = nums(&h[1]["y"]);
+    let size = &h[1]["y"];
     for (g, rec) in history.iter().enumerate() {
         assert_eq!(h[0]["x"][g].as_u64(), rec["generation"].as_u64());
         assert!(close(hv[g], rec["hypervolume"].as_f64().unwrap()), "{g}");
-        assert_eq!(size[g], rec["front_size"].as_f64().unwrap());
+        assert_eq!(size[g].as_u64(), rec["front_size"].as_u64());
     }
     // The designs by generation: every ok row of designs.csv, coloured by its generation.
     let (dh, drows) = read_csv(&out.join("designs.csv"));
@@ -102,10 +102,10 @@ fn a_search_writes_its_report_with_history_and_bode_plots() {
         .iter()
         .find(|t| t["uid"] == "evaluated")
         .unwrap();
-    let colour = nums(&evaluated["marker"]["color"]);
+    let colour = evaluated["marker"]["color"].as_array().unwrap();
     assert_eq!(colour.len(), ok_rows.len());
     for (c, r) in colour.iter().zip(&ok_rows) {
-        assert_eq!(*c, r[dcol("generation")].parse::<f64>().unwrap());
+        assert_eq!(c.as_u64(), r[dcol("generation")].parse::<u64>().ok());
     }
 
     // The front: pareto.csv's rows, their variables from the rows (a search has no index

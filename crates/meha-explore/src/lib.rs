@@ -35,7 +35,7 @@
 //! * [`merge::merge(dirs, out, force)`](merge::merge): combine `--shard` directories
 //!   ([`merge::merge_with`] also writes `report.html`).
 //! * [`report::write(dir, &ReportOptions)`](report::write): `report.html` of a run's output
-//!   directory (every run calls it; searches should too).
+//!   directory (every run calls it: grids, searches, merges).
 //! * [`pareto::front(points, maximize) -> Vec<usize>`](pareto::front): `points` is `n × m`
 //!   row-major, indices ascending; [`pareto::csv_order`]: the rows of `pareto.csv`, in order.
 //! * [`output::columns(&schema, &rows)`](output::columns): `(name, Column)` pairs with

@@ -1,5 +1,5 @@
 //! `meha-explore report OUT_DIR [--grid GRID.toml]`: regenerate report.html from a run's
-//! files (summary.json, the grid file it names, pareto.csv, designs.csv).
+//! files (summary.json, the grid or search file it names, pareto.csv, designs.csv).
 
 use clap::Args;
 use std::path::PathBuf;
@@ -10,7 +10,8 @@ pub struct ReportArgs {
     /// The run's output directory.
     #[arg(value_name = "OUT_DIR")]
     pub dir: PathBuf,
-    /// The grid file (default: the path summary.json names; it must have the same SHA-256).
+    /// The grid or search file (default: the path summary.json names; it must have the same
+    /// SHA-256).
     #[arg(long, value_name = "GRID.toml")]
     pub grid: Option<PathBuf>,
     /// Worker threads (default: one per core).
@@ -32,12 +33,14 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<()> {
     )?;
     if !args.quiet {
         super::print(&format!(
-            "wrote {} ({:.1} MB) in {:.2} s (designs.csv {:.2} s, front analysis {:.2} s)\n",
+            "wrote {} ({:.1} MB) in {:.2} s (designs.csv {:.2} s, front analysis {:.2} s, of \
+             which Bode plots {:.3} s)\n",
             r.path.display(),
             r.bytes as f64 / 1e6,
             r.seconds,
             r.scan_s,
-            r.front_analysis_s
+            r.front_analysis_s,
+            r.bode_s
         ))?;
     }
     Ok(())

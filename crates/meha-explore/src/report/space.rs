@@ -126,15 +126,14 @@ impl<'a> Space<'a> {
                 Domain::Continuous { .. } => None,
             };
             let few = levels.is_some_and(|n| n <= MAX_LEVELS as f64);
-            let (values, pos) = match v.domain.values().filter(|_| few) {
-                Some(values) => (values.clone(), Positions::Nearest(values)),
-                None => {
-                    let w = (hi - lo) / BINS as f64;
-                    (
-                        (0..BINS).map(|i| lo + (i as f64 + 0.5) * w).collect(),
-                        Positions::Bins { lo, hi, n: BINS },
-                    )
-                }
+            let (values, pos) = if let Some(values) = v.domain.values().filter(|_| few) {
+                (values.clone(), Positions::Nearest(values))
+            } else {
+                let w = (hi - lo) / BINS as f64;
+                (
+                    (0..BINS).map(|i| lo + (i as f64 + 0.5) * w).collect(),
+                    Positions::Bins { lo, hi, n: BINS },
+                )
             };
             axes.push(Axis {
                 section: v.section,
