@@ -806,6 +806,32 @@ fn default_step_is_converged() {
     });
 }
 
+/// The issue-16 form of the convergence study (docs/MODEL.md): the default run is within
+/// 0.5 % of the dt → 0 limit on every metric, the limit taken as the run at a tenth of the
+/// default step throughout (≈ 5e-6 s; it is itself within 0.04 % of the run at 2.5e-6 s on
+/// these designs, so it stands in for the limit to far better than the 0.5 % bound).
+#[test]
+fn default_step_is_within_the_bound_of_the_dt_limit() {
+    study(
+        "against the dt → 0 limit (dt/10)",
+        |_, spec, sizing, mode| {
+            let base = scenario::tracking(spec, sizing, mode).unwrap();
+            let mut run = Run::new(
+                sine(
+                    spec.requirement.amplitude_deg,
+                    spec.requirement.frequency_hz,
+                    None,
+                    SineStart::Crest,
+                ),
+                mode,
+            );
+            run.dt_s = Some(base.dt_s / 10.0);
+            let fine = scenario::simulate(spec, sizing, &run, None).unwrap();
+            (base, fine)
+        },
+    );
+}
+
 /// Transient study of issue 6 (docs/MODEL.md): the default run's transient at
 /// `TRANSIENT_DT_FACTOR` × dt changes every metric by < 0.5 % against the same run with the
 /// window's step throughout (`simulate_fixed_step`), on the convergence study's designs.

@@ -135,12 +135,21 @@ impl Real for f64 {
     }
     #[inline]
     fn exp_where(m: bool, x: Self) -> Self {
-        if m { x.exp() } else { 0.0 }
+        if m { exp_out_of_line(x) } else { 0.0 }
     }
     #[inline]
     fn ones(m: bool) -> Self {
         if m { 1.0 } else { 0.0 }
     }
+}
+
+/// `x.exp()` behind a call LLVM cannot speculate: `f64::exp` is an intrinsic it may hoist
+/// out of `if m { .. }` and then evaluate on every step, although the Stribeck band needs it
+/// in a few per cent of the steps (measured, issue 16: two calls per scalar step, 11 % of the
+/// scalar path's instructions). Same function, so the same bits as the lanes' per-lane `exp`.
+#[inline(never)]
+fn exp_out_of_line(x: f64) -> f64 {
+    x.exp()
 }
 
 impl Real for F64x4 {

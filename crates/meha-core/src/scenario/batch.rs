@@ -22,7 +22,7 @@ use std::collections::BTreeMap;
 /// [`tracking`](super::tracking) of every job `(spec, sizing, mode)`, results in job order:
 /// bitwise the results of calling `tracking` on each job, for any grouping of the jobs.
 ///
-/// Jobs whose runs have the same step schedule (all jobs on the default 4e-5 s step share
+/// Jobs whose runs have the same step schedule (all jobs on the default 5e-5 s step share
 /// one) are advanced together in lanes — eight at a time with AVX-512, four with AVX2 or the
 /// portable kernel; a remainder too small for a group, and runs the lanes do not cover
 /// (faults), run one by one.

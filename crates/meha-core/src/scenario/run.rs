@@ -15,10 +15,12 @@ use crate::sizing::Sizing;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-/// Largest default step (s): the convergence study of docs/MODEL.md (halving it changes
-/// every metric by < 0.25 % on the prototype and the extreme designs; at 5e-5 s the peak
-/// current of stick–slip-dominated designs moves by up to 0.51 %, at 1e-4 s by 0.7 %).
-pub const DT_MAX: f64 = 4e-5;
+/// Largest default step (s): the convergence study of docs/MODEL.md (issue 16, on the plant
+/// of issues 11/15: every metric of the prototype and the extreme designs within 0.46 % of
+/// the dt → 0 limit and within 0.44 % on halving; 6.7e-5 s fails with 0.52 %, 1e-4 s with
+/// 1.3 %: peak current and pressure follow stick–slip events whose timing is quantised to dt).
+/// Was 4e-5 s before issue 16.
+pub const DT_MAX: f64 = 5e-5;
 /// Default step as a fraction of the stability limit 2/|λ|max (–): |λ| dt ≤ 0.2.
 pub const DT_SAFETY: f64 = 0.1;
 /// Transient before the scored window of a crest-started sine (s): with 0.1 s the peak
@@ -29,8 +31,10 @@ pub const TRANSIENT_S: f64 = 0.2;
 /// Step of a crest-started sine's transient as a multiple of the window's step (–), when the
 /// step is the default (an explicit `dt_s` is used throughout). The transient only has to
 /// bring the plant onto its periodic orbit (check-valve pump-up, integrators); its states are
-/// handed to the window's finer step. Convergence and transient studies: docs/MODEL.md.
-pub const TRANSIENT_DT_FACTOR: f64 = 5.0;
+/// handed to the window's finer step. 4 × 5e-5 s keeps the transient at issue 6's 2e-4 s
+/// (with 5 × 5e-5 s the minimum pressure of the lever-35/piston-5 design moves by 1.4 %).
+/// Convergence and transient studies: docs/MODEL.md.
+pub const TRANSIENT_DT_FACTOR: f64 = 4.0;
 /// Transient before the scored window of a rest-started sine (s): the start-up and the
 /// check-valve pump-up take about one period more.
 pub const TRANSIENT_REST_PERIODS: f64 = 2.0;
