@@ -1,6 +1,6 @@
 //! Closed-loop plant throughput: `tracking` simulations/s (the explorer's unit of work) for
 //! the prototype in each mode and for a spread of designs, beside the baseline of before
-//! issue 6 (the window's 4e-5 s step for the whole run, `tracking_fixed_step`), and plant
+//! issue 6 (the window's default step for the whole run, `tracking_fixed_step`), and plant
 //! steps/s; the spread also through `tracking_many` (four designs in lockstep lanes).
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
