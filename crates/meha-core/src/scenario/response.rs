@@ -82,8 +82,18 @@ impl ResponsePoint {
     /// gain above −3 dB (dB) and the lag below 45° in units of 15° (a first-order lag
     /// crosses −45° losing about 1 dB per 15°).
     pub fn margin(&self) -> f64 {
-        let gain = 20.0 * (self.amplitude_ratio / GAIN_LIMIT).log10();
-        gain.min((LAG_LIMIT_DEG - self.phase_lag_deg) / 15.0)
+        self.gain_part().min(self.phase_part())
+    }
+
+    /// The gain condition's part of [`ResponsePoint::margin`]: dB above −3 dB.
+    pub fn gain_part(&self) -> f64 {
+        20.0 * (self.amplitude_ratio / GAIN_LIMIT).log10()
+    }
+
+    /// The lag condition's part of [`ResponsePoint::margin`]: the lag below 45° in units of
+    /// 15°.
+    pub fn phase_part(&self) -> f64 {
+        (LAG_LIMIT_DEG - self.phase_lag_deg) / 15.0
     }
 }
 
@@ -312,6 +322,10 @@ pub struct SearchResult {
     pub runs: usize,
 }
 
+/// Largest upward step of the bracketing from a point that meets the criterion (–): the
+/// guesses of the examples' designs lie within a factor 1.2 below the bandwidth.
+pub const MAX_STEP_UP: f64 = 1.25;
+
 /// Most rounds of [`search_many`] (–): bracketing from a guess a factor 4 off with a step
 /// of 1.25 takes 7, narrowing a 1.25 bracket to 1 % about 5.
 pub const MAX_ROUNDS: usize = 40;
@@ -329,6 +343,8 @@ struct Search {
     weight: (f64, f64),
     /// Which end moved last (true: lo).
     last_lo: Option<bool>,
+    /// Every point simulated (a third point for the quadratic interpolation).
+    seen: Vec<ResponsePoint>,
     floor: f64,
     ceiling: f64,
     step: f64,
@@ -338,6 +354,7 @@ struct Search {
 
 impl Search {
     fn add(&mut self, p: ResponsePoint) {
+        self.seen.push(p);
         if p.meets_criterion() {
             if self.lo.is_none_or(|lo| p.frequency_hz > lo.frequency_hz)
                 && self.hi.is_none_or(|hi| p.frequency_hz < hi.frequency_hz)
@@ -373,9 +390,13 @@ impl Search {
     /// The next frequency outwards from the one-sided point `p` (towards higher frequency
     /// when `up`): the secant of the margin through `p` and the previous point on the same
     /// side when there is one, else one [`Search::step`]; at least one step and at most a
-    /// factor 2 away.
+    /// factor [`MAX_STEP_UP`] above, 2 below. (The margin falls ever faster above the
+    /// bandwidth, so the secant from two points below it overshoots.)
     fn outward(&self, p: ResponsePoint, up: bool) -> f64 {
-        let (lo_step, hi_step) = (self.step.ln(), 2f64.ln());
+        let (lo_step, hi_step) = (
+            self.step.ln(),
+            if up { MAX_STEP_UP.ln() } else { 2f64.ln() },
+        );
         let mut d = lo_step;
         if let Some(q) = self.prev {
             let (a, b) = (q.frequency_hz.ln(), p.frequency_hz.ln());
@@ -389,6 +410,70 @@ impl Search {
             }
         }
         p.frequency_hz * if up { d.exp() } else { (-d).exp() }
+    }
+
+    /// The predicted crossing (ln Hz) inside the bracket `lo` (meets) … `hi` (fails): for
+    /// each of the two conditions that fails at `hi` (gain in dB above −3 dB, lag below 45°
+    /// in units of 15°, each smooth in log f where the margin, their minimum, has a kink),
+    /// its zero by inverse quadratic interpolation through `lo`, `hi` and the simulated
+    /// point nearest the bracket when that lands inside it, else by linear interpolation
+    /// (Illinois-weighted ends); the smaller of the two, and whether every prediction that
+    /// counted was quadratic.
+    fn predict(&self, lo: ResponsePoint, hi: ResponsePoint) -> (f64, bool) {
+        let (a, b) = (lo.frequency_hz.ln(), hi.frequency_hz.ln());
+        let third = self
+            .seen
+            .iter()
+            .filter(|p| p.frequency_hz != lo.frequency_hz && p.frequency_hz != hi.frequency_hz)
+            .filter(|p| p.amplitude_ratio > 0.0)
+            .min_by(|p, q| {
+                let d = |r: &ResponsePoint| (r.frequency_hz.ln() - 0.5 * (a + b)).abs();
+                d(p).total_cmp(&d(q))
+            })
+            .copied();
+        let mut x = f64::INFINITY;
+        let mut quadratic = true;
+        for part in [ResponsePoint::gain_part, ResponsePoint::phase_part] {
+            let (ya, yb) = (part(&lo).clamp(-10.0, 10.0), part(&hi).clamp(-10.0, 10.0));
+            if yb >= 0.0 {
+                continue; // this condition holds at hi
+            }
+            let mut xk = None;
+            if let Some(c) = third.filter(|_| hi.amplitude_ratio > 0.0) {
+                let (xc, yc) = (c.frequency_hz.ln(), part(&c));
+                // Inverse quadratic interpolation: ln f as a quadratic in the condition's
+                // value through the three points, at value 0.
+                if (ya - yb).abs() > 1e-12 && (ya - yc).abs() > 1e-12 && (yb - yc).abs() > 1e-12 {
+                    let q = a * yb * yc / ((ya - yb) * (ya - yc))
+                        + b * ya * yc / ((yb - ya) * (yb - yc))
+                        + xc * ya * yb / ((yc - ya) * (yc - yb));
+                    if q > a && q < b {
+                        xk = Some(q);
+                    }
+                }
+            }
+            let (xk, q) = xk.map_or_else(
+                || {
+                    let (wa, wb) = (ya * self.weight.0, yb * self.weight.1);
+                    let x = if wa > wb {
+                        a + (b - a) * wa / (wa - wb)
+                    } else {
+                        0.5 * (a + b)
+                    };
+                    (x, false)
+                },
+                |x| (x, true),
+            );
+            if xk < x {
+                x = xk;
+                quadratic = q;
+            }
+        }
+        if x.is_finite() {
+            (x, quadratic)
+        } else {
+            (0.5 * (a + b), false)
+        }
     }
 
     fn finish(&mut self, bandwidth_hz: f64) {
@@ -423,35 +508,36 @@ impl Search {
             }
             (Some(lo), Some(hi)) => {
                 let (a, b) = (lo.frequency_hz.ln(), hi.frequency_hz.ln());
-                // Margins clamped to ±10 (a diverged run's is −∞).
-                let (ma, mb) = (
-                    lo.margin().clamp(-10.0, 10.0) * self.weight.0,
-                    hi.margin().clamp(-10.0, 10.0) * self.weight.1,
-                );
-                // The crossing by linear interpolation of the margin in log f.
-                let x = if ma > mb {
-                    a + (b - a) * ma / (ma - mb)
-                } else {
-                    0.5 * (a + b)
-                };
+                let (x, quadratic) = self.predict(lo, hi);
                 if b - a <= BRACKET.ln() {
                     self.finish(x.exp());
                     return;
                 }
-                let half = 0.5 * (BRACKET.ln() * 0.8);
-                if b - a <= 10.0 * BRACKET.ln() {
+                let close = BRACKET.ln();
+                let half = 0.45 * close;
+                if b - a <= 10.0 * close && quadratic {
                     // Close: two runs straddling the predicted crossing close the bracket
-                    // when the prediction is within 0.4 %.
-                    for y in [x - half, x + half] {
-                        if y > a && y < b {
-                            out.push(y.exp());
+                    // when the prediction is within 0.45 %; one suffices when it and an end
+                    // of the bracket are within 1 % either way.
+                    let (y0, y1) = (x - half, x + half);
+                    if y1 - a <= close && y1 < b {
+                        out.push(y1.exp());
+                    } else if b - y0 <= close && y0 > a {
+                        out.push(y0.exp());
+                    } else {
+                        for y in [y0, y1] {
+                            if y > a && y < b {
+                                out.push(y.exp());
+                            }
                         }
                     }
                     if out.is_empty() {
                         out.push(x.exp());
                     }
                 } else {
-                    // Safeguarded interpolation: at least a tenth of the bracket from its
+                    // Safeguarded interpolation (the only one while the bracket is wide or
+                    // the prediction a straight line through its ends, which the margin's
+                    // curvature puts 1–3 % off): at least a tenth of the bracket from its
                     // ends, so that it shrinks geometrically even where the margin is curved.
                     let y = x.clamp(a + 0.1 * (b - a), b - 0.1 * (b - a));
                     out.push(y.exp());
@@ -481,6 +567,7 @@ pub fn search_many(jobs: &[SearchJob<'_>]) -> Vec<Result<SearchResult, SimError>
             prev: None,
             weight: (1.0, 1.0),
             last_lo: None,
+            seen: Vec::new(),
             floor: FLOOR_FRACTION * j.spec.requirement.frequency_hz,
             ceiling: CEILING_HZ,
             step: j.step.max(1.0 + 1e-3),
