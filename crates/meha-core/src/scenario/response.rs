@@ -326,6 +326,11 @@ pub struct SearchResult {
 /// guesses of the examples' designs lie within a factor 1.2 below the bandwidth.
 pub const MAX_STEP_UP: f64 = 1.25;
 
+/// Slope of the margin in log f above the bandwidth (per unit ln f): at ±20° the examples'
+/// designs fail by a margin m at a frequency ≈ exp(m/20) above their bandwidth (m from −1 to
+/// −4.5, small.toml's traces). A Newton step from a failing point of a wide bracket.
+pub const FAR_SLOPE: f64 = 20.0;
+
 /// Most rounds of [`search_many`] (–): bracketing from a guess a factor 4 off with a step
 /// of 1.25 takes 7, narrowing a 1.25 bracket to 1 % about 5.
 pub const MAX_ROUNDS: usize = 40;
@@ -539,7 +544,16 @@ impl Search {
                     // the prediction a straight line through its ends, which the margin's
                     // curvature puts 1–3 % off): at least a tenth of the bracket from its
                     // ends, so that it shrinks geometrically even where the margin is curved.
-                    let y = x.clamp(a + 0.1 * (b - a), b - 0.1 * (b - a));
+                    let mut y = x;
+                    if b - a > 10.0 * close && !quadratic {
+                        // A wide bracket (the tracking run's point at the requirement's
+                        // frequency and a guess above the bandwidth, nothing else yet): the
+                        // margin falls ever faster above the bandwidth, so a straight line from
+                        // the far end lands low; a step from `hi` at the margin's typical slope
+                        // there lands closer. (With a third point the quadratic is better.)
+                        y = y.max(b + hi.margin().clamp(-10.0, 0.0) / FAR_SLOPE);
+                    }
+                    let y = y.clamp(a + 0.1 * (b - a), b - 0.1 * (b - a));
                     out.push(y.exp());
                 }
             }
@@ -624,6 +638,14 @@ pub fn search_many(jobs: &[SearchJob<'_>]) -> Vec<Result<SearchResult, SimError>
                 continue;
             }
             s.runs += 1;
+            if std::env::var_os("MEHA_TRACE").is_some() {
+                if let Ok(m) = &r {
+                    let p = point_of(f, m);
+                    eprintln!("TRACE {i} {} {f:.4} {:.4} {:.3} {:.3}", jobs[i].amplitude_deg, p.margin(), p.amplitude_ratio, p.phase_lag_deg);
+                } else {
+                    eprintln!("TRACE {i} {} {f:.4} div", jobs[i].amplitude_deg);
+                }
+            }
             match r {
                 Ok(m) => s.add(point_of(f, &m)),
                 // A sine that diverges (lever out of range, pressure, speed) does not meet
@@ -640,7 +662,11 @@ pub fn search_many(jobs: &[SearchJob<'_>]) -> Vec<Result<SearchResult, SimError>
     }
     searches
         .into_iter()
-        .map(|mut s| {
+        .enumerate()
+        .map(|(i, mut s)| {
+            if std::env::var_os("MEHA_TRACE").is_some() {
+                eprintln!("DONE {i} {:?}", s.done.as_ref().map(|d| d.as_ref().ok().map(|r| r.bandwidth_hz)));
+            }
             if s.done.is_none() {
                 // Not closed within MAX_ROUNDS (never seen): the best estimate so far.
                 let f = match (s.lo, s.hi) {
@@ -669,6 +695,12 @@ pub const SMALL_GUESS: f64 = 1.15;
 /// the requirement's amplitude (the criterion fails 7–60 %, median 30 %, above it), at most
 /// the linear guess.
 pub const LARGE_GUESS: f64 = 1.3;
+
+/// Bounds of the large-signal search's first guess, as multiples of the small-signal
+/// bandwidth (–): on small.toml's designs (both modes) the ±20° bandwidth is 0.31–0.79 ×
+/// the ±4° one, 0.33–0.63 for 96 % of them (median 0.43, between the speed limit's 4/20
+/// and the voltage limit's √(4/20)); the saturation estimate alone is 2–3× high for some.
+pub const LARGE_PER_SMALL: (f64, f64) = (0.35, 0.65);
 
 /// The smaller of the two guesses; the linear one alone when the saturation estimate is 0
 /// (a sine that saturates at every frequency by the estimate's rigid model).
@@ -712,8 +744,9 @@ pub struct BandwidthJob<'a> {
 }
 
 /// The bandwidths of every job, in job order: the linear one from the linearised loop, the
-/// nonlinear ones by [`search_many`] — all small- and large-signal searches of all jobs
-/// together, so their runs share lanes. Errors: the plant cannot be built, a sine run
+/// nonlinear ones by [`search_many`] — the small-signal searches of all jobs together (their
+/// runs share lanes), then all large-signal ones, each first guess bounded by
+/// [`LARGE_PER_SMALL`] × the design's small-signal bandwidth. Errors: the plant cannot be built, a sine run
 /// failed (divergence, step limit).
 pub fn bandwidths_many(jobs: &[BandwidthJob<'_>]) -> Vec<Result<Bandwidths, SimError>> {
     let mut out: Vec<Result<Bandwidths, SimError>> = Vec::with_capacity(jobs.len());
@@ -773,12 +806,31 @@ pub fn bandwidths_many(jobs: &[BandwidthJob<'_>]) -> Vec<Result<Bandwidths, SimE
             }
         }
     }
-    let found = search_many(&searches);
+    // The small-signal searches first: their bandwidths bound the large-signal guesses.
+    let small: Vec<SearchJob<'_>> = searches.iter().step_by(2).copied().collect();
+    let found_small = search_many(&small);
+    let large: Vec<SearchJob<'_>> = searches
+        .iter()
+        .skip(1)
+        .step_by(2)
+        .zip(&found_small)
+        .map(|(j, s)| match s {
+            Ok(s) if s.bandwidth_hz > 0.0 && s.bandwidth_hz < CEILING_HZ => SearchJob {
+                guess_hz: j.guess_hz.clamp(
+                    LARGE_PER_SMALL.0 * s.bandwidth_hz,
+                    LARGE_PER_SMALL.1 * s.bandwidth_hz,
+                ),
+                ..*j
+            },
+            _ => *j,
+        })
+        .collect();
+    let found_large = search_many(&large);
     for (o, s) in out.iter_mut().zip(slot) {
         let (Ok(b), Some(i)) = (o.as_mut(), s) else {
             continue;
         };
-        match (&found[i], &found[i + 1]) {
+        match (&found_small[i / 2], &found_large[i / 2]) {
             (Ok(small), Ok(large)) => {
                 b.small_signal = Some(*small);
                 b.large_signal = Some(*large);
