@@ -305,6 +305,10 @@ pub struct SearchJob<'a> {
     /// A point already simulated at this amplitude (e.g. the tracking run at the
     /// requirement's frequency), used as the first point instead of a new run.
     pub known: Option<ResponsePoint>,
+    /// Typical slope of the margin against ln f near the bandwidth (per unit ln f), when
+    /// known ([`LARGE_SIGNAL_SLOPE`]): the bracketing steps from a one-sided point by the
+    /// Newton step margin/slope, and from the failing end of a wide bracket likewise.
+    pub slope: Option<f64>,
 }
 
 /// The result of one bandwidth search.
@@ -326,10 +330,16 @@ pub struct SearchResult {
 /// guesses of the examples' designs lie within a factor 1.2 below the bandwidth.
 pub const MAX_STEP_UP: f64 = 1.25;
 
-/// Slope of the margin in log f above the bandwidth (per unit ln f): at ±20° the examples'
-/// designs fail by a margin m at a frequency ≈ exp(m/20) above their bandwidth (m from −1 to
-/// −4.5, small.toml's traces). A Newton step from a failing point of a wide bracket.
-pub const FAR_SLOPE: f64 = 20.0;
+/// Typical slope of the margin against ln f between a large-signal (±20°) search's first
+/// point and the bandwidth (per unit ln f, negative): m/ln(f/f_bw) is 10–19 for 80 % of
+/// small.toml's designs (median 14 below the bandwidth, 16 above), against 7–70 at ±4°. The
+/// large-signal search's first step is the Newton step −m/16 from it.
+pub const LARGE_SIGNAL_SLOPE: f64 = 16.0;
+
+/// Widest bracket in which a search spends two runs straddling its predicted crossing, in
+/// units of the final bracket's width ln [`BRACKET`] (–); a wider one gets one run at the
+/// prediction.
+pub const PAIR_BRACKET: f64 = 2.5;
 
 /// Most rounds of [`search_many`] (–): bracketing from a guess a factor 4 off with a step
 /// of 1.25 takes 7, narrowing a 1.25 bracket to 1 % about 5.
@@ -353,6 +363,7 @@ struct Search {
     floor: f64,
     ceiling: f64,
     step: f64,
+    slope: Option<f64>,
     runs: usize,
     done: Option<Result<SearchResult, SimError>>,
 }
@@ -393,24 +404,31 @@ impl Search {
     }
 
     /// The next frequency outwards from the one-sided point `p` (towards higher frequency
-    /// when `up`): the secant of the margin through `p` and the previous point on the same
-    /// side when there is one, else one [`Search::step`]; at least one step and at most a
-    /// factor [`MAX_STEP_UP`] above, 2 below. (The margin falls ever faster above the
-    /// bandwidth, so the secant from two points below it overshoots.)
+    /// when `up`): the predicted crossing 0.45 % beyond (so that the next point likely
+    /// brackets it closely) — predicted by the Newton step with the search's typical slope
+    /// when it has one, else by the secant of the margin through `p` and the previous point
+    /// on the same side — else one [`Search::step`] (no prediction, or one pointing back);
+    /// at least 0.45 % and at most a factor [`MAX_STEP_UP`] above, 2 below. (The margin
+    /// falls ever faster above the bandwidth, so the secant from two points below it
+    /// overshoots.)
     fn outward(&self, p: ResponsePoint, up: bool) -> f64 {
         let (lo_step, hi_step) = (
             self.step.ln(),
             if up { MAX_STEP_UP.ln() } else { 2f64.ln() },
         );
+        let beyond = 0.45 * BRACKET.ln();
         let mut d = lo_step;
-        if let Some(q) = self.prev {
+        if let Some(slope) = self.slope {
+            let m = p.margin().clamp(-10.0, 10.0).abs();
+            d = (m / slope + beyond).clamp(beyond, hi_step);
+        } else if let Some(q) = self.prev {
             let (a, b) = (q.frequency_hz.ln(), p.frequency_hz.ln());
             let (ma, mb) = (q.margin().clamp(-10.0, 10.0), p.margin().clamp(-10.0, 10.0));
             if (ma - mb).abs() > 1e-12 && (a - b).abs() > 1e-12 {
                 let x = b - mb * (b - a) / (mb - ma);
                 let dx = if up { x - b } else { b - x };
-                if dx.is_finite() {
-                    d = dx.clamp(lo_step, hi_step);
+                if dx.is_finite() && dx > 0.0 {
+                    d = (dx + beyond).clamp(beyond, hi_step);
                 }
             }
         }
@@ -520,7 +538,7 @@ impl Search {
                 }
                 let close = BRACKET.ln();
                 let half = 0.45 * close;
-                if b - a <= 10.0 * close && quadratic {
+                if b - a <= PAIR_BRACKET * close && quadratic {
                     // Close: two runs straddling the predicted crossing close the bracket
                     // when the prediction is within 0.45 %; one suffices when it and an end
                     // of the bracket are within 1 % either way.
@@ -545,13 +563,13 @@ impl Search {
                     // curvature puts 1–3 % off): at least a tenth of the bracket from its
                     // ends, so that it shrinks geometrically even where the margin is curved.
                     let mut y = x;
-                    if b - a > 10.0 * close && !quadratic {
+                    if let Some(slope) = self.slope.filter(|_| b - a > 10.0 * close && !quadratic) {
                         // A wide bracket (the tracking run's point at the requirement's
                         // frequency and a guess above the bandwidth, nothing else yet): the
                         // margin falls ever faster above the bandwidth, so a straight line from
                         // the far end lands low; a step from `hi` at the margin's typical slope
                         // there lands closer. (With a third point the quadratic is better.)
-                        y = y.max(b + hi.margin().clamp(-10.0, 0.0) / FAR_SLOPE);
+                        y = y.max(b + hi.margin().clamp(-10.0, 0.0) / slope);
                     }
                     let y = y.clamp(a + 0.1 * (b - a), b - 0.1 * (b - a));
                     out.push(y.exp());
@@ -585,6 +603,7 @@ pub fn search_many(jobs: &[SearchJob<'_>]) -> Vec<Result<SearchResult, SimError>
             floor: FLOOR_FRACTION * j.spec.requirement.frequency_hz,
             ceiling: CEILING_HZ,
             step: j.step.max(1.0 + 1e-3),
+            slope: j.slope,
             runs: 0,
             done: None,
         })
@@ -638,14 +657,6 @@ pub fn search_many(jobs: &[SearchJob<'_>]) -> Vec<Result<SearchResult, SimError>
                 continue;
             }
             s.runs += 1;
-            if std::env::var_os("MEHA_TRACE").is_some() {
-                if let Ok(m) = &r {
-                    let p = point_of(f, m);
-                    eprintln!("TRACE {i} {} {f:.4} {:.4} {:.3} {:.3}", jobs[i].amplitude_deg, p.margin(), p.amplitude_ratio, p.phase_lag_deg);
-                } else {
-                    eprintln!("TRACE {i} {} {f:.4} div", jobs[i].amplitude_deg);
-                }
-            }
             match r {
                 Ok(m) => s.add(point_of(f, &m)),
                 // A sine that diverges (lever out of range, pressure, speed) does not meet
@@ -662,11 +673,7 @@ pub fn search_many(jobs: &[SearchJob<'_>]) -> Vec<Result<SearchResult, SimError>
     }
     searches
         .into_iter()
-        .enumerate()
-        .map(|(i, mut s)| {
-            if std::env::var_os("MEHA_TRACE").is_some() {
-                eprintln!("DONE {i} {:?}", s.done.as_ref().map(|d| d.as_ref().ok().map(|r| r.bandwidth_hz)));
-            }
+        .map(|mut s| {
             if s.done.is_none() {
                 // Not closed within MAX_ROUNDS (never seen): the best estimate so far.
                 let f = match (s.lo, s.hi) {
@@ -778,6 +785,7 @@ pub fn bandwidths_many(jobs: &[BandwidthJob<'_>]) -> Vec<Result<Bandwidths, SimE
                 guess_hz: guess(lin_guess, SMALL_GUESS * sat_small),
                 step: GUESS_STEP,
                 known: None,
+                slope: None,
             };
             let large = SearchJob {
                 amplitude_deg: req.amplitude_deg,
@@ -788,6 +796,7 @@ pub fn bandwidths_many(jobs: &[BandwidthJob<'_>]) -> Vec<Result<Bandwidths, SimE
                     .tracking
                     .filter(|_| j.spec.simulation.duration_s.is_none())
                     .map(|m| point_of(req.frequency_hz, m)),
+                slope: Some(LARGE_SIGNAL_SLOPE),
                 ..small
             };
             Ok((b, Some([small, large])))
