@@ -1041,3 +1041,99 @@ pub fn frequency_response(
         nonlinear,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn search(points: &[ResponsePoint], slope: Option<f64>) -> Search {
+        let mut s = Search {
+            lo: None,
+            hi: None,
+            prev: None,
+            weight: (1.0, 1.0),
+            last_lo: None,
+            seen: Vec::new(),
+            floor: 0.75,
+            ceiling: CEILING_HZ,
+            step: GUESS_STEP,
+            slope,
+            runs: 0,
+            done: None,
+        };
+        for &p in points {
+            s.add(p);
+        }
+        s
+    }
+
+    /// A point whose gain is `gain_db` above −3 dB and whose lag is `phase` × 15° below 45°.
+    fn point(frequency_hz: f64, gain_db: f64, phase: f64) -> ResponsePoint {
+        ResponsePoint {
+            frequency_hz,
+            amplitude_ratio: GAIN_LIMIT * 10f64.powf(gain_db / 20.0),
+            phase_lag_deg: LAG_LIMIT_DEG - 15.0 * phase,
+        }
+    }
+
+    /// Where ln f is a quadratic in the lag condition's value y (ln f = x₀ + c₁y + c₂y²),
+    /// the inverse quadratic interpolation through three points is exact: the predicted
+    /// crossing is x₀ to 1e-12 (rounding of three products of O(1) terms).
+    #[test]
+    fn quadratic_prediction_is_exact_on_a_quadratic() {
+        let (x0, c1, c2) = (10f64.ln(), -0.04, 0.006);
+        let at = |y: f64| point((x0 + c1 * y + c2 * y * y).exp(), 3.0, y);
+        let s = search(&[at(1.2), at(-0.9), at(0.4)], None);
+        let (x, quadratic) = s.predict(s.lo.unwrap(), s.hi.unwrap());
+        assert!(quadratic);
+        assert!((x - x0).abs() < 1e-12, "{} vs {}", x.exp(), x0.exp());
+    }
+
+    /// Each condition is interpolated on its own: the gain fails at hi, the lag holds there,
+    /// so the crossing is the gain's (two thirds of the way in ln f for +2 dB and −1 dB), not
+    /// where the margin — their minimum, 0.5 at lo, −1 at hi, kinked between — crosses
+    /// (one third of the way).
+    #[test]
+    fn prediction_follows_the_failing_condition() {
+        let (lo, hi) = (point(5.0, 2.0, 0.5), point(6.0, -1.0, 1.0));
+        let s = search(&[lo, hi], None);
+        let (x, quadratic) = s.predict(s.lo.unwrap(), s.hi.unwrap());
+        assert!(!quadratic);
+        let want = 5f64.ln() + (6f64 / 5.0).ln() * 2.0 / 3.0;
+        assert!((x - want).abs() < 1e-12, "{} vs {}", x.exp(), want.exp());
+    }
+
+    /// The bracketing's steps: with a typical slope, the Newton step |m|/slope plus 0.45 %
+    /// (so that the next point likely lies just past the crossing), downwards from a failing
+    /// point and upwards from a meeting one, the upward step at most [`MAX_STEP_UP`];
+    /// without one, a first step of [`GUESS_STEP`], then the secant through the two points
+    /// plus 0.45 %. Tolerance 1e-12 relative (a few roundings).
+    #[test]
+    fn outward_steps() {
+        let beyond = 0.45 * BRACKET.ln();
+        let close = |a: f64, b: f64| (a / b - 1.0).abs() < 1e-12;
+        let fails = point(6.0, 1.0, -0.8);
+        let s = search(&[fails], Some(LARGE_SIGNAL_SLOPE));
+        let want = 6.0 * (-(0.8 / LARGE_SIGNAL_SLOPE + beyond)).exp();
+        assert!(close(s.outward(fails, false), want));
+        let meets = point(4.0, 1.0, 0.6);
+        let s = search(&[meets], Some(LARGE_SIGNAL_SLOPE));
+        assert!(close(
+            s.outward(meets, true),
+            4.0 * (0.6 / LARGE_SIGNAL_SLOPE + beyond).exp()
+        ));
+        let far = point(4.0, 9.0, 9.0);
+        assert!(close(
+            search(&[far], Some(LARGE_SIGNAL_SLOPE)).outward(far, true),
+            4.0 * MAX_STEP_UP
+        ));
+        let s = search(&[fails], None);
+        assert!(close(s.outward(fails, false), 6.0 / GUESS_STEP));
+        // Margins −0.8 at 6 Hz and −0.2 at 5.5 Hz: the secant crosses 0 at
+        // ln 5.5 − 0.2 (ln 6 − ln 5.5)/0.6.
+        let nearer = point(5.5, 1.0, -0.2);
+        let s = search(&[fails, nearer], None);
+        let x = 5.5f64.ln() - 0.2 * (6f64 / 5.5).ln() / 0.6;
+        assert!(close(s.outward(nearer, false), (x - beyond).exp()));
+    }
+}
