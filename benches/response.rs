@@ -1,11 +1,14 @@
 //! Cost of the bandwidth outputs (issues 11, 16) per design and mode, on the spread of
 //! designs that track in both modes: the `auto` gain rule, the linear bandwidth (linearise +
 //! scan), and the two nonlinear searches (`add_bandwidths` after the tracking runs, as the
-//! explorer calls it). Prints once the sine runs per search and the simulated periods.
+//! explorer calls it). Prints once the sine runs per search; with `MEHA_BENCH_DUMP=<file>`
+//! writes the three bandwidths of every (design, mode), one line each, to compare two
+//! versions of the search.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use meha_core::params::Mode;
 use meha_core::scenario::{self, response};
+use std::fmt::Write as _;
 use std::hint::black_box;
 
 const PAIR: [Mode; 2] = [Mode::ActiveActive, Mode::ActiveDamped];
@@ -52,10 +55,12 @@ fn bandwidths(c: &mut Criterion) {
             small += s.runs;
             large += l.runs;
             n += 1;
-            dump += &format!(
-                "{} {} {}\n",
+            writeln!(
+                dump,
+                "{} {} {}",
                 b.linear.bandwidth_hz, s.bandwidth_hz, l.bandwidth_hz
-            );
+            )
+            .expect("a String takes any write");
         }
     }
     if let Some(path) = std::env::var_os("MEHA_BENCH_DUMP") {

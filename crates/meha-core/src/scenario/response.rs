@@ -447,7 +447,10 @@ impl Search {
         let third = self
             .seen
             .iter()
-            .filter(|p| p.frequency_hz != lo.frequency_hz && p.frequency_hz != hi.frequency_hz)
+            .filter(|p| {
+                let x = p.frequency_hz.ln();
+                (x - a).abs() > 1e-12 && (x - b).abs() > 1e-12
+            })
             .filter(|p| p.amplitude_ratio > 0.0)
             .min_by(|p, q| {
                 let d = |r: &ResponsePoint| (r.frequency_hz.ln() - 0.5 * (a + b)).abs();
