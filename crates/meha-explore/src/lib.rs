@@ -13,8 +13,10 @@
 //! * [`grid`] — a schema's lattice: linear index ↔ design. [`config`] — design files.
 //! * [`evaluate`](mod@evaluate) — designs (grid indices or any values per variable) → rows.
 //! * [`pareto`], [`output`], [`run`](mod@run), [`merge`], [`single`], [`report`].
-//! * [`search`] — NSGA-II and the hypervolume, pure (no I/O, no schema): the step that wires
-//!   searches into the explorer maps a [`schema::Schema`] onto its settings.
+//! * [`search`] — NSGA-II and the hypervolume, pure (no I/O, no schema).
+//! * [`search_run`] — searches run by the explorer: a [`schema::Schema`] as a search
+//!   problem, each generation one batch through [`evaluate`](mod@evaluate), the violation
+//!   measure, the files (with checkpoints) of a search.
 //!
 //! ## API for bindings
 //!
@@ -40,6 +42,9 @@
 //!   exactly the CSV's column names, for numpy arrays / DataFrames (missing cells are NaN
 //!   there).
 //! * [`single::SimulateRequest`]: one closed-loop run with the CLI `simulate` defaults.
+//! * [`search_run::SearchRun`]: a search of a schema in memory, a generation per
+//!   [`step`](search_run::SearchRun::step) (`meha.optimize`); [`search_run::disk::run`]:
+//!   to disk (`meha-explore SEARCH.toml`).
 //! * [`response`]: a design's frequency response as the CLI prints it
 //!   ([`response::to_json`], [`response::columns`], [`response::log_space`]).
 //! * [`search`]: NSGA-II as ask/tell ([`search::Nsga2`]: `ask() -> Option<&Batch>`,
@@ -66,6 +71,7 @@ pub mod response;
 pub mod run;
 pub mod schema;
 pub mod search;
+pub mod search_run;
 pub mod single;
 pub mod sizing_report;
 pub mod units;

@@ -3,8 +3,10 @@
 //! redraw the plot). [`bode`] draws the Bode plot of `meha-explore response --svg`.
 
 pub mod bode;
+pub mod convergence;
 pub mod csv;
 pub mod plot;
+pub mod search_summary;
 pub mod summary;
 
 pub use csv::{Column, columns, header};
@@ -19,6 +21,8 @@ pub const PARETO_CSV: &str = "pareto.csv";
 pub const SUMMARY_JSON: &str = "summary.json";
 /// The front over the cloud of `ok` designs.
 pub const PARETO_SVG: &str = "pareto.svg";
+/// A search's hypervolume over its evaluations.
+pub const CONVERGENCE_SVG: &str = "convergence.svg";
 /// The report page.
 pub const REPORT_HTML: &str = "report.html";
 /// Plot data of one shard (only in `--shard` directories).
