@@ -20,9 +20,20 @@ back from meha's own summary so both optimisers see the same ones).
   excesses over each bound. The hypervolume of the front of all its evaluations and of its
   final population (``res.F``), and its wall time.
 
+**Bandwidth outputs.** Neither the objectives nor the constraints use the two nonlinear
+bandwidths (``bandwidth_small_signal_hz``, ``bandwidth_large_signal_hz``: sine-run searches
+costing about five times the rest), and ``meha.simulate`` does not compute them, so by default
+(``--bandwidth off``) the grid and meha's search run with ``[simulation] bandwidth = false``:
+all three do the same work per design (sizing, the gain rule, the linear bandwidth, the
+tracking runs) and find the same objectives and feasibility (the gain rule and the linear
+bandwidth do not depend on the switch). ``--bandwidth on`` keeps the files' default for the
+grid and meha (pymoo's evaluation cannot compute them; its wall time is then not comparable).
+
 Both run with two threads, seed by seed interleaved (so they share the machine's load), and
-the medians over the seeds are printed; ``uptime`` is printed before and after. Before timing,
-the script checks that its pymoo evaluation gives meha's rows bit for bit on a sample.
+the medians over the seeds are printed, wall time and CPU time (``time.process_time``: every
+thread of this process; for the grid, the child process's user + system time), since the
+machine is shared; ``uptime`` is printed before, at every seed and after. Before timing, the
+script checks that its pymoo evaluation gives meha's rows bit for bit on a sample.
 
     .venv/bin/python benches/search_vs_pymoo.py --install            # pip install pymoo==0.6.2
     .venv/bin/python benches/search_vs_pymoo.py --grid meha-out/grid --seeds 5 --json out.json
@@ -34,11 +45,16 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
+import re
+import resource
 import statistics
 import subprocess
 import sys
+import tempfile
 import threading
 import time
+import tomllib
 from multiprocessing.pool import ThreadPool
 from pathlib import Path
 from typing import Any
@@ -58,11 +74,16 @@ def uptime() -> str:
     return subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip()
 
 
-def read_front(directory: Path) -> np.ndarray:
+def read_front(directory: Path, bandwidth: bool) -> np.ndarray:
     import csv
 
     with (directory / "pareto.csv").open(newline="") as f:
         rows = list(csv.DictReader(f))
+    searched = any(r["bandwidth_large_signal_hz"] for r in rows)
+    if searched != bandwidth:
+        sys.exit(f"{directory}: the grid was run with the nonlinear bandwidths "
+                 f"{'on' if searched else 'off'}, this comparison with them "
+                 f"{'on' if bandwidth else 'off'} (--run-grid, or --bandwidth)")
     return np.array(
         [[float(r["power_density_w_per_m3"]), float(r["rms_error_deg"])] for r in rows]
     )
@@ -87,10 +108,28 @@ def front_of(points: np.ndarray) -> np.ndarray:
     return points[meha.pareto_front(points, [True, False])]
 
 
-def meha_run(seed: int, norm: Normalisation, grid_hv: float) -> dict[str, Any]:
-    t0 = time.perf_counter()
-    res = meha.optimize(OPTIMIZE, seed=seed, threads=2)
-    wall = time.perf_counter() - t0
+def config(path: Path, bandwidth: bool) -> dict[str, Any]:
+    """The file as a dict, with ``[simulation] bandwidth = false`` unless ``bandwidth``."""
+    cfg: dict[str, Any] = tomllib.loads(path.read_text())
+    if not bandwidth:
+        cfg.setdefault("simulation", {})["bandwidth"] = False
+    return cfg
+
+
+def without_bandwidths(text: str) -> str:
+    """A grid file's text with ``[simulation] bandwidth = false``."""
+    sim = tomllib.loads(text).get("simulation")
+    if sim is None:
+        return text + "\n[simulation]\nbandwidth = false\n"
+    if "bandwidth" in sim:
+        return re.sub(r"(?m)^bandwidth\s*=\s*(true|false)", "bandwidth = false", text, count=1)
+    return re.sub(r"(?m)^\[simulation\][^\n]*\n", "\\g<0>bandwidth = false\n", text, count=1)
+
+
+def meha_run(seed: int, cfg: dict[str, Any], norm: Normalisation, grid_hv: float) -> dict[str, Any]:
+    t0, c0 = time.perf_counter(), time.process_time()
+    res = meha.optimize(cfg, seed=seed, threads=2)
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     d = res.designs
     ok = np.asarray(d["status"]) == "ok"
     pts = np.column_stack([d["power_density_w_per_m3"], d["rms_error_deg"]])
@@ -109,6 +148,7 @@ def meha_run(seed: int, norm: Normalisation, grid_hv: float) -> dict[str, Any]:
     return {
         "seed": seed,
         "wall_s": wall,
+        "cpu_s": cpu,
         "evaluations": len(gen),
         "hv": norm.hv(front_of(pts[ok])),
         "front_size": len(res.pareto["index"]),
@@ -210,10 +250,10 @@ def pymoo_run(seed: int, ev: Evaluator, budget: int, population: int,
 
     with ThreadPool(2) as pool:
         problem = Problem(elementwise_runner=StarmapParallelization(pool.starmap))
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         res = minimize(problem, NSGA2(pop_size=population), ("n_eval", budget), seed=seed,
                        verbose=False)
-        wall = time.perf_counter() - t0
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     pop = np.zeros((0, 2))
     if res.F is not None and res.G is not None:
         feas = np.asarray(res.G).reshape(len(res.F), -1).max(axis=1) <= 0
@@ -222,6 +262,7 @@ def pymoo_run(seed: int, ev: Evaluator, budget: int, population: int,
     return {
         "seed": seed,
         "wall_s": wall,
+        "cpu_s": cpu,
         "evaluations": int(res.algorithm.evaluator.n_eval),
         "hv": norm.hv(allf),
         "hv_population": norm.hv(front_of(pop)),
@@ -232,16 +273,39 @@ def pymoo_run(seed: int, ev: Evaluator, budget: int, population: int,
 BOUNDS: list[tuple[float, float]] = []
 
 
+def population_study(cfg: dict[str, Any], populations: list[int], seeds: int,
+                     norm: Normalisation, grid_hv: float) -> None:
+    """meha alone at each population, seeds 1..seeds, the file's budget."""
+    med = statistics.median
+    for pop in populations:
+        c = {**cfg, "search": {**cfg["search"], "population": pop}}
+        rs = [meha_run(seed, c, norm, grid_hv) for seed in range(1, seeds + 1)]
+        hv = [r["hv"] / grid_hv for r in rs]
+        r99 = [r["reach_99"] for r in rs if r["reach_99"] is not None]
+        print(f"population {pop}: {sum(h >= 1 for h in hv)} of {seeds} seeds reach the grid "
+              f"front's hypervolume; median {med(hv):.4f} ({min(hv):.4f}-{max(hv):.4f}); 99 % "
+              f"reached by {len(r99)}, median at {med(r99) if r99 else None} evaluations; "
+              f"median CPU {med(r['cpu_s'] for r in rs):.2f} s; per seed "
+              + " ".join(f"{h:.4f}" for h in hv), flush=True)
+        print("  ", uptime(), flush=True)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--install", action="store_true", help=f"pip install {PYMOO} into this Python and exit")
     ap.add_argument("--grid", type=Path, default=ROOT / "meha-out" / "grid",
                     help="a grid.toml run directory (its pareto.csv)")
     ap.add_argument("--run-grid", action="store_true", help="run examples/grid.toml --pareto-only into --grid first")
+    ap.add_argument("--bandwidth", choices=("off", "on"), default="off",
+                    help="the nonlinear bandwidth searches for the grid and meha (default off: "
+                    "no objective or constraint uses them, and pymoo's evaluation has none)")
     ap.add_argument("--seeds", type=int, default=5)
     ap.add_argument("--pymoo-seeds", type=int, default=None, help="default: --seeds")
     ap.add_argument("--pymoo-population", type=int, nargs="*", default=None,
                     help="pymoo population sizes to run (default: meha's, and pymoo's own default 100)")
+    ap.add_argument("--population-study", type=int, nargs="+", default=None, metavar="P",
+                    help="instead of the comparison: meha alone at each population P over seeds "
+                    "1..--seeds at the file's budget (how often it reaches the grid front)")
     ap.add_argument("--json", type=Path, default=None, help="write every figure here")
     args = ap.parse_args()
     if args.install:
@@ -251,19 +315,39 @@ def main() -> None:
 
     if pymoo.__version__ != "0.6.2":
         sys.exit(f"pymoo {pymoo.__version__} found; this comparison is for 0.6.2 (--install)")
+    bandwidth = args.bandwidth == "on"
     print("before:", uptime(), flush=True)
+    print(f"nonlinear bandwidth searches (grid and meha): {args.bandwidth}")
+    grid_cpu = None
     if args.run_grid:
         cli = ROOT / "target" / "release" / "meha-explore"
-        subprocess.run([cli, GRID, "--pareto-only", "--out", args.grid, "--force", "--threads", "2",
-                        "-q"], check=True)
-    grid_front = read_front(args.grid)
+        text = GRID.read_text()
+        if not bandwidth:
+            text = without_bandwidths(text)
+        with tempfile.TemporaryDirectory() as tmp:
+            grid_file = Path(tmp) / "grid.toml"
+            grid_file.write_text(text)
+            r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+            subprocess.run([cli, grid_file, "--pareto-only", "--out", args.grid, "--force",
+                            "--threads", "2", "-q"], check=True)
+            r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        grid_cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
+        print("grid run done:", uptime(), flush=True)
+    grid_front = read_front(args.grid, bandwidth)
     grid_summary = json.loads((args.grid / "summary.json").read_text())
     norm = Normalisation(grid_front)
     grid_hv = norm.hv(grid_front)
     print(f"grid front: {len(grid_front)} designs, {grid_summary['simulated']} simulated, "
-          f"hypervolume {grid_hv:.5f} (ideal {norm.ideal}, nadir {norm.nadir}, reference 1.1)")
+          f"hypervolume {grid_hv:.5f} (ideal {norm.ideal}, nadir {norm.nadir}, reference 1.1); "
+          f"wall {grid_summary['run']['wall_time_s']:.1f} s"
+          + (f", CPU {grid_cpu:.1f} s" if grid_cpu is not None else ""))
 
-    first = meha_run(1, norm, grid_hv)
+    cfg = config(OPTIMIZE, bandwidth)
+    if args.population_study:
+        population_study(cfg, args.population_study, args.seeds, norm, grid_hv)
+        print("after:", uptime())
+        return
+    first = meha_run(1, cfg, norm, grid_hv)
     s = first["summary"]
     names = [v["name"].split(".", 1)[1] for v in s["search"]["variables"]]
     BOUNDS.extend((v["min"], v["max"]) for v in s["search"]["variables"])
@@ -271,7 +355,7 @@ def main() -> None:
     if s["constraints"] != grid_summary["constraints"] or s["objectives"] != grid_summary["objectives"]:
         sys.exit("optimize.toml and the grid run judge designs differently")
     ev = Evaluator(names, s["constraints"])
-    checked = check_evaluator(ev, meha.optimize(OPTIMIZE, seed=1, threads=2, evaluations=population,
+    checked = check_evaluator(ev, meha.optimize(cfg, seed=1, threads=2, evaluations=population,
                                                  population=population).designs)
     print(f"pymoo's evaluation reproduces meha's rows on {checked} designs; budget {budget} "
           f"evaluations ({100 * budget / grid_summary['simulated']:.2f} % of the grid's simulated)")
@@ -282,39 +366,53 @@ def main() -> None:
     n_pymoo = args.pymoo_seeds or args.seeds
     for seed in range(1, max(args.seeds, n_pymoo) + 1):
         if 1 < seed <= args.seeds:
-            ours.append(meha_run(seed, norm, grid_hv))
+            ours.append(meha_run(seed, cfg, norm, grid_hv))
         line = f"seed {seed}:"
         if seed <= args.seeds:
             m = ours[-1]
-            line += (f" meha hv {m['hv'] / grid_hv:.4f} of the grid's, {m['wall_s']:.2f} s, "
-                     f"99 % at {m['reach_99']}, 100 % at {m['reach_100']}")
+            line += (f" meha hv {m['hv'] / grid_hv:.4f} of the grid's, {m['wall_s']:.2f} s "
+                     f"(CPU {m['cpu_s']:.2f} s), 99 % at {m['reach_99']}, 100 % at "
+                     f"{m['reach_100']}")
         for pop in pops:
             if seed <= n_pymoo:
                 p = pymoo_run(seed, ev, budget, pop, norm)
                 theirs[pop].append(p)
                 line += (f" | pymoo({pop}) hv {p['hv'] / grid_hv:.4f} (population "
-                         f"{p['hv_population'] / grid_hv:.4f}), {p['wall_s']:.2f} s")
+                         f"{p['hv_population'] / grid_hv:.4f}), {p['wall_s']:.2f} s "
+                         f"(CPU {p['cpu_s']:.2f} s)")
         print(line, flush=True)
+        print("  ", uptime(), flush=True)
     med = statistics.median
 
     def reach(k: str) -> str:
+        """The median over the seeds, a seed that never reaches it counted as infinite."""
         v = [r[k] for r in ours]
-        return str(med(v)) if all(x is not None for x in v) else f"{v} (None: not reached)"
+        m = med(math.inf if x is None else x for x in v)
+        per_seed = ", ".join("never" if x is None else str(x) for x in v)
+        return (f"{m:g}" if m != math.inf else "not reached by the median seed") + (
+            f" (per seed {per_seed})")
 
     print("after:", uptime())
+    wall = med(r["wall_s"] for r in ours)
+    cpu = med(r["cpu_s"] for r in ours)
     print(f"meha (population {population}): median hypervolume "
-          f"{med(r['hv'] for r in ours) / grid_hv:.4f} of the grid front's, median wall "
-          f"{med(r['wall_s'] for r in ours):.2f} s, evaluations to 99 %: {reach('reach_99')}, "
+          f"{med(r['hv'] for r in ours) / grid_hv:.4f} of the grid front's "
+          f"({min(r['hv'] for r in ours) / grid_hv:.4f}-{max(r['hv'] for r in ours) / grid_hv:.4f}), "
+          f"median wall {wall:.2f} s, CPU {cpu:.2f} s, evaluations to 99 %: {reach('reach_99')}, "
           f"to 100 %: {reach('reach_100')}")
     for pop, rs in theirs.items():
-        print(f"pymoo (population {pop}): median hypervolume {med(r['hv'] for r in rs) / grid_hv:.4f} "
-              f"(all evaluations), {med(r['hv_population'] for r in rs) / grid_hv:.4f} (final "
-              f"population), median wall {med(r['wall_s'] for r in rs):.2f} s; wall-time ratio "
-              f"pymoo / meha {med(r['wall_s'] for r in rs) / med(r['wall_s'] for r in ours):.1f}x")
+        hv = [r["hv"] / grid_hv for r in rs]
+        print(f"pymoo (population {pop}): median hypervolume {med(hv):.4f} ({min(hv):.4f}-"
+              f"{max(hv):.4f}, all evaluations), {med(r['hv_population'] for r in rs) / grid_hv:.4f} "
+              f"(final population), median wall {med(r['wall_s'] for r in rs):.2f} s, CPU "
+              f"{med(r['cpu_s'] for r in rs):.2f} s; pymoo / meha: wall "
+              f"{med(r['wall_s'] for r in rs) / wall:.1f}x, CPU {med(r['cpu_s'] for r in rs) / cpu:.1f}x")
     if args.json:
         for r in ours:
             r.pop("summary")
         args.json.write_text(json.dumps({"grid_hv": grid_hv, "ideal": norm.ideal, "nadir": norm.nadir,
+                                         "bandwidth": args.bandwidth, "grid_cpu_s": grid_cpu,
+                                         "grid_wall_s": grid_summary["run"]["wall_time_s"],
                                          "meha": ours, "pymoo": {str(k): v for k, v in theirs.items()}},
                                         indent=1) + "\n")
 
