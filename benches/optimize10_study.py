@@ -8,6 +8,11 @@ front (``--grid DIR``: a grid.toml run directory), as in benches/search_vs_pymoo
 as a fraction of the grid front's. Then the values the added variables take along the
 eleven-variable front (seed 1), and the front itself.
 
+Every run has ``[simulation] bandwidth = false`` unless ``--bandwidth on``: no objective or
+constraint uses the two nonlinear bandwidths (about five times the rest of a design's cost),
+and the fronts are the same bits either way (the grid front's run, benches/search_vs_pymoo.py,
+is made the same way).
+
     .venv/bin/python benches/optimize10_study.py --grid meha-out/grid --seeds 3
 """
 
@@ -41,6 +46,8 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--grid", type=Path, default=ROOT / "meha-out" / "grid")
     ap.add_argument("--seeds", type=int, default=3)
+    ap.add_argument("--bandwidth", choices=("off", "on"), default="off",
+                    help="the nonlinear bandwidth searches (default off: nothing here uses them)")
     args = ap.parse_args()
     print("before:", subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip())
     import csv
@@ -52,16 +59,20 @@ def main() -> None:
     nadir = [float(g[:, 0].min()), float(g[:, 1].max())]
     grid_hv = meha.hypervolume(g, [True, False], ideal, nadir)
     ten: dict[str, Any] = tomllib.loads(TEN.read_text())
+    six: dict[str, Any] = tomllib.loads(SIX.read_text())
+    if args.bandwidth == "off":
+        for c in (ten, six):
+            c.setdefault("simulation", {})["bandwidth"] = False
     budget = ten["search"]["evaluations"]
     seeds = range(1, args.seeds + 1)
     runs: dict[str, list[float]] = {}
     first: meha.Optimization | None = None
     for seed in seeds:
-        r = meha.optimize(TEN, seed=seed, threads=2)
+        r = meha.optimize(ten, seed=seed, threads=2)
         if first is None:
             first = r
         runs.setdefault("all eleven", []).append(front_hv(r, ideal, nadir) / grid_hv)
-        r = meha.optimize(SIX, seed=seed, threads=2, evaluations=budget,
+        r = meha.optimize(six, seed=seed, threads=2, evaluations=budget,
                           population=ten["search"]["population"])
         runs.setdefault("grid.toml's six only", []).append(front_hv(r, ideal, nadir) / grid_hv)
         for name in ADDED:
