@@ -6,7 +6,8 @@ constraints (the bandwidth criterion, the cavitation criterion, peak current <= 
 back from meha's own summary so both optimisers see the same ones).
 
 * **Grid**: the front of examples/grid.toml (a run directory's pareto.csv, ``--grid DIR``;
-  ``--run-grid`` runs ``meha-explore examples/grid.toml --pareto-only`` first). Its ideal and
+  ``--run-grid`` runs ``meha-explore examples/grid.toml --pareto-only`` first, with the
+  bandwidth setting below; a directory run with the other setting is refused). Its ideal and
   nadir fix the **one normalisation** every hypervolume here is measured in (``meha.hypervolume``,
   reference 1.1 in each normalised objective).
 * **meha**: ``meha.optimize`` (every generation one batch through the explorer's lanes), the
@@ -36,7 +37,9 @@ machine is shared; ``uptime`` is printed before, at every seed and after. Before
 script checks that its pymoo evaluation gives meha's rows bit for bit on a sample.
 
     .venv/bin/python benches/search_vs_pymoo.py --install            # pip install pymoo==0.6.2
-    .venv/bin/python benches/search_vs_pymoo.py --grid meha-out/grid --seeds 5 --json out.json
+    .venv/bin/python benches/search_vs_pymoo.py --run-grid --grid /tmp/grid --seeds 5 --json out.json
+    .venv/bin/python benches/search_vs_pymoo.py --grid /tmp/grid --seeds 8 \
+        --population-study 100 200 300 400 600 900   # meha alone: which population for optimize.toml
 
 Not part of the test command (it needs pymoo and takes minutes).
 """
