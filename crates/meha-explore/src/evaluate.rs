@@ -5,8 +5,22 @@
 //! grid's design at its linear index, or any design a search proposes. [`Evaluator`] takes
 //! a batch of them through one path (the lanes of `tracking_many`, design by design only for
 //! a custom simulator or after a panic), whoever chose them. Outputs (objectives, constraint
-//! names, columns) are those of [`crate::outputs`]; a constraint on a worst-mode metric must
-//! hold in every simulated mode.
+//! names, columns) are those of the schema's [`Layout`]; a constraint on a headline must hold
+//! in every simulated mode at every operating condition.
+//!
+//! # Operating conditions
+//! With `[conditions]` a design is sized at every condition (the condition's settings
+//! replace the design's values of its keys) and simulated in every mode at every condition:
+//! the jobs of a batch are design × condition × mode, all through the lanes together. A
+//! design infeasible at one condition is `infeasible` (not simulated), with every violated
+//! limit prefixed by its condition (`cold: temperature_minus_pour_point_c = -13 (must be
+//! >= 0)`); a failing constraint names the condition and the mode
+//! (`cold_active_damped_phase_lag_deg = 52.1 (must be <= 45)`).
+//!
+//! # Perturbed designs
+//! [`Evaluator::evaluate_perturbed`] takes a [`Perturbation`] per design (a Monte Carlo
+//! sample, [`crate::robust`]): applied to the design before validation, and after a
+//! condition's settings to the keys the condition sets.
 //!
 //! # Status
 //! `ok`, `infeasible` (a sizing limit is violated; not simulated), `rejected` (a
@@ -17,7 +31,10 @@
 
 use crate::error::ExploreError;
 use crate::grid::Grid;
-use crate::outputs::{METRICS, OutputRef, SIZING_OUTPUTS, mode_metric_name};
+use crate::layout::{Layout, metric_worst, sizing_worst};
+use crate::outputs::{METRICS, OutputRef, SIZING_OUTPUTS};
+use crate::perturb::Perturbation;
+use crate::rest_start::rest_peak_pressure;
 use crate::schema::{Constraint, Direction, Schema};
 use meha_core::params::Mode;
 use meha_core::scenario::{Metrics, tracking, tracking_many};
@@ -96,30 +113,56 @@ pub struct Row {
     pub status: Status,
     /// Why the status is not `ok`: violated limits, failed constraints, errors.
     pub reasons: Vec<String>,
-    /// Values of [`SIZING_OUTPUTS`], in order (`None` when the design could not be sized).
-    /// Non-finite values only occur in infeasible rows and are written as empty cells.
+    /// Values of [`SIZING_OUTPUTS`], in order (`None` when the design could not be sized);
+    /// with operating conditions the worst over them ([`sizing_worst`]; a value that is not
+    /// finite at one condition is not finite here). Non-finite values only occur in
+    /// infeasible rows and are written as empty cells.
     pub sizing: Option<Vec<f64>>,
-    /// Metrics per simulated mode (`None` when the mode was not simulated).
+    /// With operating conditions: the values of [`SIZING_OUTPUTS`] at each condition
+    /// (empty without conditions, or when the design could not be sized).
+    pub sizing_at: Vec<Vec<f64>>,
+    /// Metrics per slot — per simulated mode, or with operating conditions per condition
+    /// and mode, condition-major ([`Layout`]); `None` when not simulated.
     pub metrics: Vec<Option<Metrics>>,
+    /// With `[simulation] rest_start`: the rest-start pressure per slot (Pa; `None` when not
+    /// simulated); empty otherwise.
+    pub rest_peak_pa: Vec<Option<f64>>,
     /// Objective values in the schema's objective order (only for `ok` rows).
     pub objectives: Option<Vec<f64>>,
 }
 
 impl Row {
+    /// Metric `i` of a layout (a [`METRICS`] index, or the rest-start pressure after them)
+    /// in slot `k`.
+    pub fn metric(&self, k: usize, i: usize) -> Option<f64> {
+        match METRICS.get(i) {
+            Some((_, get, _)) => self.metrics.get(k)?.as_ref().and_then(get),
+            None => self.rest_peak_pa.get(k).copied().flatten(),
+        }
+    }
+
     /// Value of an output (`None` when not computed or not applicable).
     pub fn output(&self, r: OutputRef) -> Option<f64> {
+        let among = |slots: &mut dyn Iterator<Item = usize>, i: usize| {
+            let worst = metric_worst(i);
+            let mut acc: Option<f64> = None;
+            for k in slots {
+                let v = self.metric(k, i)?;
+                acc = Some(acc.map_or(v, |a| worst.pick(a, v)));
+            }
+            acc
+        };
         match r {
             OutputRef::Sizing(i) => self.sizing.as_ref().map(|s| s[i]),
-            OutputRef::Mode(m, i) => self.metrics.get(m)?.as_ref().and_then(METRICS[i].1),
-            OutputRef::Worst(i) => {
-                let (_, get, worst) = METRICS[i];
-                let mut acc: Option<f64> = None;
-                for m in &self.metrics {
-                    let v = get(m.as_ref()?)?;
-                    acc = Some(acc.map_or(v, |a| worst.pick(a, v)));
-                }
-                acc
-            }
+            OutputRef::SizingAt(c, i) => self.sizing_at.get(c).map(|s| s[i]),
+            OutputRef::Mode(k, i) => self.metric(k, i),
+            OutputRef::Worst(i) => among(&mut (0..self.metrics.len()), i),
+            OutputRef::Among {
+                first,
+                step,
+                count,
+                metric,
+            } => among(&mut (0..count).map(|j| first + j * step), metric),
         }
     }
 }
@@ -138,8 +181,8 @@ pub struct Evaluator<'s> {
 impl<'s> Evaluator<'s> {
     /// Resolve the schema's output names (validated when the file was read).
     pub fn new(schema: &'s Schema) -> Evaluator<'s> {
-        let modes = schema.modes();
-        let resolve = |n: &str| OutputRef::resolve(n, modes).unwrap_or(OutputRef::Sizing(0));
+        let layout = schema.layout();
+        let resolve = |n: &str| layout.resolve(n).unwrap_or(OutputRef::Sizing(0));
         Evaluator {
             schema,
             simulate: tracking,
@@ -166,6 +209,10 @@ impl<'s> Evaluator<'s> {
         self
     }
 
+    fn layout(&self) -> &'s Layout {
+        self.schema.layout()
+    }
+
     /// Evaluate one design. Never panics: a panic inside the model is caught and recorded
     /// as status `error`.
     pub fn evaluate(&self, design: Candidate) -> Row {
@@ -176,46 +223,75 @@ impl<'s> Evaluator<'s> {
 
     /// Evaluate a batch of designs, rows in the order given: bitwise the rows of
     /// [`Evaluator::evaluate`] for each design, whatever else is in the batch. With the
-    /// default simulator, the simulations of the whole batch are run together by
-    /// [`meha_core::scenario::tracking_many`] (lockstep lanes of four or eight designs,
-    /// issue 6). A grid's chunk and a search's generation go through here alike.
-    /// Never panics: a panic inside the model is caught and recorded as status `error`
-    /// (a panic inside the lanes re-evaluates the batch design by design, so that only the
-    /// design that panics is marked). A design with the wrong number of values is an
-    /// `error` row.
+    /// default simulator, the simulations of the whole batch (every design, condition and
+    /// mode) are run together by [`meha_core::scenario::tracking_many`] (lockstep lanes of
+    /// four or eight, issue 6). A grid's chunk and a search's generation go through here
+    /// alike. Never panics: a panic inside the model is caught and recorded as status
+    /// `error` (a panic inside the lanes re-evaluates the batch design by design, so that
+    /// only the design that panics is marked). A design with the wrong number of values is
+    /// an `error` row.
     pub fn evaluate_batch(&self, designs: Vec<Candidate>) -> Vec<Row> {
-        let modes = self.schema.modes();
+        self.run(designs.into_iter().map(|c| (c, None)).collect())
+    }
+
+    /// [`Evaluator::evaluate_batch`] of designs each changed by its [`Perturbation`] (a
+    /// Monte Carlo sample): the row of a design with the perturbation's values written into
+    /// the file, bitwise.
+    pub fn evaluate_perturbed(&self, designs: Vec<(Candidate, &Perturbation)>) -> Vec<Row> {
+        self.run(designs.into_iter().map(|(c, p)| (c, Some(p))).collect())
+    }
+
+    fn run(&self, designs: Vec<(Candidate, Option<&Perturbation>)>) -> Vec<Row> {
+        let layout = self.layout();
         let stages: Vec<Stage> = designs
             .into_iter()
-            .map(|c| guarded(c.index, &c.values, modes.len(), || self.prepare(&c)))
+            .map(|(c, p)| guarded(c.index, &c.values, layout, || self.prepare(&c, p)))
             .collect();
         if !self.batched {
             return self.one_by_one(stages);
         }
+        let modes = layout.modes();
         let jobs: Vec<(&meha_core::Spec, &Sizing, Mode)> = stages
             .iter()
             .filter_map(|st| match st {
-                Stage::Simulate { spec, sizing, .. } => Some((spec, sizing)),
+                Stage::Simulate { runs, .. } => Some(runs),
                 Stage::Done(_) => None,
             })
+            .flatten()
             .flat_map(|(spec, sizing)| modes.iter().map(move |&m| (spec, sizing, m)))
             .collect();
-        let results = catch_unwind(AssertUnwindSafe(|| tracking_many(&jobs)));
+        let results = catch_unwind(AssertUnwindSafe(|| {
+            let tracked = tracking_many(&jobs);
+            let rest: Vec<_> = if layout.rest() {
+                jobs.iter()
+                    .map(|&(spec, sizing, m)| rest_peak_pressure(spec, sizing, m))
+                    .collect()
+            } else {
+                Vec::new()
+            };
+            (tracked, rest)
+        }));
         drop(jobs);
-        let Ok(results) = results else {
+        let Ok((tracked, rest)) = results else {
             // Re-run one design at a time to find the one that panics.
             return self.one_by_one(stages);
         };
-        let mut results = results.into_iter();
+        let slots = layout.slots();
+        let mut tracked = tracked.into_iter();
+        let mut rest = rest.into_iter();
         stages
             .into_iter()
             .map(|st| match st {
                 Stage::Done(row) => row,
                 Stage::Simulate { row, .. } => {
-                    let mine: Vec<_> = results.by_ref().take(modes.len()).collect();
+                    let mine: Vec<_> = tracked.by_ref().take(slots).collect();
+                    let peaks: Vec<_> = rest
+                        .by_ref()
+                        .take(if layout.rest() { slots } else { 0 })
+                        .collect();
                     let (index, values) = (row.index, row.values.clone());
-                    guarded(index, &values, modes.len(), || {
-                        self.complete(row, |m| mine[m].clone())
+                    guarded(index, &values, layout, || {
+                        self.complete(row, |k| mine[k].clone(), |k| peaks[k].clone())
                     })
                     .into_row()
                 }
@@ -226,15 +302,27 @@ impl<'s> Evaluator<'s> {
     /// Finish `stages` design by design with the simulator of this evaluator (`tracking`
     /// unless another was set), each guarded against panics.
     fn one_by_one(&self, stages: Vec<Stage>) -> Vec<Row> {
-        let modes = self.schema.modes();
+        let layout = self.layout();
+        let modes = layout.modes();
+        let nm = modes.len();
         stages
             .into_iter()
             .map(|st| match st {
                 Stage::Done(row) => row,
-                Stage::Simulate { row, spec, sizing } => {
+                Stage::Simulate { row, runs } => {
                     let (index, values) = (row.index, row.values.clone());
-                    guarded(index, &values, modes.len(), || {
-                        self.complete(row, |m| (self.simulate)(&spec, &sizing, modes[m]))
+                    guarded(index, &values, layout, || {
+                        self.complete(
+                            row,
+                            |k| {
+                                let (spec, sizing) = &runs[k / nm];
+                                (self.simulate)(spec, sizing, modes[k % nm])
+                            },
+                            |k| {
+                                let (spec, sizing) = &runs[k / nm];
+                                rest_peak_pressure(spec, sizing, modes[k % nm])
+                            },
+                        )
                     })
                     .into_row()
                 }
@@ -242,19 +330,16 @@ impl<'s> Evaluator<'s> {
             .collect()
     }
 
-    /// Everything before the simulations: the design, sizing, feasibility, constraints on
-    /// sizing outputs.
-    fn prepare(&self, design: &Candidate) -> Stage {
-        let modes = self.schema.modes();
-        let mut row = Row {
-            index: design.index,
-            values: design.values.clone(),
-            status: Status::Error,
-            reasons: Vec::new(),
-            sizing: None,
-            metrics: vec![None; modes.len()],
-            objectives: None,
-        };
+    /// A row of status `error` with nothing computed yet.
+    fn empty_row(&self, design: &Candidate) -> Row {
+        empty_row(design.index, &design.values, self.layout())
+    }
+
+    /// Everything before the simulations: the design (perturbed, at every condition),
+    /// sizing, feasibility, constraints on sizing outputs.
+    fn prepare(&self, design: &Candidate, perturbation: Option<&Perturbation>) -> Stage {
+        let layout = self.layout();
+        let mut row = self.empty_row(design);
         let n = self.schema.variables().len();
         if design.values.len() != n {
             row.reasons.push(format!(
@@ -263,40 +348,113 @@ impl<'s> Evaluator<'s> {
             ));
             return Stage::Done(row);
         }
-        let spec = self.schema.spec_with(&design.values);
+        let mut spec = self.schema.spec_with(&design.values);
+        if let Some(p) = perturbation {
+            p.apply(&mut spec, |_, _| true);
+        }
         if let Err(source) = spec.validate() {
             row.reasons.push(format!("invalid design: {source}"));
             return Stage::Done(row);
         }
-        let sizing = size_unchecked(&spec);
-        let values: Vec<f64> = SIZING_OUTPUTS.iter().map(|(_, f)| f(&sizing)).collect();
-        row.sizing = Some(values);
-        if !sizing.feasible() {
+        let specs: Vec<meha_core::Spec> = match self.schema.conditions() {
+            None => vec![spec],
+            Some(conds) => {
+                let mut specs = Vec::with_capacity(conds.list.len());
+                for (c, named) in conds.list.iter().enumerate() {
+                    let mut s = spec.clone();
+                    for set in &named.condition.settings {
+                        s.set(set.section, set.field.key, set.value);
+                    }
+                    if let Some(p) = perturbation {
+                        // The condition replaced its keys' values: perturb those again.
+                        p.apply(&mut s, |sec, key| {
+                            named
+                                .condition
+                                .settings
+                                .iter()
+                                .any(|x| x.section == sec && x.field.key == key)
+                        });
+                    }
+                    if let Err(source) = s.validate() {
+                        row.reasons
+                            .push(format!("{}invalid design: {source}", layout.run_prefix(c)));
+                    }
+                    specs.push(s);
+                }
+                if !row.reasons.is_empty() {
+                    return Stage::Done(row);
+                }
+                specs
+            }
+        };
+        let runs: Vec<(meha_core::Spec, Sizing)> = specs
+            .into_iter()
+            .map(|s| {
+                let z = size_unchecked(&s);
+                (s, z)
+            })
+            .collect();
+        let values: Vec<Vec<f64>> = runs
+            .iter()
+            .map(|(_, z)| SIZING_OUTPUTS.iter().map(|(_, f)| f(z)).collect())
+            .collect();
+        if layout.conditions().is_empty() {
+            row.sizing = values.into_iter().next();
+        } else {
+            row.sizing = Some(
+                (0..SIZING_OUTPUTS.len())
+                    .map(|i| {
+                        // Not finite at one condition: not finite over them.
+                        let mut column = values.iter().map(|v| v[i]);
+                        match column.clone().find(|v| !v.is_finite()) {
+                            Some(bad) => bad,
+                            None => column.next().map_or(f64::NAN, |v0| {
+                                column.fold(v0, |a, v| sizing_worst(i).pick(a, v))
+                            }),
+                        }
+                    })
+                    .collect(),
+            );
+            row.sizing_at = values;
+        }
+        if runs.iter().any(|(_, z)| !z.feasible()) {
             row.status = Status::Infeasible;
-            row.reasons = sizing
-                .violations
+            row.reasons = runs
                 .iter()
-                .map(|v| {
-                    let op = match v.bound {
-                        Bound::Max => "<=",
-                        Bound::Min => ">=",
-                    };
-                    format!(
-                        "{} = {} (must be {op} {})",
-                        v.quantity,
-                        short(v.value),
-                        short(v.limit)
-                    )
+                .enumerate()
+                .flat_map(|(c, (_, z))| {
+                    let prefix = layout.run_prefix(c);
+                    z.violations.iter().map(move |v| {
+                        let op = match v.bound {
+                            Bound::Max => "<=",
+                            Bound::Min => ">=",
+                        };
+                        format!(
+                            "{prefix}{} = {} (must be {op} {})",
+                            v.quantity,
+                            short(v.value),
+                            short(v.limit)
+                        )
+                    })
                 })
                 .collect();
             return Stage::Done(row);
         }
-        if let Some(bad) = row.sizing.as_ref().and_then(|s| {
-            s.iter()
+        let at = |c: usize| -> &[f64] {
+            if layout.conditions().is_empty() {
+                row.sizing.as_deref().unwrap_or(&[])
+            } else {
+                &row.sizing_at[c]
+            }
+        };
+        let bad = (0..runs.len()).find_map(|c| {
+            at(c)
+                .iter()
                 .zip(SIZING_OUTPUTS)
                 .find(|(v, _)| !v.is_finite())
-                .map(|(v, (n, _))| format!("{n} is not finite ({v})"))
-        }) {
+                .map(|(v, (n, _))| format!("{}{n} is not finite ({v})", layout.run_prefix(c)))
+        });
+        if let Some(bad) = bad {
             row.reasons.push(bad);
             return Stage::Done(row);
         }
@@ -308,36 +466,62 @@ impl<'s> Evaluator<'s> {
             row.reasons = failed;
             return Stage::Done(row);
         }
-        Stage::Simulate { row, spec, sizing }
+        Stage::Simulate { row, runs }
     }
 
-    /// Everything after sizing: the simulation of mode `m` is `simulate(m)`, asked in mode
-    /// order until one fails; metrics, constraints on metrics, objectives.
+    /// Everything after sizing: the simulation of slot `k` is `simulate(k)` (and its
+    /// rest-start pressure `rest(k)`, when on), asked in slot order until one fails;
+    /// metrics, constraints on metrics, objectives.
     fn complete(
         &self,
         mut row: Row,
         mut simulate: impl FnMut(usize) -> Result<Metrics, meha_core::SimError>,
+        mut rest: impl FnMut(usize) -> Result<f64, meha_core::SimError>,
     ) -> Stage {
-        let modes = self.schema.modes();
-        for (mi, (slot, &mode)) in row.metrics.iter_mut().zip(modes).enumerate() {
-            match simulate(mi) {
-                Ok(m) => *slot = Some(m),
+        let layout = self.layout();
+        let modes = layout.modes();
+        let nm = modes.len();
+        for k in 0..layout.slots() {
+            match simulate(k) {
+                Ok(m) => row.metrics[k] = Some(m),
                 Err(e) => {
                     row.status = Status::Diverged;
-                    row.reasons.push(format!("{}: {e}", mode.name()));
+                    row.reasons.push(format!(
+                        "{}{}: {e}",
+                        layout.run_prefix(k / nm),
+                        modes[k % nm].name()
+                    ));
                     return Stage::Done(row);
                 }
             }
         }
+        if layout.rest() {
+            for k in 0..layout.slots() {
+                match rest(k) {
+                    Ok(p) => row.rest_peak_pa[k] = Some(p),
+                    Err(e) => {
+                        row.status = Status::Diverged;
+                        row.reasons.push(format!(
+                            "{}{}: rest start: {e}",
+                            layout.run_prefix(k / nm),
+                            modes[k % nm].name()
+                        ));
+                        return Stage::Done(row);
+                    }
+                }
+            }
+        }
         let mut failed = Vec::new();
-        for (m, mode) in row.metrics.iter().zip(modes) {
-            let Some(m) = m else { continue };
-            for (name, get, _) in METRICS {
-                if let Some(v) = get(m)
+        for k in 0..layout.slots() {
+            for i in 0..layout.metrics() {
+                if let Some(v) = row.metric(k, i)
                     && !v.is_finite()
                 {
-                    row.reasons
-                        .push(format!("{}_{name} is not finite ({v})", mode.column()));
+                    row.reasons.push(format!(
+                        "{}_{} is not finite ({v})",
+                        layout.slot_name(k),
+                        crate::layout::metric_name(i)
+                    ));
                 }
             }
         }
@@ -374,24 +558,14 @@ impl<'s> Evaluator<'s> {
     /// per failure. Returns whether all passed.
     fn check_constraints(&self, row: &Row, sizing_only: bool, failed: &mut Vec<String>) -> bool {
         let before = failed.len();
+        let layout = self.layout();
         for (r, c) in &self.constraints {
-            let is_sizing = matches!(r, OutputRef::Sizing(_));
-            if is_sizing != sizing_only {
+            if r.is_sizing() != sizing_only {
                 continue;
             }
-            // A constraint on a worst-mode metric holds in every mode: check each one.
-            let checks: Vec<(String, Option<f64>)> = match *r {
-                OutputRef::Worst(i) => self
-                    .schema
-                    .modes()
-                    .iter()
-                    .enumerate()
-                    .map(|(mi, &m)| (mode_metric_name(m, i), row.output(OutputRef::Mode(mi, i))))
-                    .collect(),
-                other => vec![(c.output.clone(), row.output(other))],
-            };
-            for (name, v) in checks {
-                match v {
+            // A constraint on a headline holds in every mode at every condition: check each.
+            for (name, atom) in layout.atoms(&c.output, *r) {
+                match row.output(atom) {
                     None => failed.push(format!("{name} is not available for a constraint")),
                     Some(v) => {
                         if let Some(lo) = c.min
@@ -412,6 +586,25 @@ impl<'s> Evaluator<'s> {
     }
 }
 
+/// A row of status `error` with no reasons yet, no sizing and no metrics.
+fn empty_row(index: u64, values: &[f64], layout: &Layout) -> Row {
+    Row {
+        index,
+        values: values.to_vec(),
+        status: Status::Error,
+        reasons: Vec::new(),
+        sizing: None,
+        sizing_at: Vec::new(),
+        metrics: vec![None; layout.slots()],
+        rest_peak_pa: if layout.rest() {
+            vec![None; layout.slots()]
+        } else {
+            Vec::new()
+        },
+        objectives: None,
+    }
+}
+
 /// A design between sizing and simulation, or finished.
 // One chunk's worth (256) lives at a time: the size difference costs nothing, boxing would
 // allocate per design.
@@ -419,11 +612,10 @@ impl<'s> Evaluator<'s> {
 enum Stage {
     /// The row is final.
     Done(Row),
-    /// Feasible and within the sizing constraints: to be simulated.
+    /// Feasible and within the sizing constraints: to be simulated at each run (condition).
     Simulate {
         row: Row,
-        spec: meha_core::Spec,
-        sizing: Sizing,
+        runs: Vec<(meha_core::Spec, Sizing)>,
     },
 }
 
@@ -437,7 +629,7 @@ impl Stage {
 
 /// Run `f` for the design at `index`, turning a panic into an `error` row and any NaN/inf
 /// in the reasons into words.
-fn guarded(index: u64, values: &[f64], n_modes: usize, f: impl FnOnce() -> Stage) -> Stage {
+fn guarded(index: u64, values: &[f64], layout: &Layout, f: impl FnOnce() -> Stage) -> Stage {
     match catch_unwind(AssertUnwindSafe(f)) {
         Ok(Stage::Done(mut row)) => {
             for r in &mut row.reasons {
@@ -454,15 +646,9 @@ fn guarded(index: u64, values: &[f64], n_modes: usize, f: impl FnOnce() -> Stage
                 .map(|s| (*s).to_owned())
                 .or_else(|| payload.downcast_ref::<String>().cloned())
                 .unwrap_or_else(|| "unknown panic".to_owned());
-            Stage::Done(Row {
-                index,
-                values: values.to_vec(),
-                status: Status::Error,
-                reasons: vec![format!("panic while evaluating: {msg}")],
-                sizing: None,
-                metrics: vec![None; n_modes],
-                objectives: None,
-            })
+            let mut row = empty_row(index, values, layout);
+            row.reasons = vec![format!("panic while evaluating: {msg}")];
+            Stage::Done(row)
         }
     }
 }

@@ -30,6 +30,8 @@ enum Command {
     Merge(cli::merge::MergeArgs),
     /// Simulate one design in closed loop (step or sine): metrics and an optional trace CSV.
     Simulate(cli::simulate::SimulateArgs),
+    /// Monte Carlo of `[uncertainty]` over a run's front (or given designs): robust.csv.
+    Robust(cli::robust::RobustArgs),
 }
 
 fn main() -> ExitCode {
@@ -38,6 +40,7 @@ fn main() -> ExitCode {
         Some(Command::Size(a)) => cli::size::run(a),
         Some(Command::Merge(a)) => cli::merge::run(a),
         Some(Command::Simulate(a)) => cli::simulate::run(a),
+        Some(Command::Robust(a)) => cli::robust::run(a),
         None => cli::explore::run(&cli.explore),
     };
     match result {

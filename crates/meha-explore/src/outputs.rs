@@ -157,8 +157,23 @@ pub enum OutputRef {
     Sizing(usize),
     /// `METRICS[i]`, worst over the modes.
     Worst(usize),
-    /// `METRICS[i]` in the `m`-th simulated mode: `Mode(m, i)`.
+    /// `METRICS[i]` in the `m`-th simulated mode: `Mode(m, i)`. With operating conditions
+    /// `m` is a slot, `condition × modes + mode` ([`crate::layout`]).
     Mode(usize, usize),
+    /// `SIZING_OUTPUTS[i]` at the `c`-th operating condition: `SizingAt(c, i)`.
+    SizingAt(usize, usize),
+    /// A metric, worst over the slots `first`, `first + step`, … (`count` of them): one
+    /// condition's modes, or one mode's conditions ([`crate::layout`]).
+    Among {
+        /// First slot.
+        first: usize,
+        /// Distance between slots.
+        step: usize,
+        /// Number of slots.
+        count: usize,
+        /// The metric (a [`METRICS`] index, or the rest-start pressure after them).
+        metric: usize,
+    },
 }
 
 impl OutputRef {
@@ -182,7 +197,13 @@ impl OutputRef {
         None
     }
 
-    /// Every output of a row, in CSV column order (after the design's own columns).
+    /// Whether the output is a sizing quantity (known before any simulation).
+    pub fn is_sizing(self) -> bool {
+        matches!(self, OutputRef::Sizing(_) | OutputRef::SizingAt(..))
+    }
+
+    /// Every output of a row without operating conditions, in CSV column order (after the
+    /// design's own columns); [`crate::layout::Layout::refs`] in general.
     pub fn all(n_modes: usize) -> impl Iterator<Item = OutputRef> {
         (0..SIZING_OUTPUTS.len())
             .map(OutputRef::Sizing)

@@ -318,6 +318,7 @@ fn prepare_dir(
         output::SUMMARY_JSON,
         output::PARETO_SVG,
         output::SHARD_JSON,
+        output::ROBUST_CSV,
         CHECKPOINT_JSON,
     ];
     if dir.exists() && !opts.force {
@@ -546,7 +547,9 @@ pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
         .collect();
     let plot_refs = (grid.objectives().len() >= 2).then(|| {
         let r = |i: usize| {
-            OutputRef::resolve(&grid.objectives()[i].name, grid.modes())
+            grid.schema()
+                .layout()
+                .resolve(&grid.objectives()[i].name)
                 .unwrap_or(OutputRef::Sizing(0))
         };
         (r(0), r(1))

@@ -2,6 +2,8 @@
 //! default command.
 
 use clap::Args;
+use meha_explore::robust::Overrides;
+use meha_explore::robust::dir::{Designs, DirOptions, run_dir};
 use meha_explore::run::{self, RunOptions};
 use meha_explore::schema::{Method, Schema};
 use meha_explore::{ExploreError, Grid};
@@ -47,6 +49,10 @@ pub struct ExploreArgs {
     /// Largest number of designs run without --yes.
     #[arg(long, value_name = "N", default_value_t = run::DEFAULT_MAX_DESIGNS)]
     pub max_designs: u64,
+    /// After the run, the Monte Carlo of the file's `[uncertainty]` over the front
+    /// (`meha-explore robust OUT_DIR`): robust.csv.
+    #[arg(long, conflicts_with = "shard")]
+    pub robust: bool,
 }
 
 fn parse_shard(s: &str) -> Result<(u64, u64), String> {
@@ -77,6 +83,13 @@ pub fn run(args: &ExploreArgs) -> anyhow::Result<()> {
              lattices meanwhile",
             path.display(),
             schema.search().method.name()
+        )));
+    }
+    if args.robust && schema.uncertainty().is_none() {
+        anyhow::bail!(ExploreError::Refused(format!(
+            "{}: --robust needs an [uncertainty] section in the file (docs/MODEL.md, \
+             \"Uncertainty\")",
+            path.display()
         )));
     }
     let grid = Grid::from_schema(schema)?;
@@ -140,6 +153,18 @@ pub fn run(args: &ExploreArgs) -> anyhow::Result<()> {
             s.files.join(", "),
         );
         super::print(&text)?;
+    }
+    if args.robust {
+        let opts = DirOptions {
+            grid: Some(path.clone()),
+            designs: Designs::Pareto,
+            overrides: Overrides::default(),
+            threads: args.threads,
+        };
+        let r = run_dir(&out, &opts)?;
+        if !args.quiet {
+            super::print(&super::robust::report(&out, &r))?;
+        }
     }
     Ok(())
 }

@@ -3,6 +3,7 @@
 pub mod condition;
 pub mod explore;
 pub mod merge;
+pub mod robust;
 pub mod simulate;
 pub mod size;
 

@@ -1,16 +1,16 @@
 //! `designs.csv` and `pareto.csv`: one row per design, units in every header.
 //!
 //! Columns: `index`, every variable's key (user units, as in the file), `status`, `reasons`
-//! (`; `-separated), then every output of [`crate::outputs`] in [`OutputRef::all`] order:
-//! the [`SIZING_OUTPUTS`](crate::outputs::SIZING_OUTPUTS) quantities (SI), every metric
-//! scored on the worst mode (`rms_error_deg`, …), every metric per mode
-//! (`active_damped_rms_error_deg`, …).
+//! (`; `-separated), then every output of the schema's [`Layout`](crate::layout::Layout) in
+//! its order: the [`SIZING_OUTPUTS`](crate::outputs::SIZING_OUTPUTS) quantities (SI), every
+//! metric scored on the worst mode (`rms_error_deg`, …), every metric per mode
+//! (`active_damped_rms_error_deg`, …) and, with `[conditions]`, every output per condition
+//! (`cold_channel_drop_pa`, `cold_rms_error_deg`, `cold_active_damped_rms_error_deg`, …).
 //! An objective's column is the column of its output name. Numbers are written in Rust's
 //! shortest round-trip form (`{:?}`), so a value read back is bitwise the value computed;
 //! a value that does not exist (not simulated, not applicable, not finite) is an empty cell.
 
 use crate::evaluate::Row;
-use crate::outputs::{OutputRef, output_names};
 use crate::schema::Schema;
 use std::io::Write;
 
@@ -20,7 +20,7 @@ pub fn header(schema: &Schema) -> Vec<String> {
     h.extend(schema.variables().iter().map(|v| v.key.to_owned()));
     h.push("status".into());
     h.push("reasons".into());
-    h.extend(output_names(schema.modes()));
+    h.extend(schema.layout().names().iter().cloned());
     h
 }
 
@@ -58,7 +58,7 @@ pub fn write_row(schema: &Schema, row: &Row, out: &mut Vec<u8>) {
     } else {
         out.extend_from_slice(reasons.as_bytes());
     }
-    for r in OutputRef::all(schema.modes().len()) {
+    for &r in schema.layout().refs() {
         num(out, row.output(r));
     }
     out.push(b'\n');
@@ -101,7 +101,7 @@ pub fn columns(schema: &Schema, rows: &[Row]) -> Vec<(String, Column)> {
                 .collect(),
         )
     };
-    for o in OutputRef::all(schema.modes().len()) {
+    for &o in schema.layout().refs() {
         cols.push(float(&|r| r.output(o)));
     }
     names.into_iter().zip(cols).collect()

@@ -1,9 +1,10 @@
 //! The files of a run: `designs.csv`, `pareto.csv` ([`csv`]), `summary.json` ([`summary`]),
 //! `pareto.svg` ([`plot`]); and `shard.json` in a `--shard` directory (what `merge` needs to
-//! redraw the plot).
+//! redraw the plot); `robust.csv` after `meha-explore robust` ([`robust`], [`crate::robust`]).
 
 pub mod csv;
 pub mod plot;
+pub mod robust;
 pub mod summary;
 
 pub use csv::{Column, columns, header};
@@ -18,5 +19,7 @@ pub const PARETO_CSV: &str = "pareto.csv";
 pub const SUMMARY_JSON: &str = "summary.json";
 /// The front over the cloud of `ok` designs.
 pub const PARETO_SVG: &str = "pareto.svg";
+/// The Monte Carlo of `meha-explore robust`: yield and percentiles per design.
+pub const ROBUST_CSV: &str = "robust.csv";
 /// Plot data of one shard (only in `--shard` directories).
 pub const SHARD_JSON: &str = "shard.json";

@@ -86,6 +86,15 @@ pub struct ConstraintInfo {
     pub max: Option<f64>,
 }
 
+/// One operating condition of `[conditions]`, as applied.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ConditionInfo {
+    /// Its name: the prefix of its columns.
+    pub name: String,
+    /// `[section.key, value]` pairs, in canonical key order.
+    pub settings: Vec<(String, f64)>,
+}
+
 /// Run-specific figures: excluded when comparing runs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 pub struct RunInfo {
@@ -97,7 +106,8 @@ pub struct RunInfo {
     pub designs_per_s: f64,
     /// Designs simulated per second of wall time.
     pub simulated_designs_per_s: f64,
-    /// Closed-loop tracking simulations per second of wall time: simulated designs × modes.
+    /// Closed-loop simulations per second of wall time: simulated designs × modes ×
+    /// operating conditions (× 2 with `[simulation] rest_start`: the rest-start runs).
     #[serde(default)]
     pub simulations_per_s: f64,
     /// Number of shards merged (0 for a direct run).
@@ -114,13 +124,15 @@ impl RunInfo {
         merged_shards: u64,
     ) -> RunInfo {
         let simulated = summary.simulated as f64;
+        let per_design = summary.modes.len() as u64
+            * summary.conditions.len().max(1) as u64
+            * if summary.rest_start { 2 } else { 1 };
         RunInfo {
             threads,
             wall_time_s,
             designs_per_s: summary.counts.total() as f64 / wall_time_s,
             simulated_designs_per_s: simulated / wall_time_s,
-            simulations_per_s: (summary.simulated * summary.modes.len() as u64) as f64
-                / wall_time_s,
+            simulations_per_s: (summary.simulated * per_design) as f64 / wall_time_s,
             merged_shards,
         }
     }
@@ -151,12 +163,21 @@ pub struct Summary {
     pub constraints: Vec<ConstraintInfo>,
     /// Simulated modes.
     pub modes: Vec<String>,
+    /// The operating conditions of `[conditions]` (absent without them).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub conditions: Vec<ConditionInfo>,
+    /// Whether every mode also ran from rest (`[simulation] rest_start`; absent when not).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub rest_start: bool,
     /// Index of the thesis prototype in the grid, if it is on it.
     pub prototype_index: Option<u64>,
     /// Files written next to this one.
     pub files: Vec<String>,
     /// Timing (differs between runs).
     pub run: RunInfo,
+    /// The Monte Carlo of `meha-explore robust` over this run's designs (absent until run).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robust: Option<super::robust::RobustSummary>,
 }
 
 impl Summary {
@@ -199,9 +220,25 @@ impl Summary {
                 })
                 .collect(),
             modes: grid.modes().iter().map(|m| m.name().to_owned()).collect(),
+            conditions: grid.schema().conditions().map_or_else(Vec::new, |c| {
+                c.list
+                    .iter()
+                    .map(|n| ConditionInfo {
+                        name: n.name.clone(),
+                        settings: n
+                            .condition
+                            .settings
+                            .iter()
+                            .map(|x| (format!("{}.{}", x.section, x.field.key), x.value))
+                            .collect(),
+                    })
+                    .collect()
+            }),
+            rest_start: grid.schema().layout().rest(),
             prototype_index: grid.prototype_index(),
             files: Vec::new(),
             run: RunInfo::default(),
+            robust: None,
         }
     }
 

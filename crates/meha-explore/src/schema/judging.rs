@@ -1,11 +1,10 @@
 //! How designs are judged: `[objectives]` (`output = "max" | "min"`) and `[[constraint]]`
-//! (`output`, `min`, `max`, inclusive). Every output name is checked against
-//! [`crate::outputs`] for the simulated modes.
+//! (`output`, `min`, `max`, inclusive). Every output name is checked against the file's
+//! [`Layout`] (its modes and operating conditions).
 
 use super::source::{Source, entries, hint};
 use crate::error::ConfigError;
-use crate::outputs::{output_names, output_names_short};
-use meha_core::params::Mode;
+use crate::layout::Layout;
 use toml::Spanned;
 use toml::de::{DeTable, DeValue};
 
@@ -37,8 +36,9 @@ pub struct Objective {
     pub direction: Direction,
 }
 
-/// A bound on an output, inclusive: `min <= value <= max`. A bound on a worst-mode metric
-/// applies in every simulated mode.
+/// A bound on an output, inclusive: `min <= value <= max`. A bound on a headline (a
+/// worst-mode metric, or with operating conditions any output over them) applies in every
+/// simulated mode at every condition.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Constraint {
     /// Output name (see [`crate::outputs`]).
@@ -80,27 +80,31 @@ pub fn bandwidth_criterion() -> [Constraint; 2] {
     ]
 }
 
-/// Check that `name` is an output for `modes`.
+/// Check that `name` is an output of `layout`.
 fn output_name(
     src: &Source<'_>,
     at: usize,
     key: &str,
     name: &str,
-    modes: &[Mode],
+    layout: &Layout,
     shown: Option<String>,
 ) -> Result<(), ConfigError> {
-    let valid = output_names(modes);
-    if valid.iter().any(|v| v == name) {
+    if layout.resolve(name).is_some() {
         return Ok(());
     }
+    let rest = if name.contains(crate::layout::REST_PEAK_PRESSURE) && !layout.rest() {
+        "; the rest-start pressure needs [simulation] rest_start = true"
+    } else {
+        ""
+    };
     Err(src.err(
         at,
         key,
         shown,
         format!(
-            "unknown output{} (outputs: {}; see docs/MODEL.md)",
-            hint(name, valid.iter().map(String::as_str)),
-            output_names_short(modes)
+            "unknown output{}{rest} (outputs: {}; see docs/MODEL.md)",
+            hint(name, layout.names().iter().map(String::as_str)),
+            layout.short()
         ),
     ))
 }
@@ -110,14 +114,14 @@ pub(crate) fn objectives(
     src: &Source<'_>,
     table: &DeTable<'_>,
     at: usize,
-    modes: &[Mode],
+    layout: &Layout,
 ) -> Result<Vec<Objective>, ConfigError> {
     let mut out = Vec::new();
     for (key, value) in entries(table) {
         let name = key.get_ref().as_ref();
         let kat = key.span().start;
         let full = format!("[objectives] {name}");
-        output_name(src, kat, &full, name, modes, None)?;
+        output_name(src, kat, &full, name, layout, None)?;
         let direction = match value.get_ref() {
             DeValue::String(s) if s.as_ref() == "max" => Direction::Max,
             DeValue::String(s) if s.as_ref() == "min" => Direction::Min,
@@ -150,7 +154,7 @@ pub(crate) fn objectives(
 pub(crate) fn constraint(
     src: &Source<'_>,
     item: &Spanned<DeValue<'_>>,
-    modes: &[Mode],
+    layout: &Layout,
 ) -> Result<Constraint, ConfigError> {
     let at = item.span().start;
     let DeValue::Table(t) = item.get_ref() else {
@@ -172,7 +176,14 @@ pub(crate) fn constraint(
     };
     if let Some((k, v)) = t.get("output") {
         let shown = Some(src.shown(v.span()));
-        output_name(src, k.span().start, &t.key("output"), &output, modes, shown)?;
+        output_name(
+            src,
+            k.span().start,
+            &t.key("output"),
+            &output,
+            layout,
+            shown,
+        )?;
     }
     let min = t.finite("min", "a number")?;
     let max = t.finite("max", "a number")?;

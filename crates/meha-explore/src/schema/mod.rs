@@ -15,8 +15,9 @@
 //!
 //! Sections, in canonical order ([`SECTIONS`]): `[grid]`, the numeric sections `[design]`,
 //! `[motor]`, `[fluid]`, `[load]`, `[aero]`, `[requirement]`, `[limits]` (every key a number
-//! or a variable), `[controller]`, `[simulation]`, `[objectives]`, `[[constraint]]`,
-//! `[search]`, `[output]`. A new section is one entry in [`SECTIONS`], one reader and one
+//! or a variable), `[controller]`, `[simulation]`, `[conditions]` (operating conditions,
+//! [`Conditions`]), `[uncertainty]` (the Monte Carlo's spread, [`Uncertainty`]),
+//! `[objectives]`, `[[constraint]]`, `[search]`, `[output]`. A new section is one entry in [`SECTIONS`], one reader and one
 //! field here.
 //!
 //! Variables are ordered canonically — by section (the order above) and then by the field
@@ -24,12 +25,18 @@
 //! not renumber designs or reorder columns. Every message names the file, the line, the key,
 //! the value as written and what is allowed.
 
+mod conditions;
 mod judging;
+mod parameter;
 mod search;
 mod settings;
 mod source;
+mod uncertainty;
 mod variables;
 
+pub use conditions::{
+    Combine, ConditionKey, Conditions, MAX_CONDITIONS, NamedCondition, value_label,
+};
 pub use judging::{Constraint, Direction, Objective, bandwidth_criterion, default_objectives};
 pub use search::{
     Budget, DEFAULT_GENERATIONS, DEFAULT_POPULATION, MAX_EVALUATIONS, MAX_GENERATIONS,
@@ -37,9 +44,11 @@ pub use search::{
 };
 pub use settings::{GridSection, OutputConfig};
 pub use source::suggest;
+pub use uncertainty::{DEFAULT_SAMPLES, Distribution, MAX_SAMPLES, Uncertain, Uncertainty};
 pub use variables::{Domain, MAX_AXIS_VALUES, Variable};
 
 use crate::error::ConfigError;
+use crate::layout::Layout;
 use meha_core::Spec;
 use meha_core::params::{Aero, Mode};
 use sha2::{Digest, Sha256};
@@ -50,7 +59,7 @@ use toml::de::DeValue;
 use variables::{KeyReader, KeyValue};
 
 /// Sections a file may have, in canonical order.
-pub const SECTIONS: [&str; 14] = [
+pub const SECTIONS: [&str; 16] = [
     "grid",
     "design",
     "motor",
@@ -61,6 +70,8 @@ pub const SECTIONS: [&str; 14] = [
     "limits",
     "controller",
     "simulation",
+    "conditions",
+    "uncertainty",
     "objectives",
     "constraint",
     "search",
@@ -80,6 +91,9 @@ pub struct Schema {
     constraints: Vec<Constraint>,
     search: Search,
     output: OutputConfig,
+    conditions: Option<Conditions>,
+    uncertainty: Option<Uncertainty>,
+    layout: Layout,
 }
 
 impl Schema {
@@ -158,6 +172,21 @@ impl Schema {
         &self.output
     }
 
+    /// The `[conditions]` section (`None`: the design is judged as it is).
+    pub fn conditions(&self) -> Option<&Conditions> {
+        self.conditions.as_ref()
+    }
+
+    /// The `[uncertainty]` section (`None`: not given).
+    pub fn uncertainty(&self) -> Option<&Uncertainty> {
+        self.uncertainty.as_ref()
+    }
+
+    /// The outputs: names in column order and where each value is found in a row.
+    pub fn layout(&self) -> &Layout {
+        &self.layout
+    }
+
     /// The design with value `values[i]` for variable `i` (user units), without the
     /// validation of [`Spec::validate`].
     pub fn spec_with(&self, values: &[f64]) -> Spec {
@@ -185,10 +214,19 @@ impl Reader<'_> {
         let mut constraints = Vec::new();
         let mut search = Search::default();
         let mut output = OutputConfig::default();
+        let mut conditions: Option<Conditions> = None;
+        let mut uncertainty = None;
+        let mut rest_start = false;
+        let mut layout: Option<Layout> = None;
         let numeric = Spec::numeric_sections();
-        // [simulation] first: output names depend on the modes.
+        // [simulation] and [conditions] first: output names depend on the modes, the
+        // conditions and the rest start.
         let mut ordered = entries(doc);
-        ordered.sort_by_key(|(k, _)| usize::from(k.get_ref().as_ref() != "simulation"));
+        ordered.sort_by_key(|(k, _)| match k.get_ref().as_ref() {
+            "simulation" => 0,
+            "conditions" => 1,
+            _ => 2,
+        });
         for (k, v) in ordered {
             let section = k.get_ref().as_ref();
             let at = k.span().start;
@@ -201,8 +239,11 @@ impl Reader<'_> {
                         "constraints are written as [[constraint]] tables",
                     ));
                 };
+                let layout = layout.get_or_insert_with(|| {
+                    layout_of(&base.simulation.modes, conditions.as_ref(), rest_start)
+                });
                 for item in items {
-                    constraints.push(judging::constraint(src, item, &base.simulation.modes)?);
+                    constraints.push(judging::constraint(src, item, layout)?);
                 }
                 continue;
             }
@@ -267,9 +308,16 @@ impl Reader<'_> {
             match section {
                 "grid" => grid = Some(settings::grid(src, table)?),
                 "controller" => base.controller = settings::controller(src, table)?,
-                "simulation" => base.simulation = settings::simulation(src, table)?,
+                "simulation" => {
+                    (base.simulation, rest_start) = settings::simulation(src, table)?;
+                }
+                "conditions" => conditions = Some(conditions::conditions(src, table, at)?),
+                "uncertainty" => uncertainty = Some(uncertainty::uncertainty(src, table, at)?),
                 "objectives" => {
-                    objectives = Some(judging::objectives(src, table, at, &base.simulation.modes)?);
+                    let layout = layout.get_or_insert_with(|| {
+                        layout_of(&base.simulation.modes, conditions.as_ref(), rest_start)
+                    });
+                    objectives = Some(judging::objectives(src, table, at, layout)?);
                 }
                 "search" => search = search::search(src, table)?,
                 "output" => output = settings::output(src, table)?,
@@ -322,6 +370,24 @@ impl Reader<'_> {
         if grid.bandwidth_criterion {
             constraints.splice(0..0, bandwidth_criterion());
         }
+        let layout = layout
+            .unwrap_or_else(|| layout_of(&base.simulation.modes, conditions.as_ref(), rest_start));
+        if let (Some(c), Some(name)) = (&conditions, layout.duplicate()) {
+            return Err(src.err(
+                src.line_start(if c.names_line > 0 {
+                    c.names_line
+                } else {
+                    c.line
+                }),
+                "[conditions] names",
+                None,
+                format!(
+                    "the output name `{name}` would be made twice (a condition name equal to a \
+                     mode's column prefix or one that makes another output's name): choose \
+                     other names"
+                ),
+            ));
+        }
         let mut hasher = Sha256::new();
         hasher.update(src.text.as_bytes());
         let mut sha256 = String::with_capacity(64);
@@ -343,6 +409,9 @@ impl Reader<'_> {
             constraints,
             search,
             output,
+            conditions,
+            uncertainty,
+            layout,
         };
         // Cross-field rules (friction, temperatures) on the design of every variable's
         // first value: a fixed contradiction is the file's error, not a row.
@@ -354,15 +423,96 @@ impl Reader<'_> {
                 Domain::Continuous { min, .. } | Domain::Integer { min, .. } => *min,
             })
             .collect();
-        schema
-            .spec_with(&first)
-            .validate()
-            .map_err(|source| ConfigError::Param {
-                path: src.path.to_owned(),
-                source,
-            })?;
+        let first = schema.spec_with(&first);
+        first.validate().map_err(|source| ConfigError::Param {
+            path: src.path.to_owned(),
+            source,
+        })?;
+        check_conditions(src, &schema, &first)?;
+        check_uncertainty(src, &schema)?;
         Ok(schema)
     }
+}
+
+/// The layout of a file's outputs.
+fn layout_of(modes: &[Mode], conditions: Option<&Conditions>, rest: bool) -> Layout {
+    let names = conditions.map_or_else(Vec::new, |c| {
+        c.list.iter().map(|n| n.name.clone()).collect()
+    });
+    Layout::new(modes, names, rest)
+}
+
+/// A condition key must not also be a variable, and every condition must make a valid
+/// design of the first values of the variables.
+fn check_conditions(src: &Source<'_>, schema: &Schema, first: &Spec) -> Result<(), ConfigError> {
+    let Some(conds) = schema.conditions() else {
+        return Ok(());
+    };
+    for k in &conds.keys {
+        if let Some(v) = schema
+            .variables()
+            .iter()
+            .find(|v| v.section == k.section && v.key == k.field.key)
+        {
+            return Err(src.err(
+                src.line_start(k.line),
+                format!("[conditions] {}", k.field.key),
+                None,
+                format!(
+                    "[{}] {} is also a variable (line {}): a key is either a design variable \
+                     or an operating condition",
+                    v.section, v.key, v.line
+                ),
+            ));
+        }
+    }
+    for c in &conds.list {
+        if let Err(e) = c.condition.apply(first) {
+            let line = conds
+                .keys
+                .iter()
+                .find(|k| e.to_string().contains(k.field.key))
+                .map_or(conds.line, |k| k.line);
+            return Err(src.err(
+                src.line_start(line),
+                "[conditions]",
+                None,
+                format!("condition `{}` makes an invalid design: {e}", c.name),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Every uncertain key must have a value to perturb: the design's, or every condition's.
+fn check_uncertainty(src: &Source<'_>, schema: &Schema) -> Result<(), ConfigError> {
+    let Some(u) = schema.uncertainty() else {
+        return Ok(());
+    };
+    let in_conditions = |section: &str, key: &str| {
+        schema.conditions().is_some_and(|c| {
+            c.keys
+                .iter()
+                .any(|k| k.section == section && k.field.key == key)
+        })
+    };
+    for p in &u.parameters {
+        if schema.base().get(p.section, p.field.key).is_none()
+            && !in_conditions(p.section, p.field.key)
+        {
+            return Err(src.err(
+                src.line_start(p.line),
+                format!("[uncertainty] {}", p.field.key),
+                None,
+                format!(
+                    "[{}] {} has no value to perturb (absent by default): give it in [{}] or \
+                     in [conditions]",
+                    p.section, p.field.key, p.section
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]

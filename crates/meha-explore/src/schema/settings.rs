@@ -1,6 +1,6 @@
 //! The sections that are not parameters of the design: `[grid]` (`name`, `description`,
-//! `bandwidth_criterion`), `[controller]`, `[simulation]` (`dt_s`, `duration_s`, `modes`) and
-//! `[output]` (`directory`, `designs_csv`).
+//! `bandwidth_criterion`), `[controller]`, `[simulation]` (`dt_s`, `duration_s`, `modes`,
+//! `rest_start`) and `[output]` (`directory`, `designs_csv`).
 
 use super::source::{Source, hint};
 use crate::error::ConfigError;
@@ -111,9 +111,19 @@ pub(crate) fn controller(src: &Source<'_>, table: &DeTable<'_>) -> Result<Contro
     Ok(c)
 }
 
-/// `[simulation]`: `dt_s`, `duration_s` in (0, 10000] and `modes` (at least one, no repeats).
-pub(crate) fn simulation(src: &Source<'_>, table: &DeTable<'_>) -> Result<Simulation, ConfigError> {
-    let t = src.table("[simulation]", table, &["dt_s", "duration_s", "modes"])?;
+/// `[simulation]`: `dt_s`, `duration_s` in (0, 10000], `modes` (at least one, no repeats)
+/// and `rest_start` (the explorer's: also run every mode from rest and report the
+/// rest-start pressure, docs/MODEL.md "History of the pressures"; default false).
+pub(crate) fn simulation(
+    src: &Source<'_>,
+    table: &DeTable<'_>,
+) -> Result<(Simulation, bool), ConfigError> {
+    let t = src.table(
+        "[simulation]",
+        table,
+        &["dt_s", "duration_s", "modes", "rest_start"],
+    )?;
+    let rest_start = t.boolean("rest_start")?.unwrap_or(false);
     let mut sim = Simulation::default();
     for (key, slot) in [("dt_s", &mut sim.dt_s), ("duration_s", &mut sim.duration_s)] {
         if let Some(x) = t.finite(key, "a number")? {
@@ -124,7 +134,7 @@ pub(crate) fn simulation(src: &Source<'_>, table: &DeTable<'_>) -> Result<Simula
         }
     }
     let Some((_, value)) = t.get("modes") else {
-        return Ok(sim);
+        return Ok((sim, rest_start));
     };
     let names: Vec<&str> = Mode::ALL.iter().map(|m| m.name()).collect();
     let allowed = names.join(", ");
@@ -159,5 +169,5 @@ pub(crate) fn simulation(src: &Source<'_>, table: &DeTable<'_>) -> Result<Simula
         modes.push(m);
     }
     sim.modes = modes;
-    Ok(sim)
+    Ok((sim, rest_start))
 }

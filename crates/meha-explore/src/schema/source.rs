@@ -95,6 +95,14 @@ impl<'a> Source<'a> {
         self.line_starts.partition_point(|&s| s <= offset)
     }
 
+    /// The byte offset at which 1-based `line` starts (for messages about a line).
+    pub(crate) fn line_start(&self, line: usize) -> usize {
+        self.line_starts
+            .get(line.saturating_sub(1))
+            .copied()
+            .unwrap_or(0)
+    }
+
     /// The text of a span as written (one line, at most 120 characters).
     pub(crate) fn shown(&self, span: Range<usize>) -> String {
         self.text
@@ -215,6 +223,26 @@ impl<'a> Source<'a> {
             label: label.to_owned(),
             entries,
         })
+    }
+}
+
+impl<'a> Source<'a> {
+    /// A reader of the entries of `table` named in `keys` (the section's own settings, in a
+    /// section whose other keys are parameters read elsewhere); no key is checked here.
+    pub(crate) fn settings<'s, 't, 'i>(
+        &'s self,
+        label: &str,
+        table: &'t DeTable<'i>,
+        keys: &[&str],
+    ) -> Table<'s, 'a, 't, 'i> {
+        Table {
+            src: self,
+            label: label.to_owned(),
+            entries: entries(table)
+                .into_iter()
+                .filter(|(k, _)| keys.contains(&k.get_ref().as_ref()))
+                .collect(),
+        }
     }
 }
 
