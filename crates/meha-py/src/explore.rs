@@ -263,6 +263,90 @@ impl PyGrid {
         Ok((out, simulated))
     }
 
+    /// The Monte Carlo of the grid's `[uncertainty]` over `designs` (one row of values per
+    /// design, in the order of the grid's variables; `index`: their indices, default the
+    /// row numbers) or, without `designs`, over the grid's designs at `index`, as
+    /// `meha-explore robust` computes it: returns `robust.csv`'s columns as
+    /// `{column: numpy array}` and the `robust` object of `summary.json`. `samples` /
+    /// `seed` replace the section's. Deterministic for a seed whatever `threads`. Raises
+    /// `ConfigError` without an `[uncertainty]` section or for a row of the wrong length,
+    /// `DesignError` for an index outside the grid.
+    #[pyo3(signature = (designs=None, *, index=None, samples=None, seed=None, threads=None))]
+    fn robustness<'py>(
+        &self,
+        py: Python<'py>,
+        designs: Option<Vec<Vec<f64>>>,
+        index: Option<Vec<u64>>,
+        samples: Option<u64>,
+        seed: Option<u64>,
+        threads: Option<usize>,
+    ) -> Result<(Bound<'py, PyDict>, Bound<'py, PyAny>), Error> {
+        let schema = self.grid.schema();
+        if schema.uncertainty().is_none() {
+            return Err(Error::Invalid(format!(
+                "{}: no [uncertainty] section: add one with the uncertain parameters, \
+                 `samples` and `seed` (docs/MODEL.md, \"Uncertainty\")",
+                self.path.display()
+            )));
+        }
+        let n = schema.variables().len();
+        let mut candidates = Vec::new();
+        match designs {
+            None => {
+                for i in index.unwrap_or_default() {
+                    candidates.push(meha_explore::Candidate {
+                        index: i,
+                        values: self.grid.values_at(i)?,
+                    });
+                }
+            }
+            Some(designs) => {
+                if let Some(ix) = &index
+                    && ix.len() != designs.len()
+                {
+                    return Err(PyValueError::new_err(format!(
+                        "robustness: {} indices for {} designs",
+                        ix.len(),
+                        designs.len()
+                    ))
+                    .into());
+                }
+                for (i, values) in designs.into_iter().enumerate() {
+                    if values.len() != n {
+                        return Err(Error::Invalid(format!(
+                            "robustness: design {i} has {} values for the grid's {n} \
+                             variables ({})",
+                            values.len(),
+                            schema
+                                .variables()
+                                .iter()
+                                .map(|v| v.key)
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        )));
+                    }
+                    candidates.push(meha_explore::Candidate {
+                        index: index.as_ref().map_or(i as u64, |ix| ix[i]),
+                        values,
+                    });
+                }
+            }
+        }
+        let overrides = meha_explore::robust::Overrides { samples, seed };
+        let u = meha_explore::robust::settings(schema, overrides)?;
+        let threads = threads.unwrap_or(0);
+        let r = detach(py, || {
+            meha_explore::robust::evaluate(schema, &candidates, &u, threads, "python")
+        })??;
+        let out = PyDict::new(py);
+        for (name, col) in meha_explore::robust::table::columns(schema, &r.rows) {
+            out.set_item(name, column_to_py(py, col))?;
+        }
+        let json = serde_json::to_value(&r.summary)
+            .map_err(|e| Error::Panic(format!("robust summary JSON: {e}")))?;
+        Ok((out, json_to_py(py, &json)?))
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "Grid(name={:?}, path={:?}, designs={})",

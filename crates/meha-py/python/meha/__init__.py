@@ -22,8 +22,10 @@ from __future__ import annotations
 
 import os
 import time
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any, Union
+
+import numpy as np
 
 from . import _meha
 from ._meha import (
@@ -43,7 +45,7 @@ from ._meha import (
     size,
     size_many,
 )
-from ._results import Exploration, Simulation, assemble
+from ._results import Exploration, Robustness, Simulation, assemble
 
 if TYPE_CHECKING:
     import numpy.typing as npt
@@ -152,6 +154,58 @@ def explore(grid: GridSource, threads: int | None = None, progress: bool = False
     return assemble(g, designs, simulated, wall_time_s=time.perf_counter() - t0, threads=threads)
 
 
+def robustness(
+    grid: GridSource,
+    designs: Exploration | Mapping[str, Any] | Sequence[int] | None = None,
+    *,
+    samples: int | None = None,
+    seed: int | None = None,
+    threads: int | None = None,
+) -> Robustness:
+    """Monte Carlo robustness of designs of a grid, as ``meha-explore robust`` computes it.
+
+    Every design is evaluated at ``samples`` perturbations of the parameters of the grid's
+    ``[uncertainty]`` section (seeded; the same samples for every design), each through the
+    explorer's evaluation (sizing, every ``[conditions]`` condition and mode, constraints).
+    ``designs``: ``None`` (the front of ``meha.explore(grid)``), an :class:`Exploration`
+    (its front), columns with one entry per variable of the grid (a dict of arrays or a
+    DataFrame, e.g. rows of ``Exploration.designs``; an ``index`` column is kept), or grid
+    indices. ``samples`` / ``seed`` replace the section's. ``threads``: worker threads (the
+    result does not depend on it).
+
+    Returns a :class:`Robustness`: ``.table`` (robust.csv's columns: ``yield``, the samples
+    by status, each objective's 5th/50th/95th percentile, ``failures``), ``.summary``,
+    ``.to_pandas()``. Raises :class:`ConfigError` when the grid has no ``[uncertainty]``.
+    """
+    g = grid if isinstance(grid, Grid) else Grid(grid)
+    keys = [name.split(".", 1)[1] for name, _ in g.axes]
+    index: list[int] | None = None
+    if designs is None:
+        designs = explore(g, threads=threads)
+    if isinstance(designs, Exploration):
+        designs = designs.pareto
+    if isinstance(designs, Mapping) or hasattr(designs, "columns"):
+        cols: Any = designs
+        missing = [k for k in keys if k not in cols]
+        if missing:
+            raise ConfigError(
+                f"robustness: the designs have no column {missing[0]!r} (the grid's "
+                f"variables: {', '.join(keys)})"
+            )
+        arrays = [np.asarray(cols[k], dtype=np.float64) for k in keys]
+        n = len(arrays[0]) if arrays else (len(np.asarray(cols["index"])) if "index" in cols else 0)
+        rows = [[float(a[i]) for a in arrays] for i in range(n)]
+        if "index" in cols:
+            index = [int(i) for i in np.asarray(cols["index"])]
+    else:
+        table, summary = g.robustness(
+            None, index=[int(i) for i in designs], samples=samples, seed=seed, threads=threads
+        )
+        return Robustness(table=table, summary=summary)
+    table, summary = g.robustness(rows, index=index, samples=samples, seed=seed, threads=threads)
+    return Robustness(table=table, summary=summary)
+
+
 __version__: str = _meha.__version__
 
 __all__ = [
@@ -167,10 +221,12 @@ __all__ = [
     "MehaError",
     "Motor",
     "Requirement",
+    "Robustness",
     "Simulation",
     "SimulationError",
     "explore",
     "pareto_front",
+    "robustness",
     "simulate",
     "size",
     "size_many",

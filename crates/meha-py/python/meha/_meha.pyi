@@ -396,6 +396,18 @@ class Grid:
     ) -> tuple[dict[str, np.ndarray], int]:
         """Evaluate designs ``start..stop``: CSV columns as numpy arrays, and the number
         of designs simulated."""
+    def robustness(
+        self,
+        designs: Sequence[Sequence[float]] | None = None,
+        *,
+        index: Sequence[int] | None = None,
+        samples: int | None = None,
+        seed: int | None = None,
+        threads: int | None = None,
+    ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+        """The Monte Carlo of ``[uncertainty]`` over ``designs`` (rows of variable values)
+        or the grid's designs at ``index``: robust.csv's columns and the ``robust`` summary;
+        see ``meha.robustness``."""
     def __getnewargs_ex__(self) -> tuple[tuple[()], dict[str, str]]: ...
 
 def simulate_run(

@@ -84,6 +84,37 @@ class Exploration:
         return len(self.designs["index"]) if "index" in self.designs else 0
 
 
+@dataclass(frozen=True, repr=False)
+class Robustness:
+    """The Monte Carlo of a grid's ``[uncertainty]`` over some of its designs.
+
+    ``table``: one row per design with exactly the columns of ``robust.csv`` (``index``, the
+    variables, ``samples``, ``yield``, the samples by status, ``scored``, each objective's
+    ``_p5`` / ``_p50`` / ``_p95``, ``failures``). ``summary``: the ``robust`` object of
+    ``summary.json`` (samples, seed, parameters, counts, yield range, timing).
+    """
+
+    table: Columns
+    summary: dict[str, Any]
+
+    def __repr__(self) -> str:
+        y = self.table.get("yield")
+        span = "" if y is None or len(y) == 0 else f", yield {np.min(y):.3g}..{np.max(y):.3g}"
+        return (
+            f"Robustness(designs={_rows(self.table)}, samples={self.summary.get('samples')}, "
+            f"seed={self.summary.get('seed')}{span})"
+        )
+
+    def to_pandas(self) -> pd.DataFrame:
+        """``table`` as a DataFrame with robust.csv's columns."""
+        import pandas as pd
+
+        return pd.DataFrame(self.table)
+
+    def __len__(self) -> int:
+        return _rows(self.table)
+
+
 def pareto_rows(
     grid: _meha.Grid, designs: Mapping[str, np.ndarray], among: np.ndarray | None = None
 ) -> np.ndarray:
@@ -142,7 +173,11 @@ def assemble(
         wall_time_s=wall_time_s,
         designs_per_s=n / wall,
         simulated_designs_per_s=simulated / wall,
-        simulations_per_s=simulated * len(summary["modes"]) / wall,
+        simulations_per_s=simulated
+        * len(summary["modes"])
+        * max(1, len(summary.get("conditions", [])))
+        * (2 if summary.get("rest_start") else 1)
+        / wall,
         merged_shards=0,
     )
     return Exploration(designs=designs, pareto=pareto, summary=summary)
