@@ -149,6 +149,18 @@ fn below_the_pour_point_the_row_is_infeasible_with_the_condition_named() {
     let c = cols(&g, &r);
     assert!(floats(&c["cold_channel_drop_pa"])[0] > 100.0 * floats(&c["room_channel_drop_pa"])[0]);
     assert!(floats(&c["cold_rms_error_deg"])[0].is_nan());
+    // A violation that is the same at every condition (a geometry) is one reason, without
+    // a condition; the cold one keeps its prefix.
+    let g = grid(
+        "[design]\nshaft_mm = 6\n[conditions]\nnames = [\"cold\", \"room\"]\n\
+         temperature_c = [-40, 25]\n",
+    );
+    let r = &rows(&g)[0];
+    let plain = &rows(&grid("[design]\nshaft_mm = 6\n"))[0];
+    let mut want = plain.reasons.clone();
+    want.push("cold: temperature_minus_pour_point_c = -13 (must be >= 0)".into());
+    assert_eq!(r.reasons, want);
+    assert!(plain.reasons.iter().any(|x| x.starts_with("shaft_mm = 6")));
 }
 
 #[test]

@@ -419,25 +419,38 @@ impl<'s> Evaluator<'s> {
         }
         if runs.iter().any(|(_, z)| !z.feasible()) {
             row.status = Status::Infeasible;
-            row.reasons = runs
+            // A violation the same at every condition (a geometry, a rating) is one reason;
+            // the others are prefixed by their condition.
+            let texts: Vec<Vec<String>> = runs
                 .iter()
-                .enumerate()
-                .flat_map(|(c, (_, z))| {
-                    let prefix = layout.run_prefix(c);
-                    z.violations.iter().map(move |v| {
-                        let op = match v.bound {
-                            Bound::Max => "<=",
-                            Bound::Min => ">=",
-                        };
-                        format!(
-                            "{prefix}{} = {} (must be {op} {})",
-                            v.quantity,
-                            short(v.value),
-                            short(v.limit)
-                        )
-                    })
+                .map(|(_, z)| {
+                    z.violations
+                        .iter()
+                        .map(|v| {
+                            let op = match v.bound {
+                                Bound::Max => "<=",
+                                Bound::Min => ">=",
+                            };
+                            format!(
+                                "{} = {} (must be {op} {})",
+                                v.quantity,
+                                short(v.value),
+                                short(v.limit)
+                            )
+                        })
+                        .collect()
                 })
                 .collect();
+            let common = |t: &String| texts.iter().all(|ts| ts.contains(t));
+            row.reasons = texts[0].iter().filter(|t| common(t)).cloned().collect();
+            for (c, ts) in texts.iter().enumerate() {
+                let prefix = layout.run_prefix(c);
+                row.reasons.extend(
+                    ts.iter()
+                        .filter(|t| !common(t))
+                        .map(|t| format!("{prefix}{t}")),
+                );
+            }
             return Stage::Done(row);
         }
         let at = |c: usize| -> &[f64] {
@@ -564,8 +577,24 @@ impl<'s> Evaluator<'s> {
                 continue;
             }
             // A constraint on a headline holds in every mode at every condition: check each.
-            for (name, atom) in layout.atoms(&c.output, *r) {
-                match row.output(atom) {
+            let atoms = layout.atoms(&c.output, *r);
+            let values: Vec<Option<f64>> = atoms.iter().map(|&(_, a)| row.output(a)).collect();
+            // A sizing output equal at every condition fails once, under its own name.
+            let same = r.is_sizing()
+                && values.windows(2).all(
+                    |w| matches!((w[0], w[1]), (Some(a), Some(b)) if a.to_bits() == b.to_bits()),
+                );
+            for ((name, _), v) in atoms
+                .iter()
+                .zip(values)
+                .take(if same { 1 } else { usize::MAX })
+            {
+                let name = if same {
+                    c.output.as_str()
+                } else {
+                    name.as_str()
+                };
+                match v {
                     None => failed.push(format!("{name} is not available for a constraint")),
                     Some(v) => {
                         if let Some(lo) = c.min

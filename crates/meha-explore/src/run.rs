@@ -656,7 +656,10 @@ pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
         )
         .write(dir)?;
     }
-    let batch_chunks = opts.batch_designs.div_ceil(CHUNK).max(1) as usize;
+    // A row holds every condition's columns: fewer designs per batch keep the batch's
+    // memory (its formatted rows) what it is without conditions. No output depends on it.
+    let runs = grid.schema().layout().runs() as u64;
+    let batch_chunks = (opts.batch_designs.div_ceil(CHUNK) / runs).max(1) as usize;
     let mut interrupted = false;
     // Absorb one evaluated batch: rows to designs.csv, counts, front, plot, then the
     // checkpoint that points just past what is on disk. Returns whether the batch was cut
