@@ -53,9 +53,9 @@ fn a_condition_run_is_bitwise_the_plain_run_with_its_parameters() {
     // mode) holds exactly the bits of the same design run with the condition's values
     // written into the file; the status at the envelope is ok only when it is ok at every
     // condition.
-    let conditions = [(-20.0, 24.0), (-20.0, 32.0), (70.0, 24.0), (70.0, 32.0)];
+    let conditions = [(10.0, 24.0), (10.0, 32.0), (70.0, 24.0), (70.0, 32.0)];
     let env = grid(&format!(
-        "{AXES}[conditions]\ntemperature_c = [-20, 70]\nsupply_voltage_v = [24, 32]\n"
+        "{AXES}[conditions]\ntemperature_c = [10, 70]\nsupply_voltage_v = [24, 32]\n"
     ));
     let env_rows = rows(&env);
     let env_cols = cols(&env, &env_rows);
@@ -80,8 +80,9 @@ fn a_condition_run_is_bitwise_the_plain_run_with_its_parameters() {
         let all_ok = s.iter().all(|&x| x == Status::Ok);
         assert_eq!(r.status == Status::Ok, all_ok, "{r:?} vs {s:?}");
     }
-    // At least one design of the four is ok at every condition, and one is not (lead
-    // 2 mm cannot hold the phase lag at 24 V): both branches are exercised.
+    // At least one design of the four is ok at every condition, and one is not (lever
+    // 27.5 mm with lead 1 mm needs more than the ballscrew's speed): both branches are
+    // exercised.
     assert!(env_rows.iter().any(|r| r.status == Status::Ok));
     assert!(env_rows.iter().any(|r| r.status != Status::Ok));
 }

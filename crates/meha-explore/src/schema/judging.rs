@@ -63,6 +63,17 @@ pub fn default_objectives() -> Vec<Objective> {
     ]
 }
 
+/// The cavitation criterion (issue 15), in every simulated mode: `input_min_pressure_pa >=`
+/// [`meha_core::scenario::metrics::GAS_RELEASE_PRESSURE_PA`] (0: the input chambers stay above
+/// ambient, where the oil would release its dissolved air; docs/MODEL.md).
+pub fn cavitation_criterion() -> Constraint {
+    Constraint {
+        output: "input_min_pressure_pa".into(),
+        min: Some(meha_core::scenario::metrics::GAS_RELEASE_PRESSURE_PA),
+        max: None,
+    }
+}
+
 /// The thesis's bandwidth criterion (sec. 2.1) at the required frequency, in every simulated
 /// mode: `amplitude_ratio >= 0.707`, `phase_lag_deg <= 45`.
 pub fn bandwidth_criterion() -> [Constraint; 2] {

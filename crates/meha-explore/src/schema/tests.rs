@@ -142,7 +142,8 @@ fn huge_axes_are_refused_before_allocating() {
 #[test]
 fn grid_section_and_output() {
     let g = parse(
-        "[grid]\nname = \"x\"\nbandwidth_criterion = false\n[output]\ndesigns_csv = false\n\
+        "[grid]\nname = \"x\"\nbandwidth_criterion = false\ncavitation_criterion = false\n\
+         [output]\ndesigns_csv = false\n\
          directory = \"d\"\n[objectives]\nmass_kg = \"min\"\nstall_torque_nm = \"max\"\n\
          [[constraint]]\noutput = \"active_damped_phase_lag_deg\"\nmax = 30\n",
     )
@@ -428,4 +429,43 @@ fn a_grid_refuses_a_search_file() {
     let spec =
         crate::config::parse_spec("[design]\nlead_mm = [1.5]\n", Path::new("d.toml")).unwrap();
     assert_eq!(spec.design.lead_mm.to_bits(), 1.5f64.to_bits());
+}
+
+#[test]
+fn model_choices_are_names_and_may_be_variables() {
+    use meha_core::params::{ChannelLossModel, FrictionModel};
+    let g = parse("[design]\nfriction_model = \"fixed\"\nchannel_loss_model = \"quadratic\"\n")
+        .unwrap();
+    assert_eq!(g.base().design.friction(), FrictionModel::Fixed);
+    assert_eq!(
+        g.base().design.channel_losses(),
+        ChannelLossModel::Quadratic
+    );
+    assert_eq!(
+        parse("").unwrap().base().design.friction(),
+        FrictionModel::Seals
+    );
+    let g = parse("[design]\nfriction_model = [\"seals\", \"fixed\"]\n").unwrap();
+    assert_eq!(g.variables().len(), 1);
+    assert_eq!(
+        g.variables()[0].domain,
+        variables::Domain::Values(vec![1.0, 0.0])
+    );
+    check(&[
+        (
+            "[design]\nfriction_model = \"fixd\"\n",
+            &[
+                "g.toml:2: [design] friction_model = \"fixd\": unknown choice; did you mean \"fixed\"?",
+                "(allowed one of \"fixed\", \"seals\")",
+            ],
+        ),
+        (
+            "[design]\nfriction_model = 1\n",
+            &["expected a name, one of \"fixed\", \"seals\""],
+        ),
+        (
+            "[design]\nfriction_model = [\"fixed\", \"fixed\"]\n",
+            &["must not repeat a value"],
+        ),
+    ]);
 }

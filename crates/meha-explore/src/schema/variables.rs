@@ -155,8 +155,55 @@ impl KeyReader<'_, '_> {
         Ok(x + 0.0)
     }
 
-    /// The value of the key: a number, a list, a lattice or a range.
+    /// A model choice (`friction_model = "fixed"`): its index, or an error listing the names.
+    fn choice_value(&self, at: usize, v: &Spanned<DeValue<'_>>) -> Result<f64, ConfigError> {
+        let allowed = self.spec.range_text();
+        let shown = Some(self.src.shown(v.span()));
+        let DeValue::String(name) = v.get_ref() else {
+            return Err(self
+                .src
+                .err(at, self.key(), shown, format!("expected a name, {allowed}")));
+        };
+        self.spec.choice_index(name).ok_or_else(|| {
+            let hint = meha_core::params::suggest(name, self.spec.choices.iter().copied())
+                .map_or_else(String::new, |s| format!("; did you mean \"{s}\"?"));
+            self.src.err(
+                at,
+                self.key(),
+                shown,
+                format!("unknown choice{hint} (allowed {allowed})"),
+            )
+        })
+    }
+
+    /// A model choice's value: a name, or a list of names (a variable over the choices).
+    fn choices(&self, v: &Spanned<DeValue<'_>>) -> Result<KeyValue, ConfigError> {
+        let DeValue::Array(items) = v.get_ref() else {
+            return Ok(KeyValue::Fixed(self.choice_value(self.at, v)?));
+        };
+        if items.is_empty() {
+            return Err(self.err(Some("[]".into()), "an axis needs at least one value"));
+        }
+        let mut out = Vec::with_capacity(items.len());
+        for item in items {
+            let x = self.choice_value(item.span().start, item)?;
+            if out.contains(&x) {
+                return Err(self.err(
+                    Some(self.src.shown(v.span())),
+                    "a variable must not repeat a value (it would evaluate the same design twice)",
+                ));
+            }
+            out.push(x);
+        }
+        Ok(KeyValue::Variable(Domain::Values(out)))
+    }
+
+    /// The value of the key: a number, a list, a lattice or a range (a model choice: a name
+    /// or a list of names).
     pub(crate) fn read(&self, v: &Spanned<DeValue<'_>>) -> Result<KeyValue, ConfigError> {
+        if !self.spec.choices.is_empty() {
+            return self.choices(v);
+        }
         let shown = Some(self.src.shown(v.span()));
         let values = match v.get_ref() {
             DeValue::Integer(_) | DeValue::Float(_) => {
