@@ -243,8 +243,8 @@ fn monte_carlo_is_the_same_for_any_thread_count() {
         let other = robust_rows(&g, &designs, threads);
         assert_eq!(one.rows, other.rows, "{threads} threads");
         let (mut a, mut b) = (one.summary.clone(), other.summary.clone());
-        a.run = Default::default();
-        b.run = Default::default();
+        a.run = meha_explore::output::robust::RobustRunInfo::default();
+        b.run = meha_explore::output::robust::RobustRunInfo::default();
         assert_eq!(a, b);
     }
     // The counts add up, and the friction draws did break kinetic <= static sometimes:
@@ -345,7 +345,8 @@ fn zero_spread_gives_yield_one_or_zero_and_no_spread() {
     let g = grid("[uncertainty]\nsamples = 3\n");
     let r = robust_rows(&g, &[Candidate::of_grid(&g, 0)], 1);
     let ok = rows(&g)[0].status == Status::Ok;
-    assert_eq!(r.rows[0].yield_fraction(), if ok { 1.0 } else { 0.0 });
+    let want: f64 = if ok { 1.0 } else { 0.0 };
+    assert_eq!(r.rows[0].yield_fraction().to_bits(), want.to_bits());
     assert_eq!(r.summary.yield_min, r.summary.yield_max);
 }
 

@@ -8,11 +8,17 @@
 //!
 //! * [`error`] — [`ConfigError`], [`ExploreError`].
 //! * [`outputs`] — the output names (sizing quantities, metrics per mode, worst-mode rules).
+//! * [`layout`] — a file's output names over its modes and operating conditions, and where
+//!   each value is found in a row.
 //! * [`schema`] — the file format read into plain data: base design, variables, objectives,
-//!   constraints, `[search]`, `[output]`.
+//!   constraints, `[conditions]`, `[uncertainty]`, `[search]`, `[output]`.
 //! * [`grid`] — a schema's lattice: linear index ↔ design. [`config`] — design files.
-//! * [`evaluate`](mod@evaluate) — designs (grid indices or any values per variable) → rows.
+//! * [`perturb`] — a Monte Carlo sample's changes; [`rest_start`] — the rest-start pressure.
+//! * [`evaluate`](mod@evaluate) — designs (grid indices or any values per variable, perturbed
+//!   or not) → rows, at every operating condition.
 //! * [`pareto`], [`output`], [`run`](mod@run), [`merge`], [`single`], [`report`].
+//! * [`robust`] — the Monte Carlo of `[uncertainty]` (`meha-explore robust`): yield and
+//!   percentiles per design.
 //! * [`search`] — NSGA-II and the hypervolume, pure (no I/O, no schema): the step that wires
 //!   searches into the explorer maps a [`schema::Schema`] onto its settings.
 //!
@@ -27,6 +33,9 @@
 //! * [`evaluate::evaluate(&grid, i) -> Result<Row, _>`](evaluate::evaluate): one design;
 //!   [`evaluate::Evaluator::evaluate_batch`]: any designs; [`evaluate::Row`] has the status,
 //!   reasons, values, sizing values, metrics per mode, objectives.
+//! * [`robust::evaluate(&schema, &designs, &uncertainty, threads, from)`](robust::evaluate):
+//!   the Monte Carlo in memory ([`robust::table::columns`]: `robust.csv`'s columns);
+//!   [`robust::dir::run_dir`]: on a run's directory.
 //! * [`run::evaluate_range(&grid, start..end, threads) -> Result<Vec<Row>, _>`](run::evaluate_range):
 //!   in memory, index order, identical for any thread count (for Dask chunks).
 //! * [`run::run(&grid, &RunOptions) -> Result<Summary, _>`](run::run): to disk (streamed).

@@ -9,7 +9,8 @@
 //! "History of the pressures"). This run is that start: the thesis's sine from neutral at
 //! rest, two periods of transient and one scored period, with every other setting of the
 //! tracking run (gains, step, mode), and its peak over **every step** of the active MEHA's
-//! chambers (and over the scored window for every MEHA, the damped one included).
+//! chambers — the two sides and the input chambers — and over the scored window for every
+//! MEHA, the damped one included.
 
 use meha_core::SimError;
 use meha_core::params::{Mode, Spec};
@@ -33,8 +34,9 @@ pub fn rest_run(spec: &Spec, mode: Mode) -> Run {
     }
 }
 
-/// The highest chamber pressure (Pa, absolute) of [`rest_run`]: every step of the active
-/// MEHA's two sides, and the scored window's peak of every MEHA.
+/// The highest chamber pressure (Pa) of [`rest_run`]: every step of the active MEHA's two
+/// sides and input chambers (the run's whole-run input peak), and the scored window's peak
+/// of every MEHA.
 pub fn rest_peak_pressure(spec: &Spec, sizing: &Sizing, mode: Mode) -> Result<f64, SimError> {
     let mut trace = Trace {
         every: 1,
@@ -45,5 +47,7 @@ pub fn rest_peak_pressure(spec: &Spec, sizing: &Sizing, mode: Mode) -> Result<f6
         .p_a_pa
         .iter()
         .chain(&trace.p_b_pa)
-        .fold(m.peak_pressure_pa, |a, &p| a.max(p)))
+        .fold(m.peak_pressure_pa.max(m.input_peak_pressure_pa), |a, &p| {
+            a.max(p)
+        }))
 }
