@@ -28,6 +28,8 @@ enum Command {
     Size(cli::size::SizeArgs),
     /// Combine `--shard K/N` output directories into the files of a single run.
     Merge(cli::merge::MergeArgs),
+    /// Regenerate report.html of an output directory from its files (no re-evaluation).
+    Report(cli::report::ReportArgs),
     /// Simulate one design in closed loop (step or sine): metrics and an optional trace CSV.
     Simulate(cli::simulate::SimulateArgs),
     /// Monte Carlo of `[uncertainty]` over a run's front (or given designs): robust.csv.
@@ -40,6 +42,7 @@ fn main() -> ExitCode {
         Some(Command::Size(a)) => cli::size::run(a),
         Some(Command::Merge(a)) => cli::merge::run(a),
         Some(Command::Simulate(a)) => cli::simulate::run(a),
+        Some(Command::Report(a)) => cli::report::run(a),
         Some(Command::Robust(a)) => cli::robust::run(a),
         None => cli::explore::run(&cli.explore),
     };

@@ -1,6 +1,7 @@
 //! The files of a run: `designs.csv`, `pareto.csv` ([`csv`]), `summary.json` ([`summary`]),
-//! `pareto.svg` ([`plot`]); and `shard.json` in a `--shard` directory (what `merge` needs to
-//! redraw the plot); `robust.csv` after `meha-explore robust` ([`robust`], [`crate::robust`]).
+//! `pareto.svg` ([`plot`]), `report.html` (written by the `report` module); and `shard.json`
+//! in a `--shard` directory (what `merge` needs to redraw the plot); `robust.csv` after
+//! `meha-explore robust` ([`robust`], [`crate::robust`]).
 
 pub mod csv;
 pub mod plot;
@@ -19,6 +20,8 @@ pub const PARETO_CSV: &str = "pareto.csv";
 pub const SUMMARY_JSON: &str = "summary.json";
 /// The front over the cloud of `ok` designs.
 pub const PARETO_SVG: &str = "pareto.svg";
+/// The report page.
+pub const REPORT_HTML: &str = "report.html";
 /// The Monte Carlo of `meha-explore robust`: yield and percentiles per design.
 pub const ROBUST_CSV: &str = "robust.csv";
 /// Plot data of one shard (only in `--shard` directories).
