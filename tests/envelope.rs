@@ -412,7 +412,9 @@ fn robust_on_the_command_line_is_the_same_for_any_thread_count() {
     let file = tmp.path().join("env.toml");
     std::fs::write(
         &file,
-        format!("{AXES}[conditions]\nnames = [\"cold\", \"hot\"]\ntemperature_c = [-20, 70]\n{UNCERTAIN}"),
+        format!(
+            "{AXES}[conditions]\nnames = [\"cold\", \"hot\"]\ntemperature_c = [10, 70]\n{UNCERTAIN}"
+        ),
     )
     .unwrap();
     for t in ["1", "2"] {
@@ -433,7 +435,14 @@ fn robust_on_the_command_line_is_the_same_for_any_thread_count() {
     assert_eq!(robust("1"), robust("2"));
     let (r, files) = robust("1");
     assert_eq!(r["samples"], 24);
+    // The front is not empty: the comparison is of real rows.
+    assert!(r["designs"].as_u64().unwrap() > 0, "{r}");
     assert!(files.as_array().unwrap().iter().any(|f| f == "robust.csv"));
+    // The report has the envelope's sections: the conditions and the Monte Carlo.
+    let page = String::from_utf8(read("1", "report.html")).unwrap();
+    assert!(page.contains("<h2 id='envelope'>Operating envelope</h2>"));
+    assert!(page.contains("<h2 id='robust'>Robustness (Monte Carlo)</h2>"));
+    assert!(page.contains("<td><code>cold</code></td><td>fluid.temperature_c = 10</td>"));
     // Again on given designs, another sample count: one row per design.
     let r = mx(
         &["robust", "1", "--index", "0,2", "--samples", "3", "-q"],

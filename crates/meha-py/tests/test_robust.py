@@ -25,7 +25,7 @@ lever_mm = [23.33, 26.0]
 
 [conditions]
 names = ["cold", "hot"]
-temperature_c = [-20, 70]
+temperature_c = [10, 70]
 
 [uncertainty]
 samples = 16
@@ -75,6 +75,7 @@ def assert_table_equals_csv(table: dict[str, np.ndarray], path: Path) -> None:
 
 def test_robustness_equals_the_cli(grid_file: Path, cli_dir: Path) -> None:
     r = meha.robustness(grid_file)
+    assert len(r) > 0  # the front is not empty: real rows are compared
     assert_table_equals_csv(r.table, cli_dir / "robust.csv")
     cli_summary = json.loads((cli_dir / "summary.json").read_text())["robust"]
     ours = dict(r.summary)

@@ -247,8 +247,7 @@ pub fn front(
         "hovertemplate": format!("<b>front design %{{customdata[0]}}</b><br>{}<extra>click for details</extra>", hover_lines(&items)),
     }));
     if let Some(p) = prototype {
-        let r =
-            |n: &str| crate::outputs::OutputRef::resolve(n, grid.modes()).and_then(|o| p.output(o));
+        let r = |n: &str| grid.schema().layout().resolve(n).and_then(|o| p.output(o));
         if let (Some(x), Some(y)) = (r(xn), r(yn)) {
             let why = if p.reasons.is_empty() {
                 String::new()

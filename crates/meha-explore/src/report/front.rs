@@ -143,7 +143,12 @@ pub fn analyse(
     let refs: Vec<OutputRef> = grid
         .objectives()
         .iter()
-        .map(|o| OutputRef::resolve(&o.name, modes).unwrap_or(OutputRef::Sizing(0)))
+        .map(|o| {
+            grid.schema()
+                .layout()
+                .resolve(&o.name)
+                .unwrap_or(OutputRef::Sizing(0))
+        })
         .collect();
     // Every neighbour of every design: (design k, axis a, side, value, the candidate).
     let mut jobs: Vec<(usize, usize, Side, f64, Candidate)> = Vec::new();

@@ -277,6 +277,12 @@ pub fn page(model: &Model<'_>) -> String {
             "<h2 id='parallel'>Parallel coordinates</h2>\n<div id='parcoords-plot'></div>\n",
         );
     }
+    if let Some(e) = super::envelope::conditions(model) {
+        h.push_str(&e);
+    }
+    if let Some(r) = super::envelope::robust(model, model.robust) {
+        h.push_str(&r);
+    }
     if has_fail || has_bites {
         h.push_str("<h2 id='failures'>Why designs fail</h2>\n");
         if warnings.is_empty() {

@@ -15,6 +15,7 @@
 
 pub mod bounds;
 pub mod details;
+pub mod envelope;
 pub mod figures;
 pub mod front;
 pub mod html;
@@ -75,6 +76,8 @@ pub struct Model<'a> {
     pub prototype: Option<&'a crate::evaluate::Row>,
     /// Time of the front analysis (s).
     pub front_analysis_s: f64,
+    /// `robust.csv`, when a Monte Carlo of this run wrote it.
+    pub robust: Option<&'a table::Table>,
 }
 
 /// Read the grid file a summary names (or `path`), refusing one whose SHA-256 differs.
@@ -173,6 +176,12 @@ pub fn write_for(
     let details = front::analyse(grid, &indices, &base, opts.threads)?;
     let prototype = front::prototype(grid);
     let front_analysis_s = t_front.elapsed().as_secs_f64();
+    let robust_csv = dir.join(output::ROBUST_CSV);
+    let robust = if summary.robust.is_some() && robust_csv.is_file() {
+        Some(table::Table::read(&robust_csv)?)
+    } else {
+        None
+    };
     let model = Model {
         summary: &summary,
         grid,
@@ -182,6 +191,7 @@ pub fn write_for(
         detail_rows: &detail_rows,
         prototype: prototype.as_ref(),
         front_analysis_s,
+        robust: robust.as_ref(),
     };
     let page = html::page(&model);
     let path = dir.join(REPORT_HTML);

@@ -1,5 +1,6 @@
 //! `meha-explore robust OUT_DIR`: the Monte Carlo of a finished run's designs, written next
-//! to its files — `robust.csv`, and the `robust` object of its `summary.json`.
+//! to its files — `robust.csv`, the `robust` object of its `summary.json`, and its section
+//! of `report.html` (rewritten when the run has one and the file is the run's).
 //!
 //! The file is the run's (`summary.json`'s `grid.file`, or `--grid`): its `[uncertainty]`,
 //! conditions, constraints and objectives judge the samples; its variables name the
@@ -161,5 +162,20 @@ pub fn run_dir(dir: &Path, opts: &DirOptions) -> Result<Robust, ExploreError> {
         summary.files.insert(at, output::ROBUST_CSV.to_owned());
     }
     summary.write(dir)?;
+    // The run's report gains its robustness section (when it has a report and the samples
+    // were judged with the run's own file: the report rebuilds the front from it).
+    if summary.files.iter().any(|f| f == output::REPORT_HTML)
+        && schema.sha256() == summary.grid.sha256
+        && let Ok(grid) = Grid::from_schema(schema.clone())
+    {
+        crate::report::write_for(
+            dir,
+            &grid,
+            &crate::report::ReportOptions {
+                grid: None,
+                threads: opts.threads,
+            },
+        )?;
+    }
     Ok(robust)
 }
