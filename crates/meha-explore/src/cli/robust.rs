@@ -45,7 +45,7 @@ pub fn report(dir: &Path, r: &Robust) -> String {
     format!(
         "robust: {} designs × {} samples (seed {}, {} parameters): yield {} … {} (median {}), \
          {} designs with every sample ok\n{:.1} s, {:.0} samples/s ({:.0} simulations/s) on {} \
-         threads\nwrote {}: robust.csv, summary.json\n",
+         threads\nwrote {}: robust.csv, summary.json{}\n",
         s.designs,
         s.samples,
         s.seed,
@@ -58,7 +58,12 @@ pub fn report(dir: &Path, r: &Robust) -> String {
         s.run.samples_per_s,
         s.run.simulations_per_s,
         s.run.threads.unwrap_or(0),
-        dir.display()
+        dir.display(),
+        if dir.join(meha_explore::output::REPORT_HTML).is_file() {
+            ", report.html"
+        } else {
+            ""
+        }
     )
 }
 

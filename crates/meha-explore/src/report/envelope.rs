@@ -39,16 +39,29 @@ pub fn conditions(model: &Model<'_>) -> Option<String> {
     }
     h.push_str("</table>\n");
     let t = model.front;
+    // Columns headed by the settings' values (the names are long), the name in the tooltip.
+    let keys: Vec<&str> = conds[0]
+        .settings
+        .iter()
+        .map(|(k, _)| k.rsplit('.').next().unwrap_or(k))
+        .collect();
     for o in &model.summary.objectives {
         let d = display(&o.name);
         let _ = write!(
             h,
-            "<h4>{} of the front designs at each condition</h4>\n<div class='scroll'><table \
-             class='envelope'><thead><tr><th>design</th>",
-            escape(&d.title())
+            "<h4>{} of the front designs at each condition ({})</h4>\n<div class='scroll'>\
+             <table class='envelope'><thead><tr><th>design</th>",
+            escape(&d.title()),
+            escape(&keys.join(" / "))
         );
         for c in conds {
-            let _ = write!(h, "<th>{}</th>", escape(&c.name));
+            let values: Vec<String> = c.settings.iter().map(|(_, v)| format!("{v}")).collect();
+            let _ = write!(
+                h,
+                "<th title='{}'>{}</th>",
+                escape(&c.name),
+                escape(&values.join(" / "))
+            );
         }
         h.push_str("</tr></thead><tbody>");
         for r in 0..t.rows.len() {
