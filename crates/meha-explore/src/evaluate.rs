@@ -31,7 +31,7 @@
 
 use crate::error::ExploreError;
 use crate::grid::Grid;
-use crate::layout::{Layout, metric_worst, sizing_worst};
+use crate::layout::{Layout, metric_worst};
 use crate::outputs::{METRICS, OutputRef, SIZING_OUTPUTS};
 use crate::perturb::Perturbation;
 use crate::rest_start::rest_peak_pressure;
@@ -356,35 +356,11 @@ impl<'s> Evaluator<'s> {
             row.reasons.push(format!("invalid design: {source}"));
             return Stage::Done(row);
         }
-        let specs: Vec<meha_core::Spec> = match self.schema.conditions() {
-            None => vec![spec],
-            Some(conds) => {
-                let mut specs = Vec::with_capacity(conds.list.len());
-                for (c, named) in conds.list.iter().enumerate() {
-                    let mut s = spec.clone();
-                    for set in &named.condition.settings {
-                        s.set(set.section, set.field.key, set.value);
-                    }
-                    if let Some(p) = perturbation {
-                        // The condition replaced its keys' values: perturb those again.
-                        p.apply(&mut s, |sec, key| {
-                            named
-                                .condition
-                                .settings
-                                .iter()
-                                .any(|x| x.section == sec && x.field.key == key)
-                        });
-                    }
-                    if let Err(source) = s.validate() {
-                        row.reasons
-                            .push(format!("{}invalid design: {source}", layout.run_prefix(c)));
-                    }
-                    specs.push(s);
-                }
-                if !row.reasons.is_empty() {
-                    return Stage::Done(row);
-                }
-                specs
+        let specs = match crate::runs::specs(self.schema, spec, perturbation) {
+            Ok(specs) => specs,
+            Err(reasons) => {
+                row.reasons = reasons;
+                return Stage::Done(row);
             }
         };
         let runs: Vec<(meha_core::Spec, Sizing)> = specs
@@ -401,20 +377,7 @@ impl<'s> Evaluator<'s> {
         if layout.conditions().is_empty() {
             row.sizing = values.into_iter().next();
         } else {
-            row.sizing = Some(
-                (0..SIZING_OUTPUTS.len())
-                    .map(|i| {
-                        // Not finite at one condition: not finite over them.
-                        let mut column = values.iter().map(|v| v[i]);
-                        match column.clone().find(|v| !v.is_finite()) {
-                            Some(bad) => bad,
-                            None => column.next().map_or(f64::NAN, |v0| {
-                                column.fold(v0, |a, v| sizing_worst(i).pick(a, v))
-                            }),
-                        }
-                    })
-                    .collect(),
-            );
+            row.sizing = Some(crate::runs::headline(&values, SIZING_OUTPUTS.len()));
             row.sizing_at = values;
         }
         if runs.iter().any(|(_, z)| !z.feasible()) {
@@ -441,16 +404,7 @@ impl<'s> Evaluator<'s> {
                         .collect()
                 })
                 .collect();
-            let common = |t: &String| texts.iter().all(|ts| ts.contains(t));
-            row.reasons = texts[0].iter().filter(|t| common(t)).cloned().collect();
-            for (c, ts) in texts.iter().enumerate() {
-                let prefix = layout.run_prefix(c);
-                row.reasons.extend(
-                    ts.iter()
-                        .filter(|t| !common(t))
-                        .map(|t| format!("{prefix}{t}")),
-                );
-            }
+            row.reasons = crate::runs::reasons(&texts, layout);
             return Stage::Done(row);
         }
         let at = |c: usize| -> &[f64] {

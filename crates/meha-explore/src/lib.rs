@@ -13,7 +13,8 @@
 //! * [`schema`] — the file format read into plain data: base design, variables, objectives,
 //!   constraints, `[conditions]`, `[uncertainty]`, `[search]`, `[output]`.
 //! * [`grid`] — a schema's lattice: linear index ↔ design. [`config`] — design files.
-//! * [`perturb`] — a Monte Carlo sample's changes; [`rest_start`] — the rest-start pressure.
+//! * [`perturb`] — a Monte Carlo sample's changes; [`rest_start`] — the rest-start pressure;
+//!   `runs` — a design at each of its operating conditions.
 //! * [`evaluate`](mod@evaluate) — designs (grid indices or any values per variable, perturbed
 //!   or not) → rows, at every operating condition.
 //! * [`pareto`], [`output`], [`run`](mod@run), [`merge`], [`single`], [`report`].
@@ -74,6 +75,7 @@ pub mod report;
 pub mod rest_start;
 pub mod robust;
 pub mod run;
+mod runs;
 pub mod schema;
 pub mod search;
 pub mod single;
