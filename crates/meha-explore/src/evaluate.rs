@@ -37,6 +37,7 @@ use crate::perturb::Perturbation;
 use crate::rest_start::rest_peak_pressure;
 use crate::schema::{Constraint, Direction, Schema};
 use meha_core::params::Mode;
+use meha_core::scenario::response::add_bandwidths;
 use meha_core::scenario::{Metrics, tracking, tracking_many};
 use meha_core::sizing::{Bound, Sizing, size_unchecked};
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -260,8 +261,10 @@ impl<'s> Evaluator<'s> {
             .flatten()
             .flat_map(|(spec, sizing)| modes.iter().map(move |&m| (spec, sizing, m)))
             .collect();
+        let nonlinear = self.schema.base().simulation.bandwidth;
         let results = catch_unwind(AssertUnwindSafe(|| {
-            let tracked = tracking_many(&jobs);
+            let mut tracked = tracking_many(&jobs);
+            add_bandwidths(&jobs, &mut tracked, nonlinear);
             let rest: Vec<_> = if layout.rest() {
                 jobs.iter()
                     .map(|&(spec, sizing, m)| rest_peak_pressure(spec, sizing, m))
@@ -312,12 +315,26 @@ impl<'s> Evaluator<'s> {
                 Stage::Simulate { row, runs } => {
                     let (index, values) = (row.index, row.values.clone());
                     guarded(index, &values, layout, || {
+                        // Every condition and mode, then the bandwidths of those that ran:
+                        // what the batched path computes for this design.
+                        let jobs: Vec<(&meha_core::Spec, &Sizing, Mode)> = runs
+                            .iter()
+                            .flat_map(|(spec, sizing)| {
+                                modes.iter().map(move |&m| (spec, sizing, m))
+                            })
+                            .collect();
+                        let mut results: Vec<_> = jobs
+                            .iter()
+                            .map(|&(spec, sizing, m)| (self.simulate)(spec, sizing, m))
+                            .collect();
+                        add_bandwidths(
+                            &jobs,
+                            &mut results,
+                            self.schema.base().simulation.bandwidth,
+                        );
                         self.complete(
                             row,
-                            |k| {
-                                let (spec, sizing) = &runs[k / nm];
-                                (self.simulate)(spec, sizing, modes[k % nm])
-                            },
+                            |k| results[k].clone(),
                             |k| {
                                 let (spec, sizing) = &runs[k / nm];
                                 rest_peak_pressure(spec, sizing, modes[k % nm])

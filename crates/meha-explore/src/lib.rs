@@ -20,8 +20,10 @@
 //! * [`pareto`], [`output`], [`run`](mod@run), [`merge`], [`single`], [`report`].
 //! * [`robust`] — the Monte Carlo of `[uncertainty]` (`meha-explore robust`): yield and
 //!   percentiles per design.
-//! * [`search`] — NSGA-II and the hypervolume, pure (no I/O, no schema): the step that wires
-//!   searches into the explorer maps a [`schema::Schema`] onto its settings.
+//! * [`search`] — NSGA-II and the hypervolume, pure (no I/O, no schema).
+//! * [`search_run`] — searches run by the explorer: a [`schema::Schema`] as a search
+//!   problem, each generation one batch through [`evaluate`](mod@evaluate), the violation
+//!   measure, the files (with checkpoints) of a search.
 //!
 //! ## API for bindings
 //!
@@ -50,6 +52,11 @@
 //!   exactly the CSV's column names, for numpy arrays / DataFrames (missing cells are NaN
 //!   there).
 //! * [`single::SimulateRequest`]: one closed-loop run with the CLI `simulate` defaults.
+//! * [`search_run::SearchRun`]: a search of a schema in memory, a generation per
+//!   [`step`](search_run::SearchRun::step) (`meha.optimize`); [`search_run::disk::run`]:
+//!   to disk (`meha-explore SEARCH.toml`).
+//! * [`response`]: a design's frequency response as the CLI prints it
+//!   ([`response::to_json`], [`response::columns`], [`response::log_space`]).
 //! * [`search`]: NSGA-II as ask/tell ([`search::Nsga2`]: `ask() -> Option<&Batch>`,
 //!   `tell(&[Outcome]) -> Result<Progress, _>`), serialisable for checkpoints, and the exact
 //!   hypervolume ([`search::Hypervolume`]). Pure: the caller evaluates each batch.
@@ -72,12 +79,14 @@ pub mod outputs;
 pub mod pareto;
 pub mod perturb;
 pub mod report;
+pub mod response;
 pub mod rest_start;
 pub mod robust;
 pub mod run;
 mod runs;
 pub mod schema;
 pub mod search;
+pub mod search_run;
 pub mod single;
 pub mod sizing_report;
 pub mod units;

@@ -32,6 +32,9 @@ enum Command {
     Report(cli::report::ReportArgs),
     /// Simulate one design in closed loop (step or sine): metrics and an optional trace CSV.
     Simulate(cli::simulate::SimulateArgs),
+    /// Frequency response of one design: linear model and nonlinear runs, the three
+    /// bandwidths, margins and gains; table, JSON, CSV and a Bode plot (SVG).
+    Response(cli::response::ResponseArgs),
     /// Monte Carlo of `[uncertainty]` over a run's front (or given designs): robust.csv.
     Robust(cli::robust::RobustArgs),
 }
@@ -43,6 +46,7 @@ fn main() -> ExitCode {
         Some(Command::Merge(a)) => cli::merge::run(a),
         Some(Command::Simulate(a)) => cli::simulate::run(a),
         Some(Command::Report(a)) => cli::report::run(a),
+        Some(Command::Response(a)) => cli::response::run(a),
         Some(Command::Robust(a)) => cli::robust::run(a),
         None => cli::explore::run(&cli.explore),
     };

@@ -127,6 +127,40 @@ pub const METRICS: &[(&str, MetricGetter, Worst)] = &[
         |m| m.energy_per_period_j,
         Worst::Largest,
     ),
+    // Issue 11: bandwidths (`meha_core::scenario::response`; the nonlinear two only with
+    // `[simulation] bandwidth = true`) and the gains the run used. The headline of a gain is
+    // the smallest over the modes (the slowest loop).
+    (
+        "bandwidth_linear_hz",
+        |m| m.bandwidth_linear_hz,
+        Worst::Smallest,
+    ),
+    (
+        "bandwidth_small_signal_hz",
+        |m| m.bandwidth_small_signal_hz,
+        Worst::Smallest,
+    ),
+    (
+        "bandwidth_large_signal_hz",
+        |m| m.bandwidth_large_signal_hz,
+        Worst::Smallest,
+    ),
+    ("tracking_margin", |m| m.tracking_margin, Worst::Smallest),
+    (
+        "kp_position_per_s",
+        |m| Some(m.kp_position_per_s),
+        Worst::Smallest,
+    ),
+    (
+        "kp_speed_v_s_per_rad",
+        |m| Some(m.kp_speed_v_s_per_rad),
+        Worst::Smallest,
+    ),
+    (
+        "ki_speed_v_per_rad",
+        |m| Some(m.ki_speed_v_per_rad),
+        Worst::Smallest,
+    ),
 ];
 
 /// The name of metric `METRICS[i]` in `mode` (`active_damped_rms_error_deg`).

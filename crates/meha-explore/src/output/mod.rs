@@ -1,11 +1,15 @@
 //! The files of a run: `designs.csv`, `pareto.csv` ([`csv`]), `summary.json` ([`summary`]),
 //! `pareto.svg` ([`plot`]), `report.html` (written by the `report` module); and `shard.json`
 //! in a `--shard` directory (what `merge` needs to redraw the plot); `robust.csv` after
-//! `meha-explore robust` ([`robust`], [`crate::robust`]).
+//! `meha-explore robust` ([`robust`], [`crate::robust`]). [`bode`] draws the Bode plot of
+//! `meha-explore response --svg`.
 
+pub mod bode;
+pub mod convergence;
 pub mod csv;
 pub mod plot;
 pub mod robust;
+pub mod search_summary;
 pub mod summary;
 
 pub use csv::{Column, columns, header};
@@ -20,6 +24,8 @@ pub const PARETO_CSV: &str = "pareto.csv";
 pub const SUMMARY_JSON: &str = "summary.json";
 /// The front over the cloud of `ok` designs.
 pub const PARETO_SVG: &str = "pareto.svg";
+/// A search's hypervolume over its evaluations.
+pub const CONVERGENCE_SVG: &str = "convergence.svg";
 /// The report page.
 pub const REPORT_HTML: &str = "report.html";
 /// The Monte Carlo of `meha-explore robust`: yield and percentiles per design.

@@ -95,6 +95,25 @@ pub struct ConditionInfo {
     pub settings: Vec<(String, f64)>,
 }
 
+/// The operating conditions of `schema`'s `[conditions]` as `summary.json` lists them (none
+/// without the section).
+pub fn condition_infos(schema: &crate::schema::Schema) -> Vec<ConditionInfo> {
+    schema.conditions().map_or_else(Vec::new, |c| {
+        c.list
+            .iter()
+            .map(|n| ConditionInfo {
+                name: n.name.clone(),
+                settings: n
+                    .condition
+                    .settings
+                    .iter()
+                    .map(|x| (format!("{}.{}", x.section, x.field.key), x.value))
+                    .collect(),
+            })
+            .collect()
+    })
+}
+
 /// Run-specific figures: excluded when comparing runs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 pub struct RunInfo {
@@ -187,6 +206,9 @@ pub struct Summary {
     /// The Monte Carlo of `meha-explore robust` over this run's designs (absent until run).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub robust: Option<super::robust::RobustSummary>,
+    /// A search's settings, hypervolume and history (absent for a grid).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub search: Option<super::search_summary::SearchInfo>,
 }
 
 impl Summary {
@@ -229,25 +251,13 @@ impl Summary {
                 })
                 .collect(),
             modes: grid.modes().iter().map(|m| m.name().to_owned()).collect(),
-            conditions: grid.schema().conditions().map_or_else(Vec::new, |c| {
-                c.list
-                    .iter()
-                    .map(|n| ConditionInfo {
-                        name: n.name.clone(),
-                        settings: n
-                            .condition
-                            .settings
-                            .iter()
-                            .map(|x| (format!("{}.{}", x.section, x.field.key), x.value))
-                            .collect(),
-                    })
-                    .collect()
-            }),
+            conditions: condition_infos(grid.schema()),
             rest_start: grid.schema().layout().rest(),
             prototype_index: grid.prototype_index(),
             files: Vec::new(),
             run: RunInfo::default(),
             robust: None,
+            search: None,
         }
     }
 

@@ -1,6 +1,6 @@
 //! The sections that are not parameters of the design: `[grid]` (`name`, `description`,
 //! `bandwidth_criterion`, `cavitation_criterion`), `[controller]`, `[simulation]` (`dt_s`,
-//! `duration_s`, `modes`, `rest_start`) and `[output]` (`directory`, `designs_csv`).
+//! `duration_s`, `modes`, `bandwidth`, `rest_start`) and `[output]` (`directory`, `designs_csv`).
 
 use super::source::{Source, hint};
 use crate::error::ConfigError;
@@ -119,9 +119,10 @@ pub(crate) fn controller(src: &Source<'_>, table: &DeTable<'_>) -> Result<Contro
     Ok(c)
 }
 
-/// `[simulation]`: `dt_s`, `duration_s` in (0, 10000], `modes` (at least one, no repeats)
-/// and `rest_start` (the explorer's: also run every mode from rest and report the
-/// rest-start pressure, docs/MODEL.md "History of the pressures"; default false).
+/// `[simulation]`: `dt_s`, `duration_s` in (0, 10000], `modes` (at least one, no repeats),
+/// `bandwidth` (search the small- and large-signal bandwidths, default true) and
+/// `rest_start` (the explorer's: also run every mode from rest and report the rest-start
+/// pressure, docs/MODEL.md "History of the pressures"; default false).
 pub(crate) fn simulation(
     src: &Source<'_>,
     table: &DeTable<'_>,
@@ -129,10 +130,13 @@ pub(crate) fn simulation(
     let t = src.table(
         "[simulation]",
         table,
-        &["dt_s", "duration_s", "modes", "rest_start"],
+        &["dt_s", "duration_s", "modes", "bandwidth", "rest_start"],
     )?;
     let rest_start = t.boolean("rest_start")?.unwrap_or(false);
     let mut sim = Simulation::default();
+    if let Some(b) = t.boolean("bandwidth")? {
+        sim.bandwidth = b;
+    }
     for (key, slot) in [("dt_s", &mut sim.dt_s), ("duration_s", &mut sim.duration_s)] {
         if let Some(x) = t.finite(key, "a number")? {
             if !(x > 0.0 && x <= 1e4) {

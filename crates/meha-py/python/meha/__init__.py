@@ -9,7 +9,9 @@ objects, dicts and numpy arrays::
     d = meha.Design.prototype().replace(lever_mm=25.0)
     report = meha.size(d)                      # dict, the keys of `meha-explore size --json`
     sim = meha.simulate(d, scenario="sine")    # .metrics (dict), .trace (numpy columns)
+    fr = meha.frequency_response(d)            # .bandwidths, .columns (Bode table), .gains
     res = meha.explore("examples/small.toml")  # .designs, .pareto, .summary, .to_pandas()
+    opt = meha.optimize("examples/optimize.toml", seed=2)  # the same, plus .history
 
 Every parameter uses the config file's key, with its unit in the name (``lead_mm``,
 ``bulk_modulus_pa``). Errors are :class:`MehaError` subclasses: :class:`ConfigError`
@@ -42,11 +44,21 @@ from ._meha import (
     Requirement,
     SimulationError,
     display_unit,
+    hypervolume,
     pareto_front,
     size,
     size_many,
 )
-from ._results import Exploration, Robustness, Simulation, assemble
+from ._results import (
+    Exploration,
+    FrequencyResponse,
+    Optimization,
+    Robustness,
+    Simulation,
+    assemble,
+    frequency_response_of,
+    take,
+)
 
 if TYPE_CHECKING:
     import numpy.typing as npt
@@ -135,6 +147,60 @@ def simulate(
     return Simulation(metrics=metrics, trace=trace_cols, energy=energy)
 
 
+def frequency_response(
+    design: DesignSource = None,
+    *,
+    mode: str | None = None,
+    amplitude_deg: float | None = None,
+    frequencies_hz: npt.ArrayLike | None = None,
+    from_hz: float = 0.5,
+    to_hz: float = 50.0,
+    points: int = 21,
+    gains: str | tuple[float, ...] | Mapping[str, float] | None = None,
+    linear_only: bool = False,
+    motor: Motor | None = None,
+    fluid: Fluid | None = None,
+    load: Load | None = None,
+    aero: Aero | None = None,
+    requirement: Requirement | None = None,
+    limits: Limits | None = None,
+    temperature_c: float | None = None,
+    supply_voltage_v: float | None = None,
+) -> FrequencyResponse:
+    """The frequency response of one design, as ``meha-explore response`` reports it.
+
+    The linearised closed loop δ/δ_cmd and, unless ``linear_only``, one crest-started sine
+    run of the nonlinear plant per frequency at ``amplitude_deg`` (default the
+    requirement's ±20°), with the three bandwidths of thesis sec. 2.2's criterion (gain
+    ≥ 0.707 and lag ≤ 45°): linear, small-signal (±4°, Table 2-2) and large-signal (± the
+    requirement's amplitude), searched to a 1 % bracket. ``frequencies_hz``: the table's
+    frequencies (Hz), else ``points`` log-spaced from ``from_hz`` to ``to_hz``. ``mode``:
+    ``"single"`` (default), ``"active-active"`` or ``"active-damped"``; ``gains`` as in
+    :func:`simulate`; ``temperature_c`` / ``supply_voltage_v`` set the operating condition as
+    in :func:`simulate`. Returns a :class:`FrequencyResponse` (``.columns``, ``.bandwidths``,
+    ``.gains``, ``.margins``, ``.report``, ``.to_pandas()``). The GIL is released.
+    """
+    report, columns = _meha.frequency_response_run(
+        design,
+        mode=mode,
+        amplitude_deg=amplitude_deg,
+        frequencies_hz=frequencies_hz,
+        from_hz=from_hz,
+        to_hz=to_hz,
+        points=points,
+        gains=gains,
+        linear_only=linear_only,
+        motor=motor,
+        fluid=fluid,
+        load=load,
+        aero=aero,
+        requirement=requirement,
+        limits=limits,
+        temperature_c=temperature_c,
+        supply_voltage_v=supply_voltage_v,
+    )
+    return frequency_response_of(report, columns)
+
 
 def explore(grid: GridSource, threads: int | None = None, progress: bool = False) -> Exploration:
     """Evaluate every design of a grid in memory, as ``meha-explore GRID.toml`` does.
@@ -207,6 +273,53 @@ def robustness(
     return Robustness(table=table, summary=summary)
 
 
+def optimize(
+    config: GridSource,
+    *,
+    population: int | None = None,
+    generations: int | None = None,
+    evaluations: int | None = None,
+    seed: int | None = None,
+    threads: int | None = None,
+    progress: bool = False,
+) -> Optimization:
+    """Search a file's design space with NSGA-II, as ``meha-explore SEARCH.toml`` does, in
+    memory.
+
+    ``config``: a file path, a dict with the file's structure, or a :class:`Grid`. Its
+    variables (``{ min, max }`` continuous, ``{ min, max, integer = true }``, lists and
+    lattices) are searched with its objectives and constraints; its ``[search]`` settings
+    apply, and ``population``, ``generations`` *or* ``evaluations`` (the budget) and
+    ``seed`` replace them (a grid file's variables are searched with the defaults: 100 ×
+    100 generations, seed 0; a dict without a ``"search"`` table is searched with
+    ``method = "nsga2"``, so it may hold ``{"min": a, "max": b}`` ranges). ``threads``: worker threads (default one per core; the result
+    does not depend on it). ``progress``: report each generation on ``sys.stderr``.
+
+    Every generation is one batch through the explorer's evaluation (sizing, the simulation
+    lanes, every constraint): the rows are bitwise those of the CLI's ``designs.csv``.
+    Returns an :class:`Optimization`: ``.designs`` (every evaluation), ``.pareto`` (the front
+    of all evaluations), ``.summary`` (with its ``search`` object) and ``.history`` (per
+    generation: evaluations, front size, hypervolume). The GIL is released while designs are
+    evaluated; Ctrl-C stops between generations (KeyboardInterrupt). Raises
+    :class:`ConfigError` for a bad file or argument.
+    """
+    if isinstance(config, Mapping) and "search" not in config:
+        # A dict states what to search; `{ min, max }` needs the search method.
+        config = {**config, "search": {"method": "nsga2"}}
+    designs, _simulated, pareto, summary, history = _meha.optimize_run(
+        config,
+        population=population,
+        generations=generations,
+        evaluations=evaluations,
+        seed=seed,
+        threads=threads,
+        progress=progress,
+    )
+    return Optimization(
+        designs=designs, pareto=take(designs, pareto), summary=summary, history=history
+    )
+
+
 __version__: str = _meha.__version__
 
 __all__ = [
@@ -216,17 +329,22 @@ __all__ = [
     "DesignError",
     "Exploration",
     "Fluid",
+    "FrequencyResponse",
     "Grid",
     "Limits",
     "Load",
     "MehaError",
     "Motor",
+    "Optimization",
     "Requirement",
     "Robustness",
     "Simulation",
     "SimulationError",
     "display_unit",
     "explore",
+    "frequency_response",
+    "hypervolume",
+    "optimize",
     "pareto_front",
     "robustness",
     "simulate",

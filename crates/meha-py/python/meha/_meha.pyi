@@ -24,6 +24,9 @@ __all__ = [
     "Motor",
     "Requirement",
     "Grid",
+    "frequency_response_run",
+    "hypervolume",
+    "optimize_run",
     "pareto_front",
     "pareto_order",
     "display_unit",
@@ -453,5 +456,58 @@ def simulate_run(
 ) -> tuple[dict[str, float | None], dict[str, npt.NDArray[np.float64]], dict[str, float]]:
     """One closed-loop run: ``(metrics, trace columns, energy)``; see ``meha.simulate``."""
 
+def frequency_response_run(
+    design: _DesignArg = None,
+    *,
+    mode: str | None = None,
+    amplitude_deg: float | None = None,
+    frequencies_hz: npt.ArrayLike | None = None,
+    from_hz: float = 0.5,
+    to_hz: float = 50.0,
+    points: int = 21,
+    gains: str | Sequence[float] | Mapping[str, float] | None = None,
+    linear_only: bool = False,
+    motor: Motor | None = None,
+    fluid: Fluid | None = None,
+    load: Load | None = None,
+    aero: Aero | None = None,
+    requirement: Requirement | None = None,
+    limits: Limits | None = None,
+    temperature_c: float | None = None,
+    supply_voltage_v: float | None = None,
+) -> tuple[dict[str, Any], dict[str, npt.NDArray[np.float64]]]:
+    """A design's frequency response: ``(report, columns)``; see ``meha.frequency_response``."""
+
 def _panic_for_tests() -> None:
     """Panic in Rust on purpose (tests: a panic must surface as MehaError)."""
+
+def hypervolume(
+    objectives: npt.ArrayLike,
+    maximize: Sequence[bool],
+    ideal: Sequence[float],
+    nadir: Sequence[float],
+    reference: Sequence[float] | None = None,
+) -> float:
+    """Exact hypervolume of the rows of ``objectives``, normalised by ``ideal`` (0) and
+    ``nadir`` (1), against ``reference`` (default 1.1 in each objective)."""
+
+def optimize_run(
+    source: _GridSource | None = None,
+    *,
+    text: str | None = None,
+    path: str | os.PathLike[str] | None = None,
+    population: int | None = None,
+    generations: int | None = None,
+    evaluations: int | None = None,
+    seed: int | None = None,
+    threads: int | None = None,
+    progress: bool = False,
+) -> tuple[
+    dict[str, npt.NDArray[Any]],
+    int,
+    npt.NDArray[np.int64],
+    dict[str, Any],
+    dict[str, npt.NDArray[Any]],
+]:
+    """Search a file's variables (NSGA-II) in memory: designs, simulated count, pareto
+    rows, summary, history (``meha.optimize`` builds on it)."""
