@@ -111,6 +111,12 @@ fn headlines_are_the_worst_over_the_conditions() {
             ("amplitude_ratio", false),
             ("active_damped_phase_lag_deg", true),
             ("active_active_min_pressure_pa", false),
+            // Issue 11's outputs: the lowest bandwidth, margin and gain is the worst.
+            ("bandwidth_linear_hz", false),
+            ("bandwidth_small_signal_hz", false),
+            ("active_damped_bandwidth_large_signal_hz", false),
+            ("tracking_margin", false),
+            ("kp_position_per_s", false),
         ] {
             let (cold, hot) = at(n, i);
             let want = if largest {
@@ -226,6 +232,10 @@ fn robust_rows(g: &Grid, designs: &[Candidate], threads: usize) -> robust::Robus
     robust::evaluate(g.schema(), designs, &u, threads, "test").unwrap()
 }
 
+/// The Monte Carlo tests judge tracking, not bandwidths: the nonlinear bandwidth searches
+/// (issue 11) would multiply their cost for nothing they check.
+const NO_BANDWIDTH: &str = "[simulation]\nbandwidth = false\n";
+
 const UNCERTAIN: &str = "[uncertainty]\nsamples = 24\nseed = 11\n\
     input_static_friction_n = { normal = 0.3, relative = true }\n\
     input_kinetic_friction_n = { normal = 0.3, relative = true }\n\
@@ -235,7 +245,8 @@ const UNCERTAIN: &str = "[uncertainty]\nsamples = 24\nseed = 11\n\
 #[test]
 fn monte_carlo_is_the_same_for_any_thread_count() {
     let g = grid(&format!(
-        "{AXES}[conditions]\nnames = [\"cold\", \"hot\"]\ntemperature_c = [-20, 70]\n{UNCERTAIN}"
+        "{AXES}{NO_BANDWIDTH}[conditions]\nnames = [\"cold\", \"hot\"]\n\
+         temperature_c = [-20, 70]\n{UNCERTAIN}"
     ));
     let designs: Vec<Candidate> = (0..g.len()).map(|i| Candidate::of_grid(&g, i)).collect();
     let one = robust_rows(&g, &designs, 1);
@@ -276,7 +287,7 @@ fn monte_carlo_is_the_same_for_any_thread_count() {
 fn a_sample_is_the_plain_design_with_its_values_written_in() {
     // Samples go through the same evaluator: the row of a perturbed design is bitwise the
     // row of a file holding the perturbed values.
-    let g = grid(&format!("{AXES}{UNCERTAIN}"));
+    let g = grid(&format!("{AXES}{NO_BANDWIDTH}{UNCERTAIN}"));
     let u = g.schema().uncertainty().unwrap();
     let ev = Evaluator::new(g.schema());
     let design = Candidate::of_grid(&g, 0);
@@ -295,7 +306,7 @@ fn a_sample_is_the_plain_design_with_its_values_written_in() {
         }
         let plain = grid(&format!(
             "{AXES}input_static_friction_n = {:?}\ninput_kinetic_friction_n = {:?}\n\
-             [motor]\nresistance_ohm = {:?}\n[fluid]\nbulk_modulus_pa = {:?}\n",
+             {NO_BANDWIDTH}[motor]\nresistance_ohm = {:?}\n[fluid]\nbulk_modulus_pa = {:?}\n",
             spec.design.input_static_friction_n,
             spec.design.input_kinetic_friction_n,
             spec.motor.resistance_ohm,
@@ -413,7 +424,8 @@ fn robust_on_the_command_line_is_the_same_for_any_thread_count() {
     std::fs::write(
         &file,
         format!(
-            "{AXES}[conditions]\nnames = [\"cold\", \"hot\"]\ntemperature_c = [10, 70]\n{UNCERTAIN}"
+            "{AXES}{NO_BANDWIDTH}[conditions]\nnames = [\"cold\", \"hot\"]\n\
+             temperature_c = [10, 70]\n{UNCERTAIN}"
         ),
     )
     .unwrap();
@@ -467,4 +479,70 @@ fn robust_on_the_command_line_is_the_same_for_any_thread_count() {
     let r = mx(&["robust", "1", "--samples", "0"], tmp.path());
     assert_eq!(r.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&r.stderr).contains("--samples 0"));
+}
+
+#[test]
+fn a_search_with_conditions_judges_every_design_at_every_condition() {
+    // Issue 13: conditions apply to search files too. Every evaluation of an NSGA-II run
+    // has every condition's columns, each the bits (shortest round-trip text, so the same
+    // text is the same f64) of the plain run of that design with the condition's
+    // parameters; the summary lists the conditions.
+    let text = format!(
+        "[grid]\nname = \"s\"\n[search]\nmethod = \"nsga2\"\npopulation = 6\ngenerations = 2\n\
+         seed = 5\n[design]\nlead_mm = {{ min = 1.0, max = 2.5 }}\n\
+         lever_mm = {{ min = 23.0, max = 28.0 }}\n{NO_BANDWIDTH}\
+         [conditions]\nnames = [\"cold\", \"hot\"]\ntemperature_c = [10, 70]\n"
+    );
+    let s = meha_explore::Schema::parse(&text, Path::new("s.toml")).unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("out");
+    let mut o = meha_explore::RunOptions::new(&dir);
+    o.threads = 2;
+    meha_explore::search_run::disk::run(&s, &o).unwrap();
+    let mut r = csv::Reader::from_path(dir.join("designs.csv")).unwrap();
+    let header: Vec<String> = r.headers().unwrap().iter().map(str::to_owned).collect();
+    let evals: Vec<Vec<String>> = r
+        .records()
+        .map(|x| x.unwrap().iter().map(str::to_owned).collect())
+        .collect();
+    assert_eq!(evals.len(), 12);
+    let col = |n: &str| {
+        header
+            .iter()
+            .position(|h| h == n)
+            .unwrap_or_else(|| panic!("{n}"))
+    };
+    assert_eq!(header[1], "generation");
+    let mut compared = 0;
+    for row in &evals {
+        let (lead, lever) = (&row[col("lead_mm")], &row[col("lever_mm")]);
+        for (name, t) in [("cold", 10), ("hot", 70)] {
+            let plain = grid(&format!(
+                "[design]\nlead_mm = {lead}\nlever_mm = {lever}\n{NO_BANDWIDTH}\
+                 [fluid]\ntemperature_c = {t}\n"
+            ));
+            let pr = &rows(&plain)[0];
+            let mut line = Vec::new();
+            meha_explore::output::csv::write_row(plain.schema(), pr, &mut line);
+            let line = String::from_utf8(line).unwrap();
+            let cells: Vec<&str> = line.trim_end().split(',').collect();
+            let ph = meha_explore::output::header(plain.schema());
+            // Only the output columns: the status and reasons of the row are the
+            // envelope's.
+            for n in plain.schema().layout().names() {
+                let k = ph.iter().position(|h| h == n).unwrap();
+                assert_eq!(row[col(&format!("{name}_{n}"))], cells[k], "{name}_{n}");
+            }
+            compared += usize::from(pr.status == Status::Ok);
+        }
+    }
+    // Real simulated rows were compared, not only empty cells.
+    assert!(compared > 0);
+    let j: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(j["conditions"][1]["name"], "hot");
+    assert_eq!(
+        j["conditions"][1]["settings"],
+        serde_json::json!([["fluid.temperature_c", 70.0]])
+    );
 }
