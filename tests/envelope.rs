@@ -367,7 +367,7 @@ fn the_rest_start_pressure_is_the_whole_rest_run_and_above_the_crest_cycle() {
     // rest_start::rest_peak_pressure computes (bitwise), and for the prototype it lies
     // above the crest-started cycle in every mode — the start-up draws one side below the
     // accumulator pressure and the check valves pump the circuit up (docs/MODEL.md,
-    // "History of the pressures"; measured 12.3 vs 7.2 MPa single, 9.9 vs 4.0 active-active).
+    // "History of the pressures"; measured 12.8 vs 6.6 MPa single, 10.5 vs 3.8 active-active).
     let g = grid(
         "[simulation]\nrest_start = true\nmodes = [\"single\", \"active-active\", \"active-damped\"]\n",
     );
@@ -491,10 +491,13 @@ fn a_search_with_conditions_judges_every_design_at_every_condition() {
         "[grid]\nname = \"s\"\n[search]\nmethod = \"nsga2\"\npopulation = 6\ngenerations = 2\n\
          seed = 5\n[design]\nlead_mm = {{ min = 1.0, max = 2.5 }}\n\
          lever_mm = {{ min = 23.0, max = 28.0 }}\n{NO_BANDWIDTH}\
-         [conditions]\nnames = [\"cold\", \"hot\"]\ntemperature_c = [10, 70]\n"
+         [conditions]\nnames = [\"cold\", \"hot\"]\ntemperature_c = [10, 70]\n\
+         [uncertainty]\nsamples = 2\nresistance_ohm = {{ uniform = [-0.07, 0.07], relative = true }}\n"
     );
-    let s = meha_explore::Schema::parse(&text, Path::new("s.toml")).unwrap();
     let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("s.toml");
+    std::fs::write(&file, &text).unwrap();
+    let s = meha_explore::Schema::from_path(&file).unwrap();
     let dir = tmp.path().join("out");
     let mut o = meha_explore::RunOptions::new(&dir);
     o.threads = 2;
@@ -545,4 +548,27 @@ fn a_search_with_conditions_judges_every_design_at_every_condition() {
         j["conditions"][1]["settings"],
         serde_json::json!([["fluid.temperature_c", 70.0]])
     );
+    // The Monte Carlo of the search's front, from its directory: one row per front design,
+    // its values those of pareto.csv, every sample counted.
+    let opts = robust::dir::DirOptions {
+        grid: None,
+        designs: robust::dir::Designs::Pareto,
+        overrides: Overrides::default(),
+        threads: 2,
+    };
+    let mc = robust::dir::run_dir(&dir, &opts).unwrap();
+    let mut p = csv::Reader::from_path(dir.join("pareto.csv")).unwrap();
+    let ph: Vec<String> = p.headers().unwrap().iter().map(str::to_owned).collect();
+    let front: Vec<Vec<String>> = p
+        .records()
+        .map(|x| x.unwrap().iter().map(str::to_owned).collect())
+        .collect();
+    assert!(!front.is_empty());
+    assert_eq!(mc.rows.len(), front.len());
+    let lead = ph.iter().position(|h| h == "lead_mm").unwrap();
+    for (r, f) in mc.rows.iter().zip(&front) {
+        assert_eq!(format!("{:?}", r.values[0]), f[lead]);
+        let c = r.counts;
+        assert_eq!(c.ok + c.infeasible + c.rejected + c.diverged + c.error, 2);
+    }
 }
