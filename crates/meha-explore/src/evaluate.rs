@@ -115,8 +115,9 @@ pub struct Row {
     /// Why the status is not `ok`: violated limits, failed constraints, errors.
     pub reasons: Vec<String>,
     /// Values of [`SIZING_OUTPUTS`], in order (`None` when the design could not be sized);
-    /// with operating conditions the worst over them ([`sizing_worst`]; a value that is not
-    /// finite at one condition is not finite here). Non-finite values only occur in
+    /// with operating conditions the worst over them
+    /// ([`sizing_worst`](crate::layout::sizing_worst); a value that is not finite at one
+    /// condition is not finite here). Non-finite values only occur in
     /// infeasible rows and are written as empty cells.
     pub sizing: Option<Vec<f64>>,
     /// With operating conditions: the values of [`SIZING_OUTPUTS`] at each condition
