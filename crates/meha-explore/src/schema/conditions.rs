@@ -211,6 +211,22 @@ pub(crate) fn conditions(
         let values = match reader.read(v)? {
             KeyValue::Fixed(x) => vec![x],
             KeyValue::Variable(Domain::Values(x)) => x,
+            // A lattice is enumerated by its own rule (the schema keeps it unexpanded for a
+            // search); one longer than the condition cap is refused below without expanding.
+            KeyValue::Variable(d @ Domain::Lattice { start, stop, step }) => {
+                if crate::search::variable::lattice_count(start, stop, step) > MAX_CONDITIONS as f64
+                {
+                    return Err(src.err(
+                        kat,
+                        format!("[conditions] {}", p.field.key),
+                        Some(format!(
+                            "{{ start = {start}, stop = {stop}, step = {step} }}"
+                        )),
+                        format!("more than {MAX_CONDITIONS} conditions"),
+                    ));
+                }
+                d.values().unwrap_or_default()
+            }
             KeyValue::Variable(d) => {
                 let (min, max) = d.bounds();
                 return Err(src.err(
@@ -387,12 +403,28 @@ mod tests {
         // A lattice and a single number are values too.
         let s =
             parse("[conditions]\ntemperature_c = { start = 0, stop = 60, step = 30 }\n").unwrap();
-        assert_eq!(s.conditions().unwrap().list.len(), 3);
+        let temps: Vec<f64> = s
+            .conditions()
+            .unwrap()
+            .list
+            .iter()
+            .map(|c| c.condition.settings[0].value)
+            .collect();
+        assert_eq!(temps, [0.0, 30.0, 60.0]);
     }
 
     #[test]
     fn bad_conditions_name_file_line_key_value_and_range() {
         let cases: &[(&str, &[&str])] = &[
+            (
+                "[conditions]\ntemperature_c = { start = 0, stop = 100, step = 0.1 }\n",
+                &[
+                    "c.toml:2",
+                    "temperature_c",
+                    "step = 0.1",
+                    "more than 256 conditions",
+                ],
+            ),
             (
                 "[conditions]\ntemperature_c = [-300]\n",
                 &["c.toml:2", "temperature_c", "-300", "(-273.15, 200]"],
