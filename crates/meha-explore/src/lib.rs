@@ -8,11 +8,18 @@
 //!
 //! * [`error`] — [`ConfigError`], [`ExploreError`].
 //! * [`outputs`] — the output names (sizing quantities, metrics per mode, worst-mode rules).
+//! * [`layout`] — a file's output names over its modes and operating conditions, and where
+//!   each value is found in a row.
 //! * [`schema`] — the file format read into plain data: base design, variables, objectives,
-//!   constraints, `[search]`, `[output]`.
+//!   constraints, `[conditions]`, `[uncertainty]`, `[search]`, `[output]`.
 //! * [`grid`] — a schema's lattice: linear index ↔ design. [`config`] — design files.
-//! * [`evaluate`](mod@evaluate) — designs (grid indices or any values per variable) → rows.
+//! * [`perturb`] — a Monte Carlo sample's changes; [`rest_start`] — the rest-start pressure;
+//!   `runs` — a design at each of its operating conditions.
+//! * [`evaluate`](mod@evaluate) — designs (grid indices or any values per variable, perturbed
+//!   or not) → rows, at every operating condition.
 //! * [`pareto`], [`output`], [`run`](mod@run), [`merge`], [`single`], [`report`].
+//! * [`robust`] — the Monte Carlo of `[uncertainty]` (`meha-explore robust`): yield and
+//!   percentiles per design.
 //! * [`search`] — NSGA-II and the hypervolume, pure (no I/O, no schema).
 //! * [`search_run`] — searches run by the explorer: a [`schema::Schema`] as a search
 //!   problem, each generation one batch through [`evaluate`](mod@evaluate), the violation
@@ -29,6 +36,9 @@
 //! * [`evaluate::evaluate(&grid, i) -> Result<Row, _>`](evaluate::evaluate): one design;
 //!   [`evaluate::Evaluator::evaluate_batch`]: any designs; [`evaluate::Row`] has the status,
 //!   reasons, values, sizing values, metrics per mode, objectives.
+//! * [`robust::evaluate(&schema, &designs, &uncertainty, threads, from)`](robust::evaluate):
+//!   the Monte Carlo in memory ([`robust::table::columns`]: `robust.csv`'s columns);
+//!   [`robust::dir::run_dir`]: on a run's directory.
 //! * [`run::evaluate_range(&grid, start..end, threads) -> Result<Vec<Row>, _>`](run::evaluate_range):
 //!   in memory, index order, identical for any thread count (for Dask chunks).
 //! * [`run::run(&grid, &RunOptions) -> Result<Summary, _>`](run::run): to disk (streamed).
@@ -62,13 +72,18 @@ pub mod config;
 pub mod error;
 pub mod evaluate;
 pub mod grid;
+pub mod layout;
 pub mod merge;
 pub mod output;
 pub mod outputs;
 pub mod pareto;
+pub mod perturb;
 pub mod report;
 pub mod response;
+pub mod rest_start;
+pub mod robust;
 pub mod run;
+mod runs;
 pub mod schema;
 pub mod search;
 pub mod search_run;

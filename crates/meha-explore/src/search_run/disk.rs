@@ -94,9 +94,12 @@ pub fn skeleton(schema: &Schema, budget: u64) -> Summary {
             })
             .collect(),
         modes: schema.modes().iter().map(|m| m.name().to_owned()).collect(),
+        conditions: output::summary::condition_infos(schema),
+        rest_start: schema.layout().rest(),
         prototype_index: None,
         files: Vec::new(),
         run: RunInfo::default(),
+        robust: None,
         search: None,
     }
 }
