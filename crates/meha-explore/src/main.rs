@@ -35,6 +35,8 @@ enum Command {
     /// Frequency response of one design: linear model and nonlinear runs, the three
     /// bandwidths, margins and gains; table, JSON, CSV and a Bode plot (SVG).
     Response(cli::response::ResponseArgs),
+    /// Monte Carlo of `[uncertainty]` over a run's front (or given designs): robust.csv.
+    Robust(cli::robust::RobustArgs),
 }
 
 fn main() -> ExitCode {
@@ -45,6 +47,7 @@ fn main() -> ExitCode {
         Some(Command::Simulate(a)) => cli::simulate::run(a),
         Some(Command::Report(a)) => cli::report::run(a),
         Some(Command::Response(a)) => cli::response::run(a),
+        Some(Command::Robust(a)) => cli::robust::run(a),
         None => cli::explore::run(&cli.explore),
     };
     match result {

@@ -5,6 +5,7 @@ pub mod explore;
 pub mod merge;
 pub mod report;
 pub mod response;
+pub mod robust;
 pub mod simulate;
 pub mod size;
 

@@ -1,11 +1,14 @@
 //! The files of a run: `designs.csv`, `pareto.csv` ([`csv`]), `summary.json` ([`summary`]),
-//! `pareto.svg` ([`plot`]), `report.html` (written by the `report` module); and `shard.json` in a `--shard` directory (what `merge` needs to
-//! redraw the plot). [`bode`] draws the Bode plot of `meha-explore response --svg`.
+//! `pareto.svg` ([`plot`]), `report.html` (written by the `report` module); and `shard.json`
+//! in a `--shard` directory (what `merge` needs to redraw the plot); `robust.csv` after
+//! `meha-explore robust` ([`robust`], [`crate::robust`]). [`bode`] draws the Bode plot of
+//! `meha-explore response --svg`.
 
 pub mod bode;
 pub mod convergence;
 pub mod csv;
 pub mod plot;
+pub mod robust;
 pub mod search_summary;
 pub mod summary;
 
@@ -25,5 +28,7 @@ pub const PARETO_SVG: &str = "pareto.svg";
 pub const CONVERGENCE_SVG: &str = "convergence.svg";
 /// The report page.
 pub const REPORT_HTML: &str = "report.html";
+/// The Monte Carlo of `meha-explore robust`: yield and percentiles per design.
+pub const ROBUST_CSV: &str = "robust.csv";
 /// Plot data of one shard (only in `--shard` directories).
 pub const SHARD_JSON: &str = "shard.json";
