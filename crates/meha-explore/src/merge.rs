@@ -278,9 +278,7 @@ pub fn merge_with(
     summary.write(out)?;
     if let Some(opts) = report {
         let r = crate::report::write(out, opts)?;
-        summary.run.report_s = r.seconds;
-        summary.run.front_analysis_s = r.front_analysis_s;
-        summary.run.bode_s = r.bode_s;
+        r.record(&mut summary.run);
         summary.write(out)?;
     }
     Ok(summary)

@@ -16,6 +16,22 @@ pub use csv::{Column, columns, header};
 pub use plot::PlotData;
 pub use summary::{Counts, Summary};
 
+/// Write `dir/name` atomically: the bytes go to the hidden `dir/.name.tmp` (`name` itself when
+/// it is hidden already), which is then renamed over the file, so a reader (or a run killed
+/// mid-write) never sees half a file.
+pub fn write_atomic(
+    dir: &std::path::Path,
+    name: &str,
+    bytes: impl AsRef<[u8]>,
+) -> Result<std::path::PathBuf, crate::error::ExploreError> {
+    use crate::error::ExploreError;
+    let path = dir.join(name);
+    let tmp = dir.join(format!(".{}.tmp", name.trim_start_matches('.')));
+    std::fs::write(&tmp, bytes).map_err(ExploreError::io(&tmp))?;
+    std::fs::rename(&tmp, &path).map_err(ExploreError::io(&path))?;
+    Ok(path)
+}
+
 /// Every design, in index order.
 pub const DESIGNS_CSV: &str = "designs.csv";
 /// The non-dominated `ok` designs, sorted by the first objective.

@@ -286,10 +286,7 @@ impl Summary {
 
     /// Write `dir/summary.json` atomically (temp file + rename).
     pub fn write(&self, dir: &Path) -> Result<(), ExploreError> {
-        let path = dir.join("summary.json");
-        let tmp = dir.join(".summary.json.tmp");
-        std::fs::write(&tmp, self.to_json()).map_err(ExploreError::io(&tmp))?;
-        std::fs::rename(&tmp, &path).map_err(ExploreError::io(&path))
+        super::write_atomic(dir, super::SUMMARY_JSON, self.to_json()).map(drop)
     }
 
     /// Read `dir/summary.json`.

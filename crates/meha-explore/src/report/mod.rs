@@ -69,6 +69,16 @@ pub struct ReportInfo {
     pub scan_s: f64,
 }
 
+impl ReportInfo {
+    /// Put the report's timings into a run's `summary.json` record (`report_s`,
+    /// `front_analysis_s`, `bode_s`).
+    pub fn record(&self, run: &mut crate::output::summary::RunInfo) {
+        run.report_s = self.seconds;
+        run.front_analysis_s = self.front_analysis_s;
+        run.bode_s = self.bode_s;
+    }
+}
+
 /// Everything the page shows.
 pub struct Model<'a> {
     /// The run's summary.
@@ -264,10 +274,7 @@ fn write_space(
         robust: robust.as_ref(),
     };
     let page = html::page(&model);
-    let path = dir.join(REPORT_HTML);
-    let tmp = dir.join(".report.html.tmp");
-    std::fs::write(&tmp, &page).map_err(ExploreError::io(&tmp))?;
-    std::fs::rename(&tmp, &path).map_err(ExploreError::io(&path))?;
+    let path = crate::output::write_atomic(dir, REPORT_HTML, &page)?;
     Ok(ReportInfo {
         path,
         bytes: page.len() as u64,

@@ -151,11 +151,11 @@ pub fn run_dir(dir: &Path, opts: &DirOptions) -> Result<Robust, ExploreError> {
     };
     let _lock = crate::run::lock_dir(dir)?;
     let robust = evaluate(&schema, &designs, &u, opts.threads, &from)?;
-    let path = dir.join(output::ROBUST_CSV);
-    let tmp = dir.join(".robust.csv.tmp");
-    std::fs::write(&tmp, super::table::write(&schema, &robust.rows))
-        .map_err(ExploreError::io(&tmp))?;
-    std::fs::rename(&tmp, &path).map_err(ExploreError::io(&path))?;
+    output::write_atomic(
+        dir,
+        output::ROBUST_CSV,
+        super::table::write(&schema, &robust.rows),
+    )?;
     summary.robust = Some(robust.summary.clone());
     if !summary.files.iter().any(|f| f == output::ROBUST_CSV) {
         let at = summary.files.len().saturating_sub(1);

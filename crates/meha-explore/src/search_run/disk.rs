@@ -40,11 +40,12 @@ struct Checkpoint {
 
 impl Checkpoint {
     fn write(&self, dir: &Path) -> Result<(), ExploreError> {
-        let p = dir.join(CHECKPOINT_JSON);
-        let tmp = dir.join(".checkpoint.json.tmp");
-        std::fs::write(&tmp, serde_json::to_string(self).unwrap_or_default())
-            .map_err(ExploreError::io(&tmp))?;
-        std::fs::rename(&tmp, &p).map_err(ExploreError::io(&p))
+        output::write_atomic(
+            dir,
+            CHECKPOINT_JSON,
+            serde_json::to_string(self).unwrap_or_default(),
+        )
+        .map(drop)
     }
 }
 
@@ -368,9 +369,7 @@ pub fn run(schema: &Schema, opts: &RunOptions) -> Result<Summary, ExploreError> 
                 threads: pool.current_num_threads(),
             },
         )?;
-        summary.run.report_s = r.seconds;
-        summary.run.front_analysis_s = r.front_analysis_s;
-        summary.run.bode_s = r.bode_s;
+        r.record(&mut summary.run);
         summary.write(dir)?;
     }
     if interrupted {
