@@ -109,8 +109,10 @@ proptest! {
 /// A lane that fails mid-run is reported with the scalar path's error (time, state, value)
 /// and does not disturb the lanes beside it (one group of eight with AVX-512, two of four
 /// otherwise). The failing run: the prototype at an
-/// explicit step of 0.9 × its linear stability limit, where the nonlinear plant blows up
-/// after ≈ 0.09 s; its neighbours are seven designs that finish at that step.
+/// explicit step just below its linear stability limit (the first of 0.9, 0.95, 0.98, 0.99 ×
+/// it where the nonlinear plant blows up after 0.05 s; 0.9 × until issue 16 located the
+/// Karnopp reversal inside the step, which keeps it finite there); its neighbours are seven
+/// designs that finish at that step.
 #[test]
 fn a_lane_failing_mid_run_leaves_its_neighbours_alone() {
     let mut proto = Spec::prototype();
@@ -120,7 +122,18 @@ fn a_lane_failing_mid_run_leaves_its_neighbours_alone() {
     else {
         panic!("a 1 s step must be refused");
     };
-    let dt = 0.9 * limit;
+    let dt = [0.9, 0.95, 0.98, 0.99]
+        .into_iter()
+        .map(|f| f * limit)
+        .find(|&dt| {
+            let mut p = proto.clone();
+            p.simulation.dt_s = Some(dt);
+            matches!(
+                tracking(&p, &proto_sizing, Mode::Single),
+                Err(SimError::Diverged { t, .. }) if t > 0.05
+            )
+        })
+        .expect("the prototype diverges mid-run just below its stability limit");
     proto.simulation.dt_s = Some(dt);
     let mut specs: Vec<Spec> = meha_tests::spread(80)
         .into_iter()

@@ -808,8 +808,10 @@ fn default_step_is_converged() {
 
 /// The issue-16 form of the convergence study (docs/MODEL.md): the default run is within
 /// 0.5 % of the dt → 0 limit on every metric, the limit taken as the run at a tenth of the
-/// default step throughout (≈ 5e-6 s; it is itself within 0.04 % of the run at 2.5e-6 s on
-/// these designs, so it stands in for the limit to far better than the 0.5 % bound).
+/// default step throughout (≈ 6.7e-6 s since issue 16's round three; at 5e-6 s it was within
+/// 0.031 % of the run at 2.5e-6 s on these designs, and the default run's worst change is
+/// 0.445 % against 6.7e-6 s, 0.459 % against 5e-6 s, so it stands in for the limit to far
+/// better than the 0.5 % bound).
 #[test]
 fn default_step_is_within_the_bound_of_the_dt_limit() {
     study(

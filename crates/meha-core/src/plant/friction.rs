@@ -6,8 +6,12 @@
 //! "stuck" state. Karnopp's formulation makes *stuck* an explicit state: a stuck body stays
 //! at rest while the net driving force is within ±F_s (the friction force then equals minus
 //! the driving force exactly), and breaks away when it exceeds F_s. A moving body whose
-//! velocity would change sign within a step is stopped at zero instead (friction cannot
-//! reverse motion), so the update never chatters, whatever the step.
+//! velocity would change sign within a step stops at zero (friction cannot reverse motion),
+//! at the fraction τ = v₀/(v₀ − v₁) of the step where its velocity reaches zero; for the rest
+//! of the step, 1 − τ, it sticks (|drive| ≤ F_s) or breaks away the other way at once, with
+//! F_s as a breakaway step has (issue 16: before, every reversal stayed stuck for the rest of the step, up to one whole
+//! step at rest — the largest error of a coarse step, docs/MODEL.md). The update never
+//! chatters, whatever the step.
 #![allow(clippy::inline_always)] // the lane kernels get AVX only where they are inlined
 
 use crate::lanes::Real;
@@ -72,18 +76,31 @@ pub fn karnopp<R: Real>(
     } else {
         (zero, v.lit_mask(false), zero)
     };
-    // Sliding: a velocity that would reverse within the step stops at rest; the applied
-    // friction is then what stops it.
+    // Sliding: a velocity that would reverse within the step stops at rest, at τ of the step;
+    // the applied friction is then what stops it (and, breaking away for the rest of the
+    // step, −F_s there).
     let sliding = !stuck;
     let (v_slide, stop, fr_slide) = if R::any(sliding) {
         let fr = -f.magnitude_where(v, sliding).copysign(v);
         let v1 = v + dt_m * (drive + fr);
         let stop = (v1 * v).le(zero);
         if R::any(stop & sliding) {
+            // Where the velocity reaches zero inside the step (fraction τ of it), the body
+            // either sticks (|drive| ≤ F_s) or breaks away at once the other way for the
+            // rest of the step, 1 − τ.
+            let tau = v / (v - v1);
+            let rest = v.lit(1.0) - tau;
+            let hold2 = drive.abs().le(f.fs);
+            let fb = -f.fs.copysign(drive);
+            let v_go = rest * dt_m * (drive + fb);
             (
-                R::select(stop, zero, v1),
-                stop,
-                R::select(stop, -v / dt_m - drive, fr),
+                R::select(stop, R::select(hold2, zero, v_go), v1),
+                stop & hold2,
+                R::select(
+                    stop,
+                    R::select(hold2, -v / dt_m - drive, tau * fr + rest * fb),
+                    fr,
+                ),
             )
         } else {
             (v1, stop, fr)
@@ -142,5 +159,55 @@ mod tests {
         let k = stopped_at.unwrap();
         assert!((0.05_f64 / 118.0 / 1e-3 - f64::from(k)).abs() < 1.5, "{k}");
         assert!(stuck);
+    }
+
+    #[test]
+    fn reversal_inside_a_step_breaks_away_for_the_rest_of_it() {
+        // v = 0.01 m/s against a drive of −500 N (m = 1 kg, dt = 1e-3 s): the velocity reaches
+        // zero after τ = 0.01/0.618 of the step (kinetic friction 118 N; the Stribeck term
+        // e^(−100) is negligible), then |drive| > F_s = 142 N breaks it away for 1 − τ:
+        // v₁ = (1 − τ) dt (drive + F_s). Exact to rounding (1e-12 relative).
+        let (v0, drive, dt_m) = (0.01, -500.0, 1e-3);
+        let v_lin = v0 + dt_m * (drive - F.magnitude(v0));
+        let tau = v0 / (v0 - v_lin);
+        let (v1, stuck, fr) = karnopp(&F, v0, false, drive, dt_m);
+        assert!(!stuck && v1 < 0.0);
+        assert_relative_eq!(
+            v1,
+            (1.0 - tau) * dt_m * (drive + 142.0),
+            max_relative = 1e-12
+        );
+        // The friction it reports is the one that changes the momentum over the step.
+        assert_relative_eq!(v1, v0 + dt_m * (drive + fr), max_relative = 1e-12);
+        // Below breakaway it stops and sticks, as before.
+        let (v1, stuck, fr) = karnopp(&F, v0, false, -130.0, dt_m);
+        assert!(stuck);
+        assert_eq!(v1, 0.0);
+        assert_relative_eq!(fr, -v0 / dt_m + 130.0, max_relative = 1e-12);
+    }
+
+    #[test]
+    fn reversal_in_one_step_matches_fine_steps() {
+        // A reversal under a constant drive, one step of 1e-3 s against 10 000 steps of
+        // 1e-7 s, with F_s = F_c (the located crossing is what is tested; with a Stribeck
+        // drop the rest of the step breaks away with F_s, as a breakaway step does, so it is
+        // 5 % slower here than the fine steps, whose friction falls to F_c within 1e-4 m/s).
+        // Agreement to the fine steps' own O(h) error: 1e-3 relative of 0.43 m/s; a stop for
+        // the rest of the step would be 100 % off.
+        let f = Stribeck {
+            fs: 118.0,
+            fc: 118.0,
+            inv_vs: 1e4,
+        };
+        let (v0, drive) = (0.05, -600.0);
+        let (v1, stuck, _) = karnopp(&f, v0, false, drive, 1e-3);
+        let (mut v, mut st) = (v0, false);
+        for _ in 0..10_000 {
+            let (a, b, _) = karnopp(&f, v, st, drive, 1e-7);
+            v = a;
+            st = b;
+        }
+        assert!(!stuck && !st);
+        assert_relative_eq!(v1, v, max_relative = 1e-3);
     }
 }

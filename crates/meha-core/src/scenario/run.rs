@@ -15,12 +15,14 @@ use crate::sizing::Sizing;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-/// Largest default step (s): the convergence study of docs/MODEL.md (issue 16, on the plant
-/// of issues 11/15: every metric of the prototype and the extreme designs within 0.46 % of
-/// the dt → 0 limit and within 0.44 % on halving; 6.7e-5 s fails with 0.52 %, 1e-4 s with
-/// 1.3 %: peak current and pressure follow stick–slip events whose timing is quantised to dt).
-/// Was 4e-5 s before issue 16.
-pub const DT_MAX: f64 = 5e-5;
+/// Largest default step (s): the convergence study of docs/MODEL.md. Issue 16, round three
+/// (the Karnopp reversal located inside the step): every metric of the prototype and the
+/// extreme designs within 0.45 % of the dt → 0 limit, 0.33 % on halving, with the transient
+/// at [`TRANSIENT_DT_FACTOR`] × it (≈ 1e-4 s); 6.7e-5 s gives 0.59 % and 1e-4 s 0.65–0.84 %
+/// (peak current of active-active runs: the controller's zero-order hold and the
+/// semi-implicit Euler, no longer the stick–slip events). 5e-5 s before (4e-5 s before
+/// issue 16).
+pub const DT_MAX: f64 = 6.67e-5;
 /// Default step as a fraction of the stability limit 2/|λ|max (–): |λ| dt ≤ 0.2.
 pub const DT_SAFETY: f64 = 0.1;
 /// Transient before the scored window of a crest-started sine (s): with 0.1 s the peak
@@ -31,10 +33,12 @@ pub const TRANSIENT_S: f64 = 0.2;
 /// Step of a crest-started sine's transient as a multiple of the window's step (–), when the
 /// step is the default (an explicit `dt_s` is used throughout). The transient only has to
 /// bring the plant onto its periodic orbit (check-valve pump-up, integrators); its states are
-/// handed to the window's finer step. 4 × 5e-5 s keeps the transient at issue 6's 2e-4 s
-/// (with 5 × 5e-5 s the minimum pressure of the lever-35/piston-5 design moves by 1.4 %).
-/// Convergence and transient studies: docs/MODEL.md.
-pub const TRANSIENT_DT_FACTOR: f64 = 4.0;
+/// handed to the window's finer step. 1.5 × 6.67e-5 s = 1e-4 s: the check valves' pump-up in
+/// the transient sets the mean pressure of the window, and with the reversal located inside
+/// the step a coarser transient pumps more (2e-4 s moves the minimum pressure of the
+/// lever-35/piston-5 design by 0.7–1.4 %). Was 4 × 5e-5 s = 2e-4 s. Convergence and
+/// transient studies: docs/MODEL.md.
+pub const TRANSIENT_DT_FACTOR: f64 = 1.5;
 /// Transient before the scored window of a rest-started sine (s): the start-up and the
 /// check-valve pump-up take about one period more.
 pub const TRANSIENT_REST_PERIODS: f64 = 2.0;
