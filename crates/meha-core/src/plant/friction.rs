@@ -182,7 +182,7 @@ mod tests {
         // Below breakaway it stops and sticks, as before.
         let (v1, stuck, fr) = karnopp(&F, v0, false, -130.0, dt_m);
         assert!(stuck);
-        assert_eq!(v1, 0.0);
+        assert_eq!(v1.to_bits(), 0.0_f64.to_bits()); // exactly at rest
         assert_relative_eq!(fr, -v0 / dt_m + 130.0, max_relative = 1e-12);
     }
 
