@@ -5,6 +5,7 @@
 use crate::error::ExploreError;
 use crate::evaluate::Status;
 use crate::grid::Grid;
+use crate::schema::Schema;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -97,7 +98,7 @@ pub struct ConditionInfo {
 
 /// The operating conditions of `schema`'s `[conditions]` as `summary.json` lists them (none
 /// without the section).
-pub fn condition_infos(schema: &crate::schema::Schema) -> Vec<ConditionInfo> {
+pub fn condition_infos(schema: &Schema) -> Vec<ConditionInfo> {
     schema.conditions().map_or_else(Vec::new, |c| {
         c.list
             .iter()
@@ -218,26 +219,45 @@ pub struct Summary {
 impl Summary {
     /// A summary of nothing evaluated yet over `range` of `grid`.
     pub fn new(grid: &Grid, shard: Option<(u64, u64)>, range: (u64, u64)) -> Summary {
+        let axes = grid
+            .axes()
+            .iter()
+            .map(|a| (format!("{}.{}", a.section, a.key), a.values.len() as u64))
+            .collect();
+        Summary {
+            prototype_index: grid.prototype_index(),
+            ..Summary::of_schema(grid.schema(), grid.len(), axes, shard, range)
+        }
+    }
+
+    /// A summary of nothing evaluated yet over `range` of a run of `schema` (a grid's or a
+    /// search's): `designs` in the whole grid (a search: its budget of evaluations), `axes`
+    /// its variables as `section.key` with their number of levels (0: continuous), no
+    /// prototype index. The one constructor of both paths ([`Summary::new`] for a grid,
+    /// [`crate::search_run::disk::skeleton`] for a search).
+    pub fn of_schema(
+        schema: &Schema,
+        designs: u64,
+        axes: Vec<(String, u64)>,
+        shard: Option<(u64, u64)>,
+        range: (u64, u64),
+    ) -> Summary {
         Summary {
             meha_version: env!("CARGO_PKG_VERSION").to_owned(),
             complete: false,
             grid: GridInfo {
-                name: grid.name().to_owned(),
-                file: grid.path().display().to_string(),
-                sha256: grid.sha256().to_owned(),
-                designs: grid.len(),
-                axes: grid
-                    .axes()
-                    .iter()
-                    .map(|a| (format!("{}.{}", a.section, a.key), a.values.len() as u64))
-                    .collect(),
+                name: schema.name().to_owned(),
+                file: schema.path().display().to_string(),
+                sha256: schema.sha256().to_owned(),
+                designs,
+                axes,
             },
             shard,
             range,
             counts: Counts::default(),
             simulated: 0,
             pareto_size: 0,
-            objectives: grid
+            objectives: schema
                 .objectives()
                 .iter()
                 .map(|o| ObjectiveInfo {
@@ -245,7 +265,7 @@ impl Summary {
                     direction: o.direction.name().to_owned(),
                 })
                 .collect(),
-            constraints: grid
+            constraints: schema
                 .constraints()
                 .iter()
                 .map(|c| ConstraintInfo {
@@ -254,10 +274,10 @@ impl Summary {
                     max: c.max,
                 })
                 .collect(),
-            modes: grid.modes().iter().map(|m| m.name().to_owned()).collect(),
-            conditions: condition_infos(grid.schema()),
-            rest_start: grid.schema().layout().rest(),
-            prototype_index: grid.prototype_index(),
+            modes: schema.modes().iter().map(|m| m.name().to_owned()).collect(),
+            conditions: condition_infos(schema),
+            rest_start: schema.layout().rest(),
+            prototype_index: None,
             files: Vec::new(),
             run: RunInfo::default(),
             robust: None,

@@ -17,9 +17,8 @@
 use super::problem::{self, Overrides};
 use super::{SearchRun, SearchState, csv};
 use crate::error::ExploreError;
-use crate::output::summary::{ConstraintInfo, GridInfo, ObjectiveInfo, RunInfo};
-use crate::output::{self, Counts, PlotData, Summary};
-use crate::run::{self, CHECKPOINT_JSON, RunOptions, lock_dir, prepare_dir, sort_front};
+use crate::output::{self, PlotData, Summary};
+use crate::run::{self, CHECKPOINT_JSON, RunOptions, sort_front};
 use crate::schema::Schema;
 use std::io::Write;
 use std::path::Path;
@@ -52,58 +51,19 @@ impl Checkpoint {
 /// The summary of a search of `schema` with a budget of `budget` evaluations, before any.
 pub fn skeleton(schema: &Schema, budget: u64) -> Summary {
     let p = problem::problem(schema).ok();
-    Summary {
-        meha_version: env!("CARGO_PKG_VERSION").to_owned(),
-        complete: false,
-        grid: GridInfo {
-            name: schema.name().to_owned(),
-            file: schema.path().display().to_string(),
-            sha256: schema.sha256().to_owned(),
-            designs: budget,
-            axes: schema
-                .variables()
-                .iter()
-                .enumerate()
-                .map(|(i, v)| {
-                    let levels = p
-                        .as_ref()
-                        .and_then(|p| p.variables().get(i)?.levels())
-                        .unwrap_or(0);
-                    (format!("{}.{}", v.section, v.key), levels)
-                })
-                .collect(),
-        },
-        shard: None,
-        range: (0, budget),
-        counts: Counts::default(),
-        simulated: 0,
-        pareto_size: 0,
-        objectives: schema
-            .objectives()
-            .iter()
-            .map(|o| ObjectiveInfo {
-                name: o.name.clone(),
-                direction: o.direction.name().to_owned(),
-            })
-            .collect(),
-        constraints: schema
-            .constraints()
-            .iter()
-            .map(|c| ConstraintInfo {
-                output: c.output.clone(),
-                min: c.min,
-                max: c.max,
-            })
-            .collect(),
-        modes: schema.modes().iter().map(|m| m.name().to_owned()).collect(),
-        conditions: output::summary::condition_infos(schema),
-        rest_start: schema.layout().rest(),
-        prototype_index: None,
-        files: Vec::new(),
-        run: RunInfo::default(),
-        robust: None,
-        search: None,
-    }
+    let axes = schema
+        .variables()
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            let levels = p
+                .as_ref()
+                .and_then(|p| p.variables().get(i)?.levels())
+                .unwrap_or(0);
+            (format!("{}.{}", v.section, v.key), levels)
+        })
+        .collect();
+    Summary::of_schema(schema, budget, axes, None, (0, budget))
 }
 
 /// Fill `summary`'s counts, front size and `search` object from `search`.
@@ -168,22 +128,9 @@ pub fn run(schema: &Schema, opts: &RunOptions) -> Result<Summary, ExploreError> 
     let pool = run::pool(opts.threads)?;
     let dir = &opts.out_dir;
     let designs_csv = opts.designs_csv && schema.output().designs_csv;
-    let (checkpoint, _lock) = if opts.resume {
-        let lock = if dir.is_dir() {
-            Some(lock_dir(dir)?)
-        } else {
-            None
-        };
-        (
-            Some(load_checkpoint(dir, schema, budget, designs_csv)?),
-            lock,
-        )
-    } else {
-        (
-            None,
-            Some(prepare_dir(dir, schema.sha256(), opts, &(0..budget))?),
-        )
-    };
+    let (checkpoint, _lock) = run::open(opts, schema.sha256(), &(0..budget), || {
+        load_checkpoint(dir, schema, budget, designs_csv)
+    })?;
     let (mut search, designs_bytes) = match checkpoint {
         Some(c) => (
             SearchRun::from_state(schema, c.state, true)
@@ -194,38 +141,13 @@ pub fn run(schema: &Schema, opts: &RunOptions) -> Result<Summary, ExploreError> 
     };
     let mut summary = skeleton(schema, budget);
     fill(&mut summary, &search);
-    summary.write(dir).map_err(|e| {
-        ExploreError::Refused(format!(
-            "output directory {} is not writable: {e}",
-            dir.display()
-        ))
-    })?;
+    run::write_first_summary(dir, &summary)?;
 
     let designs_path = dir.join(output::DESIGNS_CSV);
     let mut written: u64 = 0;
     let mut designs = if designs_csv {
-        let mut w = if let Some(len) = designs_bytes {
-            // Drop whatever was written after the last checkpoint (a killed run).
-            let f = std::fs::OpenOptions::new()
-                .write(true)
-                .open(&designs_path)
-                .map_err(ExploreError::io(&designs_path))?;
-            f.set_len(len).map_err(ExploreError::io(&designs_path))?;
-            let mut w = std::io::BufWriter::with_capacity(1 << 20, f);
-            std::io::Seek::seek(&mut w, std::io::SeekFrom::End(0))
-                .map_err(ExploreError::io(&designs_path))?;
-            written = len;
-            w
-        } else {
-            let f =
-                std::fs::File::create(&designs_path).map_err(ExploreError::io(&designs_path))?;
-            let mut w = std::io::BufWriter::with_capacity(1 << 20, f);
-            let h = csv::header_line(schema);
-            w.write_all(&h).map_err(ExploreError::io(&designs_path))?;
-            written = h.len() as u64;
-            w
-        };
-        w.flush().map_err(ExploreError::io(&designs_path))?;
+        let (w, len) = run::open_designs(&designs_path, &csv::header_line(schema), designs_bytes)?;
+        written = len;
         Some(w)
     } else {
         None
@@ -244,20 +166,15 @@ pub fn run(schema: &Schema, opts: &RunOptions) -> Result<Summary, ExploreError> 
         checkpoint(&search, written)?;
     }
 
-    let bar = opts.progress.then(|| {
-        let b = indicatif::ProgressBar::with_draw_target(
-            Some(budget),
-            indicatif::ProgressDrawTarget::stderr(),
-        );
-        if let Ok(style) = indicatif::ProgressStyle::with_template(
-            "{elapsed_precise} [{bar:40}] {human_pos}/{human_len} evaluations  {per_sec}  \
-             ETA {eta}  {msg}",
-        ) {
-            b.set_style(style.progress_chars("=> "));
-        }
+    let bar = run::progress_bar(
+        opts.progress,
+        budget,
+        "{elapsed_precise} [{bar:40}] {human_pos}/{human_len} evaluations  {per_sec}  \
+         ETA {eta}  {msg}",
+    );
+    if let Some(b) = &bar {
         b.set_position(search.nsga2().evaluations());
-        b
-    });
+    }
     let cancelled = || {
         opts.cancel
             .as_ref()
@@ -306,17 +223,8 @@ pub fn run(schema: &Schema, opts: &RunOptions) -> Result<Summary, ExploreError> 
 
     let mut front = search.tracker().front().to_vec();
     sort_front(&mut front);
-    let mut files = Vec::new();
-    if designs_csv {
-        files.push(output::DESIGNS_CSV.to_owned());
-    }
-    let p = dir.join(output::PARETO_CSV);
-    let mut bytes = csv::header_line(schema);
-    for e in &front {
-        bytes.extend_from_slice(&e.line);
-    }
-    std::fs::write(&p, bytes).map_err(ExploreError::io(&p))?;
-    files.push(output::PARETO_CSV.to_owned());
+    let mut files = run::first_files(designs_csv);
+    run::write_pareto(dir, csv::header_line(schema), &front, &mut files)?;
     let name = |i: usize| {
         schema
             .objectives()
@@ -328,59 +236,40 @@ pub fn run(schema: &Schema, opts: &RunOptions) -> Result<Summary, ExploreError> 
         x_name: name(0),
         y_name: name(1),
         cloud: search.tracker().cloud().to_vec(),
-        front: front
-            .iter()
-            .filter_map(|e| Some((*e.objectives.first()?, *e.objectives.get(1)?)))
-            .collect(),
+        front: run::front_points(&front),
         prototype: None,
     };
-    if schema.objectives().len() >= 2
-        && let Some(svg) = output::plot::render(&plot)
-    {
-        let p = dir.join(output::PARETO_SVG);
-        std::fs::write(&p, svg).map_err(ExploreError::io(&p))?;
-        files.push(output::PARETO_SVG.to_owned());
+    if schema.objectives().len() >= 2 {
+        run::write_plot(
+            dir,
+            output::PARETO_SVG,
+            output::plot::render(&plot),
+            &mut files,
+        )?;
     }
     fill(&mut summary, &search);
-    if let Some(info) = &summary.search
-        && let Some(svg) = output::convergence::render(info)
-    {
-        let p = dir.join(output::CONVERGENCE_SVG);
-        std::fs::write(&p, svg).map_err(ExploreError::io(&p))?;
-        files.push(output::CONVERGENCE_SVG.to_owned());
-    }
-    let report = opts.report && !interrupted;
-    if report {
-        files.push(output::REPORT_HTML.to_owned());
-    }
-    files.push(output::SUMMARY_JSON.to_owned());
-    summary.files = files;
-    summary.complete = !interrupted;
-    let wall = t0.elapsed().as_secs_f64();
-    summary.run = RunInfo::measured(&summary, Some(pool.current_num_threads()), wall, 0);
-    summary.write(dir)?;
-    if report {
-        // As a grid's: from the files just written, its time not in `wall_time_s`.
-        let r = crate::report::write_for_search(
-            dir,
-            schema,
-            &crate::report::ReportOptions {
-                grid: None,
-                threads: pool.current_num_threads(),
-            },
-        )?;
-        r.record(&mut summary.run);
-        summary.write(dir)?;
-    }
-    if interrupted {
-        return Err(ExploreError::Interrupted {
-            done: summary.counts.total(),
-            total: budget,
-        });
-    }
-    let p = dir.join(CHECKPOINT_JSON);
-    if p.exists() {
-        std::fs::remove_file(&p).map_err(ExploreError::io(&p))?;
-    }
-    Ok(summary)
+    let convergence = summary
+        .search
+        .as_ref()
+        .and_then(output::convergence::render);
+    run::write_plot(dir, output::CONVERGENCE_SVG, convergence, &mut files)?;
+    let threads = pool.current_num_threads();
+    // As a grid's: from the files just written, its time not in `wall_time_s`.
+    let report = (opts.report && !interrupted).then_some(|| {
+        let o = crate::report::ReportOptions {
+            grid: None,
+            threads,
+        };
+        crate::report::write_for_search(dir, schema, &o)
+    });
+    run::finish(
+        dir,
+        summary,
+        files,
+        report,
+        interrupted,
+        threads,
+        t0,
+        budget,
+    )
 }

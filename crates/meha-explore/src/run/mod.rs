@@ -24,6 +24,13 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
+mod dir;
+pub use dir::{LOCK_FILE, lock_dir};
+pub(crate) use dir::{
+    finish, first_files, front_points, open, open_designs, write_first_summary, write_pareto,
+    write_plot,
+};
+
 /// Designs per chunk: the unit of parallel work and of writing. Fixed (never derived from
 /// the thread count) so that nothing about the output depends on scheduling.
 pub const CHUNK: u64 = 256;
@@ -33,12 +40,6 @@ pub const DEFAULT_BATCH_DESIGNS: u64 = 65_536;
 
 /// The checkpoint of an unfinished run (removed when the run completes).
 pub const CHECKPOINT_JSON: &str = ".checkpoint.json";
-
-/// The lock file of an output directory: held (an OS file lock) by the run or merge writing
-/// into it, so that a second one is refused instead of interleaving its files. Left in place
-/// (removing it would race with a run that has just opened it); the lock, not the file, is
-/// what counts.
-pub const LOCK_FILE: &str = ".meha.lock";
 
 /// Largest number of `ok` designs sampled for the plot's cloud.
 pub const CLOUD_POINTS: u64 = 20_000;
@@ -279,101 +280,6 @@ impl Ctx<'_> {
     }
 }
 
-/// Hold the lock of output directory `dir` (which must exist) until the returned file is
-/// dropped; refused while another run or merge holds it.
-pub fn lock_dir(dir: &Path) -> Result<std::fs::File, ExploreError> {
-    let p = dir.join(LOCK_FILE);
-    let f = std::fs::OpenOptions::new()
-        .create(true)
-        .truncate(false)
-        .write(true)
-        .open(&p)
-        .map_err(|e| {
-            ExploreError::Refused(format!(
-                "cannot lock output directory {}: {e}",
-                dir.display()
-            ))
-        })?;
-    match f.try_lock() {
-        Ok(()) => Ok(f),
-        Err(std::fs::TryLockError::WouldBlock) => Err(ExploreError::Refused(format!(
-            "output directory {} is in use by another meha run or merge (it holds the lock              {}); wait for it to finish, or choose another --out",
-            dir.display(),
-            p.display()
-        ))),
-        Err(std::fs::TryLockError::Error(e)) => Err(ExploreError::Refused(format!(
-            "cannot lock output directory {}: {e}",
-            dir.display()
-        ))),
-    }
-}
-
-/// Refuse an output directory that holds a different run (unless `force`), create it, lock
-/// it, and clear the files of a previous run of the same file (SHA-256 `sha256`; a grid or
-/// a search). Returns the held lock.
-pub(crate) fn prepare_dir(
-    dir: &Path,
-    sha256: &str,
-    opts: &RunOptions,
-    range: &Range<u64>,
-) -> Result<std::fs::File, ExploreError> {
-    let ours = [
-        output::DESIGNS_CSV,
-        output::PARETO_CSV,
-        output::SUMMARY_JSON,
-        output::PARETO_SVG,
-        output::CONVERGENCE_SVG,
-        output::REPORT_HTML,
-        output::SHARD_JSON,
-        output::ROBUST_CSV,
-        CHECKPOINT_JSON,
-    ];
-    if dir.exists() && !opts.force {
-        if !dir.is_dir() {
-            return Err(ExploreError::Refused(format!(
-                "output path {} exists and is not a directory",
-                dir.display()
-            )));
-        }
-        if dir.join(output::SUMMARY_JSON).exists() {
-            let same = Summary::read(dir).ok().filter(|s| {
-                s.grid.sha256 == sha256
-                    && s.shard == opts.shard
-                    && s.range == (range.start, range.end)
-            });
-            if same.is_none() {
-                return Err(ExploreError::Refused(format!(
-                    "output directory {} holds a different run (another grid file, shard or \
-                     version); choose another --out or pass --force to overwrite it",
-                    dir.display()
-                )));
-            }
-        } else if let Some(f) = ours.iter().find(|f| dir.join(f).exists()) {
-            return Err(ExploreError::Refused(format!(
-                "output directory {} holds {f} but no summary.json (not a meha run, or a \
-                 damaged one); choose another --out or pass --force",
-                dir.display()
-            )));
-        }
-    }
-    std::fs::create_dir_all(dir).map_err(|e| {
-        ExploreError::Refused(format!(
-            "cannot create output directory {}: {e}",
-            dir.display()
-        ))
-    })?;
-    let lock = lock_dir(dir)?;
-    for f in ours {
-        let p = dir.join(f);
-        if p.exists() {
-            std::fs::remove_file(&p).map_err(|e| {
-                ExploreError::Refused(format!("cannot replace {}: {e}", p.display()))
-            })?;
-        }
-    }
-    Ok(lock)
-}
-
 /// Shard-local plot data, stored as `shard.json` so that `merge` can redraw the plot.
 /// Floats are stored as their IEEE bits: a JSON round trip must not move them by an ulp.
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
@@ -527,26 +433,11 @@ pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
     let dir = &opts.out_dir;
     let designs_csv = opts.designs_csv && grid.output().designs_csv;
     // The lock is held until the run returns.
-    let (checkpoint, _lock) = if opts.resume {
-        let lock = if dir.is_dir() {
-            Some(lock_dir(dir)?)
-        } else {
-            None
-        };
-        (
-            Some(load_checkpoint(dir, grid, opts, &range, designs_csv)?),
-            lock,
-        )
-    } else {
-        (None, Some(prepare_dir(dir, grid.sha256(), opts, &range)?))
-    };
-    let mut summary = Summary::new(grid, opts.shard, (range.start, range.end));
-    summary.write(dir).map_err(|e| {
-        ExploreError::Refused(format!(
-            "output directory {} is not writable: {e}",
-            dir.display()
-        ))
+    let (checkpoint, _lock) = open(opts, grid.sha256(), &range, || {
+        load_checkpoint(dir, grid, opts, &range, designs_csv)
     })?;
+    let mut summary = Summary::new(grid, opts.shard, (range.start, range.end));
+    write_first_summary(dir, &summary)?;
 
     let maximize: Vec<bool> = grid
         .objectives()
@@ -575,46 +466,22 @@ pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
     let designs_path = dir.join(output::DESIGNS_CSV);
     let mut designs_bytes: u64 = 0;
     let mut designs = if designs_csv {
-        let mut w = if let Some(c) = &checkpoint {
-            // Drop whatever was written after the last checkpoint (a killed run).
-            let f = std::fs::OpenOptions::new()
-                .write(true)
-                .open(&designs_path)
-                .map_err(ExploreError::io(&designs_path))?;
-            f.set_len(c.designs_bytes)
-                .map_err(ExploreError::io(&designs_path))?;
-            let mut w = std::io::BufWriter::with_capacity(1 << 20, f);
-            std::io::Seek::seek(&mut w, std::io::SeekFrom::End(0))
-                .map_err(ExploreError::io(&designs_path))?;
-            designs_bytes = c.designs_bytes;
-            w
-        } else {
-            let f =
-                std::fs::File::create(&designs_path).map_err(ExploreError::io(&designs_path))?;
-            let mut w = std::io::BufWriter::with_capacity(1 << 20, f);
-            let h = out_csv::header_line(grid.schema());
-            w.write_all(&h).map_err(ExploreError::io(&designs_path))?;
-            designs_bytes = h.len() as u64;
-            w
-        };
-        w.flush().map_err(ExploreError::io(&designs_path))?;
+        let (w, len) = open_designs(
+            &designs_path,
+            &out_csv::header_line(grid.schema()),
+            checkpoint.as_ref().map(|c| c.designs_bytes),
+        )?;
+        designs_bytes = len;
         Some(w)
     } else {
         None
     };
 
-    let bar = opts.progress.then(|| {
-        let b = indicatif::ProgressBar::with_draw_target(
-            Some(count),
-            indicatif::ProgressDrawTarget::stderr(),
-        );
-        if let Ok(style) = indicatif::ProgressStyle::with_template(
-            "{elapsed_precise} [{bar:40}] {human_pos}/{human_len} designs  {per_sec}  ETA {eta}",
-        ) {
-            b.set_style(style.progress_chars("=> "));
-        }
-        b
-    });
+    let bar = progress_bar(
+        opts.progress,
+        count,
+        "{elapsed_precise} [{bar:40}] {human_pos}/{human_len} designs  {per_sec}  ETA {eta}",
+    );
 
     let start = checkpoint.as_ref().map_or(range.start, |c| c.next_index);
     let all = chunks(&(start..range.end));
@@ -811,16 +678,9 @@ pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
         b.finish_and_clear();
     }
     sort_front(&mut front);
-    let mut files = Vec::new();
-    if designs_csv {
-        files.push(output::DESIGNS_CSV.to_owned());
-    }
-    write_pareto(dir, grid, &front)?;
-    files.push(output::PARETO_CSV.to_owned());
-    plot.front = front
-        .iter()
-        .filter_map(|e| Some((*e.objectives.first()?, *e.objectives.get(1)?)))
-        .collect();
+    let mut files = first_files(designs_csv);
+    write_pareto(dir, out_csv::header_line(grid.schema()), &front, &mut files)?;
+    plot.front = front_points(&front);
     if opts.shard.is_some() {
         let data = ShardData::from_plot(&plot);
         let p = dir.join(output::SHARD_JSON);
@@ -828,60 +688,34 @@ pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
             .map_err(ExploreError::io(&p))?;
         files.push(output::SHARD_JSON.to_owned());
     }
-    if let Some(svg) = output::plot::render(&plot) {
-        let p = dir.join(output::PARETO_SVG);
-        std::fs::write(&p, svg).map_err(ExploreError::io(&p))?;
-        files.push(output::PARETO_SVG.to_owned());
-    }
-    let report = opts.report && !interrupted && opts.shard.is_none();
-    if report {
-        files.push(output::REPORT_HTML.to_owned());
-    }
-    files.push(output::SUMMARY_JSON.to_owned());
-    summary.files = files;
+    write_plot(
+        dir,
+        output::PARETO_SVG,
+        output::plot::render(&plot),
+        &mut files,
+    )?;
     summary.pareto_size = front.len() as u64;
-    summary.complete = !interrupted;
-    let wall = t0.elapsed().as_secs_f64();
-    summary.run =
-        output::summary::RunInfo::measured(&summary, Some(pool.current_num_threads()), wall, 0);
-    summary.write(dir)?;
-    if report {
-        let r = crate::report::write_for(
-            dir,
-            grid,
-            &crate::report::ReportOptions {
-                grid: None,
-                threads: pool.current_num_threads(),
-            },
-        )?;
-        r.record(&mut summary.run);
-        summary.write(dir)?;
-    }
-    if !interrupted {
-        let p = dir.join(CHECKPOINT_JSON);
-        if p.exists() {
-            std::fs::remove_file(&p).map_err(ExploreError::io(&p))?;
-        }
-    }
-    if interrupted {
-        return Err(ExploreError::Interrupted {
-            done: summary.counts.total(),
-            total: count,
-        });
-    }
-    Ok(summary)
+    let threads = pool.current_num_threads();
+    let report = (opts.report && !interrupted && opts.shard.is_none()).then_some(|| {
+        let o = crate::report::ReportOptions {
+            grid: None,
+            threads,
+        };
+        crate::report::write_for(dir, grid, &o)
+    });
+    finish(dir, summary, files, report, interrupted, threads, t0, count)
 }
 
-/// Write `pareto.csv` from sorted front entries.
-pub(crate) fn write_pareto(
-    dir: &Path,
-    grid: &Grid,
-    front: &[FrontEntry],
-) -> Result<(), ExploreError> {
-    let p = dir.join(output::PARETO_CSV);
-    let mut bytes = out_csv::header_line(grid.schema());
-    for e in front {
-        bytes.extend_from_slice(&e.line);
-    }
-    std::fs::write(&p, bytes).map_err(ExploreError::io(&p))
+/// A progress bar on stderr of `len` steps drawn with `template`, when `show`.
+pub(crate) fn progress_bar(show: bool, len: u64, template: &str) -> Option<indicatif::ProgressBar> {
+    show.then(|| {
+        let b = indicatif::ProgressBar::with_draw_target(
+            Some(len),
+            indicatif::ProgressDrawTarget::stderr(),
+        );
+        if let Ok(style) = indicatif::ProgressStyle::with_template(template) {
+            b.set_style(style.progress_chars("=> "));
+        }
+        b
+    })
 }
