@@ -2,10 +2,10 @@
 //! headers and units, the prototype's row against `meha-explore size`, the front against the
 //! cloud, and one error with exit code 2 per class of bad input (nothing written).
 
-use meha_tests::{meha_explore_bin, workspace_root};
+use meha_tests::workspace_root;
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 fn mx(args: &[&str], cwd: &Path) -> Output {
     meha_tests::run_meha_explore(args, cwd)
@@ -438,9 +438,7 @@ fn size_still_reads_design_files() {
 /// Ctrl-C: the chunks in flight finish, the files hold whole rows, the summary says
 /// incomplete, exit 130; `--resume` then finishes the same run.
 ///
-/// Deterministic: the run writes `summary.json` (`"complete": false`) after installing its
-/// handler and before its first design; the test freezes the process (SIGSTOP) as soon as that
-/// file exists, queues SIGINT, and lets it go on (SIGCONT), so the signal is handled before
+/// Deterministic ([`meha_tests::cli::interrupt_at_first_summary`]): SIGINT is handled before
 /// any chunk has run, on any machine (the grid's 27 chunks take ≥ 0.1 s even in release,
 /// against the 1 ms poll). If the run had ended anyway, the test fails instead of passing.
 #[cfg(unix)]
@@ -458,35 +456,12 @@ fn ctrl_c_flushes_marks_incomplete_and_resume_finishes() {
     )
     .unwrap();
     let out = tmp.path().join("out");
-    let mut child = Command::new(meha_explore_bin())
-        .args(["g.toml", "--out", "out", "-q", "--threads", "1"])
-        .current_dir(tmp.path())
-        .spawn()
-        .unwrap();
-    let pid = child.id().to_string();
-    let signal = |sig: &str| {
-        let ok = Command::new("kill")
-            .args([sig, &pid])
-            .status()
-            .unwrap()
-            .success();
-        assert!(ok, "kill {sig}");
-    };
-    while !out.join("summary.json").exists() {
-        assert!(
-            child.try_wait().unwrap().is_none(),
-            "the run ended before writing its first summary"
-        );
-        std::thread::sleep(std::time::Duration::from_millis(1));
-    }
-    signal("-STOP");
-    assert!(
-        child.try_wait().unwrap().is_none(),
-        "the run ended before it could be interrupted"
+    let status = meha_tests::cli::interrupt_at_first_summary(
+        &["g.toml", "--out", "out", "-q", "--threads", "1"],
+        tmp.path(),
+        &out,
+        "-INT",
     );
-    signal("-INT");
-    signal("-CONT");
-    let status = child.wait().unwrap();
     let summary = || -> serde_json::Value {
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap()
     };

@@ -3,16 +3,12 @@
 //! and each variable kind's bad values reaching the user as `file:line: [section] key =
 //! value: what is wrong (allowed range)` with exit 2 and nothing written.
 
-use meha_tests::meha_explore_bin;
+use meha_tests::cli::summary_sans_run;
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
 fn mx(args: &[&str], cwd: &Path) -> Output {
-    Command::new(meha_explore_bin())
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("run meha-explore")
+    meha_tests::run_meha_explore(args, cwd)
 }
 
 /// 96 evaluations in one mode: a few seconds in a debug build, ≥ 10 ms in release.
@@ -21,26 +17,9 @@ const SEARCH: &str = "[grid]\nname = \"cli-search\"\n[search]\nmethod = \"nsga2\
     [design]\nlead_mm = { min = 1.0, max = 3.0 }\ngear_ratio = { min = 1.5, max = 3.0 }\n\
     lever_mm = { start = 20, stop = 30, step = 2.5 }\n";
 
-fn summary_sans_run(dir: &Path) -> serde_json::Value {
-    let mut v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
-    v.as_object_mut().unwrap().remove("run");
-    v
-}
-
-fn assert_same_run(a: &Path, b: &Path) {
-    for f in ["designs.csv", "pareto.csv", "pareto.svg", "convergence.svg"] {
-        let x = std::fs::read(a.join(f)).unwrap();
-        let y = std::fs::read(b.join(f)).unwrap();
-        assert!(
-            x == y,
-            "{f} differs between {} and {}",
-            a.display(),
-            b.display()
-        );
-    }
-    assert_eq!(summary_sans_run(a), summary_sans_run(b));
-}
+/// The files of a search compared between two runs (`--no-report`: its report has its own
+/// test).
+const SEARCH_FILES: [&str; 4] = ["designs.csv", "pareto.csv", "pareto.svg", "convergence.svg"];
 
 #[test]
 fn a_search_writes_its_files_and_refuses_shards() {
@@ -79,9 +58,7 @@ fn a_search_writes_its_files_and_refuses_shards() {
 /// `"complete": false`; `--resume` finishes it, byte-identical to an uninterrupted run
 /// (`--no-report`: the files compared are the search's; its report has its own test).
 ///
-/// Deterministic as the grid's test: the run writes `summary.json` after installing its
-/// handler and before its first generation; the test freezes it (SIGSTOP) as soon as that
-/// file exists, queues the signal and lets it go on (SIGCONT), so the signal is handled
+/// Deterministic as the grid's test ([`meha_tests::cli::interrupt_at_first_summary`]): the signal is handled
 /// before the 12 generations are done on any machine. If the run had ended anyway, the test
 /// fails instead of passing.
 #[cfg(unix)]
@@ -105,8 +82,8 @@ fn ctrl_c_and_sigterm_checkpoint_at_a_generation_and_resume_to_the_same_bytes() 
     for sig in ["-INT", "-TERM"] {
         let name = format!("stopped{sig}");
         let out = tmp.path().join(&name);
-        let mut child = Command::new(meha_explore_bin())
-            .args([
+        let status = meha_tests::cli::interrupt_at_first_summary(
+            &[
                 "s.toml",
                 "--out",
                 &name,
@@ -114,34 +91,11 @@ fn ctrl_c_and_sigterm_checkpoint_at_a_generation_and_resume_to_the_same_bytes() 
                 "--threads",
                 "1",
                 "--no-report",
-            ])
-            .current_dir(tmp.path())
-            .spawn()
-            .unwrap();
-        let pid = child.id().to_string();
-        let signal = |s: &str| {
-            let ok = Command::new("kill")
-                .args([s, &pid])
-                .status()
-                .unwrap()
-                .success();
-            assert!(ok, "kill {s}");
-        };
-        while !out.join("summary.json").exists() {
-            assert!(
-                child.try_wait().unwrap().is_none(),
-                "the run ended before writing its first summary"
-            );
-            std::thread::sleep(std::time::Duration::from_millis(1));
-        }
-        signal("-STOP");
-        assert!(
-            child.try_wait().unwrap().is_none(),
-            "the run ended before it could be interrupted"
+            ],
+            tmp.path(),
+            &out,
+            sig,
         );
-        signal(sig);
-        signal("-CONT");
-        let status = child.wait().unwrap();
         assert_eq!(status.code(), Some(130), "{sig}");
         let s = summary_sans_run(&out);
         assert_eq!(s["complete"], false);
@@ -156,7 +110,7 @@ fn ctrl_c_and_sigterm_checkpoint_at_a_generation_and_resume_to_the_same_bytes() 
             tmp.path(),
         );
         assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
-        assert_same_run(&tmp.path().join("whole"), &out);
+        meha_tests::cli::assert_same_run(&tmp.path().join("whole"), &out, &SEARCH_FILES);
     }
 }
 

@@ -3,21 +3,11 @@
 //! `run` timing object).
 
 use meha_explore::Grid;
-use meha_tests::{meha_explore_bin, workspace_root};
+use meha_tests::workspace_root;
 use std::path::Path;
-use std::process::Command;
 
 fn mx(args: &[&str], cwd: &Path) {
-    let r = Command::new(meha_explore_bin())
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("run meha-explore");
-    assert!(
-        r.status.success(),
-        "meha-explore {args:?}: {}",
-        String::from_utf8_lossy(&r.stderr)
-    );
+    meha_tests::cli::run_ok(args, cwd);
 }
 
 fn small() -> String {
@@ -27,36 +17,11 @@ fn small() -> String {
         .to_string()
 }
 
-/// summary.json without its `run` object.
-fn summary_sans_run(dir: &Path) -> serde_json::Value {
-    let mut v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
-    v.as_object_mut().unwrap().remove("run");
-    v
-}
-
+/// The files of a grid run compared, with `summary.json` (but its timings) and the report's
+/// data: the same for any thread count, for a merge of shards (`merge::merge` of the library
+/// writes no report) and for an interrupted run resumed.
 fn assert_same_run(a: &Path, b: &Path) {
-    for f in ["designs.csv", "pareto.csv", "pareto.svg"] {
-        let x = std::fs::read(a.join(f)).unwrap();
-        let y = std::fs::read(b.join(f)).unwrap();
-        assert!(
-            x == y,
-            "{f} differs between {} and {}",
-            a.display(),
-            b.display()
-        );
-    }
-    assert_eq!(summary_sans_run(a), summary_sans_run(b));
-    // The report's data (every figure and number; not its timings) is the same for any
-    // thread count and for a merge of shards.
-    // (`merge::merge` of the library writes none.)
-    let (ra, rb) = (meha_tests::report_data(a), meha_tests::report_data(b));
-    assert!(
-        ra.is_none() || rb.is_none() || ra == rb,
-        "report.html data differs between {} and {}",
-        a.display(),
-        b.display()
-    );
+    meha_tests::cli::assert_same_run(a, b, &["designs.csv", "pareto.csv", "pareto.svg"]);
 }
 
 #[test]

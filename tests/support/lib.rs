@@ -72,6 +72,7 @@ pub fn meha_explore_bin() -> std::path::PathBuf {
     .clone()
 }
 
+pub mod cli;
 pub mod plant_cases;
 
 /// The data JSON embedded in `dir/report.html` (the figures and every number the page
