@@ -7,7 +7,7 @@ use crate::convert::json_to_py;
 use crate::errors::{Error, detach};
 use crate::params::{PyAero, PyFluid, PyLimits, PyLoad, PyMotor, PyRequirement};
 use crate::simulate::{parse_gains, parse_mode};
-use crate::spec::{Sections, at_condition, spec_from};
+use crate::spec::{Sections, spec_at};
 use meha_core::params::Mode;
 use meha_core::scenario::response::{ResponseRequest, frequency_response};
 use numpy::{AllowTypeChange, IntoPyArray, PyArrayLike1};
@@ -53,11 +53,7 @@ pub fn frequency_response_run<'py>(
     supply_voltage_v: Option<f64>,
 ) -> Result<ResponseResult<'py>, Error> {
     let sections = Sections::new(motor, fluid, load, aero, requirement, limits);
-    let spec = at_condition(
-        &spec_from(design, &sections)?,
-        temperature_c,
-        supply_voltage_v,
-    )?;
+    let spec = spec_at(design, &sections, temperature_c, supply_voltage_v)?;
     let frequencies_hz: Vec<f64> = match frequencies_hz {
         Some(f) => f.as_array().iter().copied().collect(),
         None => meha_explore::response::log_space(from_hz, to_hz, points)

@@ -4,7 +4,7 @@
 use crate::convert::{json_to_py, number, type_name};
 use crate::errors::{Error, detach};
 use crate::params::{PyAero, PyFluid, PyLimits, PyLoad, PyMotor, PyRequirement};
-use crate::spec::{Sections, at_condition, spec_from};
+use crate::spec::{Sections, spec_at};
 use meha_core::params::Mode;
 use meha_core::plant::Gains;
 use meha_core::scenario::{GainsChoice, SineStart, Trace};
@@ -102,6 +102,22 @@ pub(crate) fn parse_gains(gains: Option<&Bound<'_, PyAny>>) -> Result<Option<Gai
     Ok(Some(GainsChoice::Explicit(gains)))
 }
 
+/// `value` of argument `what` as one of `choices` (name, value); another is an error listing
+/// the names.
+fn one_of<T: Copy>(what: &str, value: &str, choices: &[(&str, T)]) -> Result<T, Error> {
+    choices
+        .iter()
+        .find(|(name, _)| *name == value)
+        .map(|&(_, v)| v)
+        .ok_or_else(|| {
+            let names: Vec<&str> = choices.iter().map(|(name, _)| *name).collect();
+            Error::Invalid(format!(
+                "{what} `{value}` is not one of {}",
+                names.join(", ")
+            ))
+        })
+}
+
 /// The request of `simulate`'s scenario arguments: the defaults are the library's
 /// ([`meha_explore::single`]), shared with `meha-explore simulate`.
 #[allow(clippy::too_many_arguments)]
@@ -115,30 +131,25 @@ fn request(
     start: &str,
     series: Option<(Vec<f64>, Vec<f64>)>,
 ) -> Result<SimulateRequest, Error> {
-    let mut r = SimulateRequest::new(match kind {
-        "sine" => ScenarioKind::Sine,
-        "step" => ScenarioKind::Step,
-        "series" => ScenarioKind::Series,
-        other => {
-            return Err(Error::Invalid(format!(
-                "scenario `{other}` is not one of sine, step, series"
-            )));
-        }
-    });
+    let mut r = SimulateRequest::new(one_of(
+        "scenario",
+        kind,
+        &[
+            ("sine", ScenarioKind::Sine),
+            ("step", ScenarioKind::Step),
+            ("series", ScenarioKind::Series),
+        ],
+    )?);
     r.amplitude_deg = amplitude_deg;
     r.amplitude_increments = amplitude_increments;
     r.frequency_hz = frequency_hz;
     r.duration_s = duration_s;
     r.step_at_s = step_at_s;
-    r.start = match start {
-        "crest" => SineStart::Crest,
-        "rest" => SineStart::Rest,
-        other => {
-            return Err(Error::Invalid(format!(
-                "start = `{other}`: expected \"crest\" or \"rest\""
-            )));
-        }
-    };
+    r.start = one_of(
+        "start",
+        start,
+        &[("crest", SineStart::Crest), ("rest", SineStart::Rest)],
+    )?;
     r.series = series;
     Ok(r)
 }
@@ -196,11 +207,7 @@ pub fn simulate_run<'py>(
     supply_voltage_v: Option<f64>,
 ) -> Result<RunResult<'py>, Error> {
     let sections = Sections::new(motor, fluid, load, aero, requirement, limits);
-    let spec = at_condition(
-        &spec_from(design, &sections)?,
-        temperature_c,
-        supply_voltage_v,
-    )?;
+    let spec = spec_at(design, &sections, temperature_c, supply_voltage_v)?;
     let series = match (&t_s, &command) {
         (Some(t), Some(c)) => {
             let t: Vec<f64> = t.as_array().iter().copied().collect();

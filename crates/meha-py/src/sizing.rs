@@ -4,7 +4,7 @@
 use crate::convert::{json_to_py, number, type_name, unknown_key_hint};
 use crate::errors::{Error, detach, prefixed};
 use crate::params::{PyAero, PyDesign, PyFluid, PyLimits, PyLoad, PyMotor, PyRequirement};
-use crate::spec::{Sections, at_condition, base_spec, spec_from};
+use crate::spec::{Sections, base_spec, spec_at};
 use meha_core::{ParamError, Sizing, Spec};
 use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArrayLikeDyn};
 use pyo3::exceptions::{PyTypeError, PyValueError};
@@ -38,11 +38,7 @@ pub fn size<'py>(
     supply_voltage_v: Option<f64>,
 ) -> Result<Bound<'py, PyAny>, Error> {
     let sections = Sections::new(motor, fluid, load, aero, requirement, limits);
-    let spec = at_condition(
-        &spec_from(design, &sections)?,
-        temperature_c,
-        supply_voltage_v,
-    )?;
+    let spec = spec_at(design, &sections, temperature_c, supply_voltage_v)?;
     let json = detach(py, || {
         meha_core::size(&spec).map(|s| meha_explore::sizing_report::sizing_json(&s))
     })??;

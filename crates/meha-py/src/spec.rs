@@ -1,5 +1,6 @@
-//! Building a [`Spec`] from the Python arguments shared by `size`, `size_many` and `simulate`:
-//! a design (a `Design`, a design-file path or `None`) plus optional section overrides.
+//! Building a [`Spec`] from the Python arguments shared by `size`, `size_many`, `simulate` and
+//! `frequency_response`: a design (a `Design`, a design-file path or `None`) plus optional
+//! section overrides and, but for `size_many`, an operating condition.
 
 use crate::convert::type_name;
 use crate::errors::Error;
@@ -101,10 +102,26 @@ pub fn spec_from(design: Option<&Bound<'_, PyAny>>, sections: &Sections) -> Resu
     Ok(spec)
 }
 
+/// The spec of `size`, `simulate` and `frequency_response` from the arguments they share:
+/// `design` with the keyword `sections` ([`spec_from`]) at the operating condition of
+/// `temperature_c=` / `supply_voltage_v=` ([`at_condition`]).
+pub fn spec_at(
+    design: Option<&Bound<'_, PyAny>>,
+    sections: &Sections,
+    temperature_c: Option<f64>,
+    supply_voltage_v: Option<f64>,
+) -> Result<Spec, Error> {
+    at_condition(
+        &spec_from(design, sections)?,
+        temperature_c,
+        supply_voltage_v,
+    )
+}
+
 /// `spec` at the operating condition of `size`/`simulate`'s `temperature_c=` and
 /// `supply_voltage_v=` (`None` keeps the spec's): a bad value is a `DesignError` naming the
 /// key, the value and the allowed range.
-pub fn at_condition(
+fn at_condition(
     spec: &Spec,
     temperature_c: Option<f64>,
     supply_voltage_v: Option<f64>,
