@@ -203,8 +203,64 @@ fn no_report_shards_and_merges() {
         tmp.path(),
     ));
     let html = std::fs::read_to_string(tmp.path().join("po/report.html")).unwrap();
-    assert!(html.contains("--pareto-only"));
+    assert!(html.contains("designs.csv was not written (--pareto-only): no failure analysis."));
+    assert!(!html.contains("[output] designs_csv"));
     let data: serde_json::Value =
         serde_json::from_str(&report_data(&tmp.path().join("po")).unwrap()).unwrap();
     assert!(data["figures"].get("failures-plot").is_none());
+}
+
+/// The envelope section tables only what the conditions change: power density (a function
+/// of the geometry and the motor, the same at 10 and 70 °C) is said once, not bold at every
+/// condition,
+/// and in the RMS error's table a cell is bold only where it is the row's worst and the
+/// conditions differ. Without designs.csv the page names what turned it off: the file's
+/// `[output] designs_csv = false` here (with or without `--pareto-only`).
+#[test]
+fn envelope_tables_bold_only_what_differs_and_name_what_turned_designs_off() {
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::write(
+        tmp.path().join("env.toml"),
+        "[design]\nlead_mm = [1.0, 2.0]\nlever_mm = [23.33, 27.5]\n\
+         [simulation]\nbandwidth = false\n\
+         [conditions]\nnames = [\"cold\", \"hot\"]\ntemperature_c = [10, 70]\n\
+         [output]\ndesigns_csv = false\n",
+    )
+    .unwrap();
+    ok(&mx(&["env.toml", "--out", "out", "-q"], tmp.path()));
+    let html = std::fs::read_to_string(tmp.path().join("out/report.html")).unwrap();
+    assert!(html.contains(
+        "<p class='note'>power density (kW/m³) is the same at every condition for every front \
+         design: the front table's values.</p>"
+    ));
+    assert!(!html.contains("<h4>power density"));
+    let start = html.find("<h4>RMS error").expect("the RMS error's table");
+    let table = &html[start..start + html[start..].find("</table>").unwrap()];
+    let rows: Vec<&str> = table.split("<tr><td>").skip(1).collect();
+    assert!(!rows.is_empty(), "{table}");
+    for row in rows {
+        let cells: Vec<&str> = row.split("<td class='num'>").skip(1).collect();
+        assert_eq!(cells.len(), 2, "{row}");
+        let value =
+            |c: &str| -> String { c.replace("<b>", "").split('<').next().unwrap().to_owned() };
+        let bold = cells.iter().filter(|c| c.starts_with("<b>")).count();
+        if value(cells[0]) == value(cells[1]) {
+            assert_eq!(bold, 0, "{row}");
+        } else {
+            assert_eq!(bold, 1, "{row}");
+        }
+    }
+    for page in [html.clone(), {
+        ok(&mx(
+            &["env.toml", "--out", "po", "--pareto-only", "-q"],
+            tmp.path(),
+        ));
+        std::fs::read_to_string(tmp.path().join("po/report.html")).unwrap()
+    }] {
+        assert!(page.contains(
+            "designs.csv was not written ([output] designs_csv = false in the file): no \
+             failure analysis."
+        ));
+        assert!(!page.contains("--pareto-only"));
+    }
 }

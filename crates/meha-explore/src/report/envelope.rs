@@ -4,7 +4,7 @@
 //! the yield and objective percentiles of every design sampled.
 
 use super::html::escape;
-use super::{Model, table::Table};
+use super::{Model, TABLE_DIGITS, table::Table};
 use crate::units::{cell, display};
 use std::fmt::Write as _;
 
@@ -18,9 +18,9 @@ pub fn conditions(model: &Model<'_>) -> Option<String> {
         "<h2 id='envelope'>Operating envelope</h2>\n<p class='note'>Every design is sized and \
          simulated at each of {} conditions; a design is ok only when it is ok at every one. \
          The front's objectives are the worst over the conditions (<b>bold</b>: the condition \
-         that sets it). designs.csv and pareto.csv hold every output per condition \
-         (<code>&lt;condition&gt;_rms_error_deg</code>, …). The traces and sensitivities above \
-         are of the design without conditions.</p>\n<table class='kv'><tr><th>condition</th>\
+         that sets it, where the conditions differ). designs.csv and pareto.csv hold every \
+         output per condition (<code>&lt;condition&gt;_rms_error_deg</code>, …). The traces \
+         and sensitivities above are of the design without conditions.</p>\n<table class='kv'><tr><th>condition</th>\
          <th>settings</th></tr>",
         conds.len()
     );
@@ -47,6 +47,30 @@ pub fn conditions(model: &Model<'_>) -> Option<String> {
         .collect();
     for o in &model.summary.objectives {
         let d = display(&o.name);
+        let values: Vec<Vec<Option<f64>>> = (0..t.rows.len())
+            .map(|r| {
+                conds
+                    .iter()
+                    .map(|c| t.num(r, &format!("{}_{}", c.name, o.name)))
+                    .collect()
+            })
+            .collect();
+        // A row whose value is the same (bit for bit) at every condition has no condition
+        // that sets its worst; an objective with only such rows (power density, which no
+        // condition changes) is said once, not tabled.
+        let uniform = |row: &[Option<f64>]| {
+            row.iter()
+                .all(|v| matches!((v, row[0]), (Some(a), Some(b)) if a.to_bits() == b.to_bits()))
+        };
+        if !values.is_empty() && values.iter().all(|row| uniform(row)) {
+            let _ = writeln!(
+                h,
+                "<p class='note'>{} is the same at every condition for every front design: \
+                 the front table's values.</p>",
+                escape(&d.title())
+            );
+            continue;
+        }
         let _ = write!(
             h,
             "<h4>{} of the front designs at each condition ({})</h4>\n<div class='scroll'>\
@@ -64,14 +88,15 @@ pub fn conditions(model: &Model<'_>) -> Option<String> {
             );
         }
         h.push_str("</tr></thead><tbody>");
-        for r in 0..t.rows.len() {
+        for (r, row) in values.iter().enumerate() {
             let head = t.num(r, &o.name);
             let idx = t.index(r).map_or(String::new(), |i| i.to_string());
             let _ = write!(h, "<tr><td>{idx}</td>");
-            for c in conds {
-                let v = t.num(r, &format!("{}_{}", c.name, o.name));
-                let shown = v.map_or_else(|| "–".to_owned(), |x| cell(x * d.factor, 5));
-                let worst = matches!((v, head), (Some(a), Some(b)) if a.to_bits() == b.to_bits());
+            let same = uniform(row);
+            for &v in row {
+                let shown = v.map_or_else(|| "–".to_owned(), |x| cell(x * d.factor, TABLE_DIGITS));
+                let worst =
+                    !same && matches!((v, head), (Some(a), Some(b)) if a.to_bits() == b.to_bits());
                 if worst {
                     let _ = write!(h, "<td class='num'><b>{shown}</b></td>");
                 } else {
@@ -152,7 +177,7 @@ pub fn robust(model: &Model<'_>, rows: Option<&Table>) -> Option<String> {
                 .iter()
                 .map(|p| {
                     t.num(r, &format!("{}_{p}", o.name))
-                        .map_or_else(|| "–".to_owned(), |x| cell(x * d.factor, 4))
+                        .map_or_else(|| "–".to_owned(), |x| cell(x * d.factor, TABLE_DIGITS))
                 })
                 .collect();
             let _ = write!(h, "<td class='num'>{}</td>", q.join(" / "));

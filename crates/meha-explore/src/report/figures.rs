@@ -106,11 +106,13 @@ pub fn front_columns(grid: &Space<'_>, table: &Table) -> Vec<String> {
 }
 
 /// The front in objective space over the density of the `ok` designs.
+/// `no_designs`: what the note says without `scan` ([`super::no_designs_csv`]).
 pub fn front(
     grid: &Space<'_>,
     table: &Table,
     scan: Option<&Scan>,
     prototype: Option<&Row>,
+    no_designs: &str,
 ) -> Option<Value> {
     let objectives = grid.objectives();
     if objectives.len() < 2 {
@@ -214,7 +216,7 @@ pub fn front(
             notes.push("infeasible designs are not simulated: see “Why designs fail”".into());
         }
     } else {
-        notes.push("designs.csv was not written (--pareto-only): the front alone".into());
+        notes.push(format!("{no_designs}: the front alone"));
     }
     // The front.
     let cols = front_columns(grid, table);

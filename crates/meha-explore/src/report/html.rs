@@ -55,7 +55,7 @@ fn front_table(model: &Model<'_>) -> String {
             let d = display(c);
             let (v, shown) = t.num(r, c).map_or((String::new(), "–".to_owned()), |x| {
                 let x = x * d.factor;
-                (format!("{x:?}"), cell(x, 5))
+                (format!("{x:?}"), cell(x, super::TABLE_DIGITS))
             });
             let _ = write!(h, "<td class='num' data-v='{v}'>{shown}</td>");
         }
@@ -190,7 +190,13 @@ pub fn page(model: &Model<'_>) -> String {
     };
     put(
         "front-plot",
-        figures::front(grid, model.front, model.scan, model.prototype),
+        figures::front(
+            grid,
+            model.front,
+            model.scan,
+            model.prototype,
+            super::no_designs_csv(model.summary, model.grid),
+        ),
     );
     put(
         "parcoords-plot",
@@ -319,7 +325,11 @@ pub fn page(model: &Model<'_>) -> String {
             h.push_str("<div id='bites-plot'></div>\n");
         }
     } else if model.scan.is_none() {
-        h.push_str("<h2 id='failures'>Why designs fail</h2>\n<p class='note'>designs.csv was not written (--pareto-only): no failure analysis.</p>\n");
+        let _ = writeln!(
+            h,
+            "<h2 id='failures'>Why designs fail</h2>\n<p class='note'>{}: no failure analysis.</p>",
+            super::no_designs_csv(model.summary, model.grid)
+        );
     }
     let _ = write!(
         h,

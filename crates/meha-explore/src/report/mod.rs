@@ -79,6 +79,12 @@ impl ReportInfo {
     }
 }
 
+/// Significant digits of every number in the page's tables (the front table, the envelope
+/// and Monte Carlo tables, a front design's details, which `report.js` formats alike): one
+/// rule for a quantity wherever it is shown — 5, the digits that tell two front designs
+/// apart without implying more than the model holds.
+pub const TABLE_DIGITS: i32 = 5;
+
 /// Everything the page shows.
 pub struct Model<'a> {
     /// The run's summary.
@@ -103,6 +109,20 @@ pub struct Model<'a> {
     pub front_analysis_s: f64,
     /// `robust.csv`, when a Monte Carlo of this run wrote it.
     pub robust: Option<&'a table::Table>,
+}
+
+/// Why the page has no pass over `designs.csv`, naming what turned it off: the file's
+/// `[output] designs_csv = false` (which holds whatever the flags), else `--pareto-only`
+/// (or the library's `designs_csv = false`); or that the file listed in `summary.json` is
+/// missing from the directory.
+pub fn no_designs_csv(summary: &Summary, grid: &Space<'_>) -> &'static str {
+    if summary.files.iter().any(|f| f == output::DESIGNS_CSV) {
+        "designs.csv is missing from the directory"
+    } else if !grid.schema().output().designs_csv {
+        "designs.csv was not written ([output] designs_csv = false in the file)"
+    } else {
+        "designs.csv was not written (--pareto-only)"
+    }
 }
 
 /// Read the grid file a summary names (or `path`), refusing one whose SHA-256 differs.

@@ -6,11 +6,13 @@
   const R = JSON.parse(document.getElementById("meha-data").textContent);
   const config = { responsive: true, displaylogo: false, modeBarButtonsToRemove: ["sendDataToCloud"] };
   const esc = (s) => String(s).replace(/[&<>"]/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" }[c]));
+  // As the tables written in Rust (units::cell with report::TABLE_DIGITS = 5): 5 significant
+  // digits, thousands not grouped, e-notation outside 1e-4 … 1e9.
   const fmt = (v) => {
     if (v === null || v === undefined) return "–";
     if (typeof v !== "number") return esc(v);
-    if (v !== 0 && (Math.abs(v) < 1e-4 || Math.abs(v) >= 1e9)) return v.toExponential(3);
-    return v.toLocaleString("en-US", { maximumSignificantDigits: 5 });
+    if (v !== 0 && (Math.abs(v) < 1e-4 || Math.abs(v) >= 1e9)) return v.toExponential(4);
+    return v.toLocaleString("en-US", { maximumSignificantDigits: 5, useGrouping: false });
   };
 
   function table(head, rows) {
