@@ -104,7 +104,7 @@ pub fn spec_from(design: Option<&Bound<'_, PyAny>>, sections: &Sections) -> Resu
 
 /// The spec of `size`, `simulate` and `frequency_response` from the arguments they share:
 /// `design` with the keyword `sections` ([`spec_from`]) at the operating condition of
-/// `temperature_c=` / `supply_voltage_v=` ([`at_condition`]).
+/// `temperature_c=` / `supply_voltage_v=` (`at_condition`).
 pub fn spec_at(
     design: Option<&Bound<'_, PyAny>>,
     sections: &Sections,

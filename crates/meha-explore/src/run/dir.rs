@@ -138,6 +138,19 @@ pub(crate) fn open<C>(
     }
 }
 
+/// Write `checkpoint` (a grid's or a search's) as `dir/.checkpoint.json`, atomically.
+pub(crate) fn write_checkpoint(
+    dir: &Path,
+    checkpoint: &impl serde::Serialize,
+) -> Result<(), ExploreError> {
+    output::write_atomic(
+        dir,
+        CHECKPOINT_JSON,
+        serde_json::to_string(checkpoint).unwrap_or_default(),
+    )
+    .map(drop)
+}
+
 /// Write the first `summary.json` of a run (nothing evaluated yet): the test that the
 /// directory is writable, before any design.
 pub(crate) fn write_first_summary(dir: &Path, summary: &Summary) -> Result<(), ExploreError> {

@@ -27,8 +27,8 @@ use std::time::Instant;
 mod dir;
 pub use dir::{LOCK_FILE, lock_dir};
 pub(crate) use dir::{
-    finish, first_files, front_points, open, open_designs, write_first_summary, write_pareto,
-    write_plot,
+    finish, first_files, front_points, open, open_designs, write_checkpoint, write_first_summary,
+    write_pareto, write_plot,
 };
 
 /// Designs per chunk: the unit of parallel work and of writing. Fixed (never derived from
@@ -333,12 +333,7 @@ struct Checkpoint {
 
 impl Checkpoint {
     fn write(&self, dir: &Path) -> Result<(), ExploreError> {
-        output::write_atomic(
-            dir,
-            CHECKPOINT_JSON,
-            serde_json::to_string(self).unwrap_or_default(),
-        )
-        .map(drop)
+        write_checkpoint(dir, self)
     }
 }
 

@@ -39,12 +39,7 @@ struct Checkpoint {
 
 impl Checkpoint {
     fn write(&self, dir: &Path) -> Result<(), ExploreError> {
-        output::write_atomic(
-            dir,
-            CHECKPOINT_JSON,
-            serde_json::to_string(self).unwrap_or_default(),
-        )
-        .map(drop)
+        run::write_checkpoint(dir, self)
     }
 }
 
