@@ -13,10 +13,14 @@
 //!   exact volume-continuity map at neutral, [`Linear::theta_per_delta`];
 //! * open loop (position loop broken at the error): A_ol = A + b e_θᵀ, so that
 //!   L(s) = e_θᵀ (sI − A_ol)⁻¹ b and θ/θ_cmd = L/(1 + L);
-//! * frequency responses solve (jωI − A) x = b by complex LU on the stack (no allocation).
+//! * frequency responses: [`Transfer`], through the real Schur form of the balanced A, a
+//!   back-substitution per frequency on the stack (no allocation).
 
 use super::{Partner, Plant};
 use nalgebra::{Complex, SMatrix, SVector};
+
+mod transfer;
+pub use transfer::{HessenbergTransfer, Transfer};
 
 /// Number of states (–).
 pub const STATES: usize = 8;
@@ -146,7 +150,7 @@ impl Linear {
 
     /// States the transfers need: without a position integrator its state is never excited
     /// (ż_θ = 0) and is left out.
-    fn dynamic_states(&self) -> usize {
+    pub(crate) fn dynamic_states(&self) -> usize {
         if self.position_integrator {
             STATES
         } else {
@@ -170,130 +174,8 @@ impl Linear {
     }
 }
 
-/// Transfer functions H_k(s) = c_kᵀ (sI − A)⁻¹ b of the linear model (`K` outputs, one
-/// input), evaluated on the imaginary axis in O(n²) per frequency: A is reduced once to
-/// Hessenberg form H = Qᵀ A Q (Householder, nalgebra), so H_k(jω) = (Qᵀc_k)ᵀ (jωI − H)⁻¹
-/// (Qᵀb) needs one Hessenberg solve (Gaussian elimination with partial pivoting between
-/// adjacent rows). No allocation.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Transfer<const K: usize> {
-    /// States used (the leading `n` of the model's, 7 or 8).
-    n: usize,
-    /// −H, row-major (the real part of jωI − H).
-    neg_h: [[f64; STATES]; STATES],
-    b: [f64; STATES],
-    c: [[f64; STATES]; K],
-}
-
-impl<const K: usize> Transfer<K> {
-    /// c_kᵀ (sI − A)⁻¹ b for each `c_k`, on the leading `n` states (7 or 8) of `a`, `b`, `c`.
-    pub fn new(a: &Matrix, b: &Vector, c: [Vector; K], n: usize) -> Self {
-        let mut q = [[0.0; STATES]; STATES];
-        let mut neg_h = [[0.0; STATES]; STATES];
-        if n == STATES {
-            let (qm, h) = a.hessenberg().unpack();
-            for i in 0..n {
-                for j in 0..n {
-                    q[i][j] = qm[(i, j)];
-                    neg_h[i][j] = -h[(i, j)];
-                }
-            }
-        } else {
-            assert_eq!(n, Z_THETA, "a transfer uses 7 or 8 states");
-            let (qm, h) = a
-                .fixed_view::<7, 7>(0, 0)
-                .into_owned()
-                .hessenberg()
-                .unpack();
-            for i in 0..n {
-                for j in 0..n {
-                    q[i][j] = qm[(i, j)];
-                    neg_h[i][j] = -h[(i, j)];
-                }
-            }
-        }
-        // Qᵀ v on the leading n states.
-        let qt = |v: &Vector| -> [f64; STATES] {
-            std::array::from_fn(|j| {
-                if j < n {
-                    (0..n).map(|i| q[i][j] * v[i]).sum()
-                } else {
-                    0.0
-                }
-            })
-        };
-        Self {
-            n,
-            neg_h,
-            b: qt(b),
-            c: c.map(|c| qt(&c)),
-        }
-    }
-
-    /// H_k(jω) at ω (rad/s); infinite when jω is a pole.
-    pub fn eval(&self, w: f64) -> [Complex<f64>; K] {
-        let n = self.n;
-        // jωI − H in split real/imaginary rows; the right-hand side is real at first.
-        let mut re = self.neg_h;
-        let mut im = [[0.0; STATES]; STATES];
-        for (i, row) in im.iter_mut().enumerate().take(n) {
-            row[i] = w;
-        }
-        let (mut xr, mut xi) = (self.b, [0.0; STATES]);
-        let pole = [Complex::new(f64::INFINITY, 0.0); K];
-        // Forward elimination: only row k + 1 has an entry below the diagonal of column k.
-        for k in 0..n - 1 {
-            if re[k + 1][k] * re[k + 1][k] + im[k + 1][k] * im[k + 1][k]
-                > re[k][k] * re[k][k] + im[k][k] * im[k][k]
-            {
-                re.swap(k, k + 1);
-                im.swap(k, k + 1);
-                xr.swap(k, k + 1);
-                xi.swap(k, k + 1);
-            }
-            let d = re[k][k] * re[k][k] + im[k][k] * im[k][k];
-            if d == 0.0 {
-                return pole;
-            }
-            // f = m[k+1][k] / m[k][k]
-            let (ar, ai) = (re[k + 1][k], im[k + 1][k]);
-            let fr = (ar * re[k][k] + ai * im[k][k]) / d;
-            let fi = (ai * re[k][k] - ar * im[k][k]) / d;
-            for j in k..n {
-                let (vr, vi) = (re[k][j], im[k][j]);
-                re[k + 1][j] -= fr * vr - fi * vi;
-                im[k + 1][j] -= fr * vi + fi * vr;
-            }
-            let (vr, vi) = (xr[k], xi[k]);
-            xr[k + 1] -= fr * vr - fi * vi;
-            xi[k + 1] -= fr * vi + fi * vr;
-        }
-        for i in (0..n).rev() {
-            let (mut ar, mut ai) = (xr[i], xi[i]);
-            for j in i + 1..n {
-                ar -= re[i][j] * xr[j] - im[i][j] * xi[j];
-                ai -= re[i][j] * xi[j] + im[i][j] * xr[j];
-            }
-            let d = re[i][i] * re[i][i] + im[i][i] * im[i][i];
-            if d == 0.0 {
-                return pole;
-            }
-            xr[i] = (ar * re[i][i] + ai * im[i][i]) / d;
-            xi[i] = (ai * re[i][i] - ar * im[i][i]) / d;
-        }
-        self.c.map(|c| {
-            let (mut r, mut m) = (0.0, 0.0);
-            for i in 0..n {
-                r += c[i] * xr[i];
-                m += c[i] * xi[i];
-            }
-            Complex::new(r, m)
-        })
-    }
-}
-
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::params::Mode;
 
@@ -354,5 +236,131 @@ mod tests {
         );
         let [l, _] = lin.open_loop().eval(w);
         assert!((l.arg().to_degrees() + 90.0).abs() < 1.0, "{l}");
+    }
+
+    /// Random designs around the example grids' axes (lead, gear ratio, output piston and
+    /// shaft, lever, load inertia, fluid volume through the channel length), deterministic.
+    pub(crate) fn random_designs(n: usize, seed: u64) -> Vec<(crate::Spec, crate::Sizing)> {
+        let mut x = seed;
+        let mut u = move || {
+            // SplitMix64 → [0, 1)
+            x = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = x;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut out = Vec::new();
+        while out.len() < n {
+            let mut s = crate::Spec::prototype();
+            s.design.lead_mm = 0.5 + 2.0 * u();
+            s.design.gear_ratio = 1.0 + 2.5 * u();
+            s.design.output_piston_mm = 5.0 + 3.0 * u();
+            s.design.shaft_mm = (0.35 + 0.3 * u()) * s.design.output_piston_mm;
+            s.design.lever_mm = 18.0 + 17.0 * u();
+            s.load.inertia_kg_m2 = [0.0, 0.005, 0.015, 0.04][(4.0 * u()) as usize];
+            if let Ok(z) = crate::size(&s) {
+                out.push((s, z));
+            }
+        }
+        out
+    }
+
+    /// The fast path (balanced real Schur form) against a dense complex LU with partial
+    /// pivoting of (jωI − A) x = b in the model's own basis, and against the Hessenberg path it
+    /// replaced, on 60 random designs × 3 modes, at the auto gains and at 3× the auto position
+    /// gain with a position integrator (8 states), for G = θ/e, G_δ = δ/e and δ/δ_cmd, on 400
+    /// log-spaced frequencies over 10 … 1e5 rad/s plus each lightly damped pole's frequency.
+    /// The error is relative to |H(jω)|, or to 1e-4 of the transfer's peak where it is smaller
+    /// (at 1e5 rad/s δ/e falls to 1e-11 of its peak: every solver in an orthogonal basis
+    /// loses relative digits there to cancellation, and no rule reads it).
+    /// Tolerances: 2e-9 to the dense LU (measured 6.3e-10: two backward-stable solves of one
+    /// system); 1e-7 to the Hessenberg path (measured 4.7e-8, on δ/e above 1e3 rad/s: that
+    /// path works on the unbalanced matrix, entries 1e-5 … 1e9, and is the less accurate
+    /// one — the fast path and the LU agree 70× closer).
+    #[test]
+    fn schur_transfer_matches_a_dense_lu_and_the_hessenberg_path() {
+        const FLOOR: f64 = 1e-4;
+        const TOL_LU: f64 = 2e-9;
+        const TOL_H: f64 = 1e-7;
+        let (mut worst_lu, mut worst_h) = (0.0_f64, 0.0_f64);
+        for (spec, sizing) in random_designs(60, 16) {
+            for mode in Mode::ALL {
+                let partner = Partner::of(mode);
+                let g = crate::scenario::resolve_gains(&spec, &sizing, mode, None).unwrap();
+                let hot = crate::plant::Gains {
+                    kp_position: 3.0 * g.kp_position,
+                    ki_position: 2.0 * g.kp_position,
+                    ..g
+                };
+                for gains in [g, hot] {
+                    let p = Plant::new(&spec, &sizing, gains, 4e-5, 0.5).unwrap();
+                    let lin = Linear::new(&p, partner);
+                    let n = lin.dynamic_states();
+                    let ol = lin.open_loop();
+                    let cl = lin.closed_loop();
+                    assert!(ol.is_schur() && cl.is_schur());
+                    let mut a_ol = lin.a;
+                    for i in 0..STATES {
+                        a_ol[(i, THETA)] += lin.b[i];
+                    }
+                    let mut c_theta = Vector::zeros();
+                    c_theta[THETA] = 1.0;
+                    let mut c_delta = Vector::zeros();
+                    c_delta[DELTA] = lin.theta_per_delta;
+                    let ol_ref = HessenbergTransfer::new(&a_ol, &lin.b, [c_theta, c_delta], n);
+                    let cl_ref = HessenbergTransfer::new(&lin.a, &lin.b, [c_delta], n);
+                    let mut ws: Vec<f64> = (0..400)
+                        .map(|i| 10.0 * 1e4_f64.powf(f64::from(i) / 399.0))
+                        .collect();
+                    ol.for_each_pole(|l| {
+                        if l.im > 10.0 && -l.re < 0.3 * l.norm() {
+                            ws.push(l.im);
+                        }
+                    });
+                    // (fast, Hessenberg, dense LU) of G = θ/e, G_δ = δ/e and δ/δ_cmd.
+                    let mut vals = [const { Vec::new() }; 3];
+                    for &w in &ws {
+                        // Dense complex LU with partial pivoting of (jωI − A) x = b.
+                        let lu = |a: &Matrix| {
+                            let m = SMatrix::<Complex<f64>, STATES, STATES>::from_fn(|i, j| {
+                                if i < n && j < n {
+                                    Complex::new(-a[(i, j)], if i == j { w } else { 0.0 })
+                                } else {
+                                    Complex::new(f64::from(u8::from(i == j)), 0.0)
+                                }
+                            });
+                            m.lu().solve(&lin.b.map(|v| Complex::new(v, 0.0))).unwrap()
+                        };
+                        let (xo, xc) = (lu(&a_ol), lu(&lin.a));
+                        let dense = [
+                            xo[THETA],
+                            xo[DELTA] * lin.theta_per_delta,
+                            xc[DELTA] * lin.theta_per_delta,
+                        ];
+                        let got = ol.eval(w).into_iter().chain(cl.eval(w));
+                        let hess = ol_ref.eval(w).into_iter().chain(cl_ref.eval(w));
+                        for (k, ((a, h), d)) in got.zip(hess).zip(dense).enumerate() {
+                            vals[k].push((a, h, d));
+                        }
+                    }
+                    for v in &vals {
+                        let peak = v.iter().fold(0.0_f64, |m, x| m.max(x.2.norm()));
+                        for (&(a, h, d), &w) in v.iter().zip(&ws) {
+                            let floor = FLOOR * peak;
+                            let e_lu = (a - d).norm() / d.norm().max(floor);
+                            let e_h = (a - h).norm() / h.norm().max(floor);
+                            worst_lu = worst_lu.max(e_lu);
+                            worst_h = worst_h.max(e_h);
+                            assert!(e_lu <= TOL_LU, "{mode:?} {gains:?} ω {w}: {a} vs LU {d}");
+                            assert!(e_h <= TOL_H, "{mode:?} {gains:?} ω {w}: {a} vs {h}");
+                        }
+                    }
+                }
+            }
+        }
+        eprintln!(
+            "worst difference: {worst_lu:.2e} to the dense LU, {worst_h:.2e} to the Hessenberg path"
+        );
     }
 }

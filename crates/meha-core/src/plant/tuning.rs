@@ -251,16 +251,16 @@ pub fn largest_position_gain(
     // around each lightly damped resonance (whose peak may fall between grid points), then
     // refined between the points around the minimum (golden section in log ω), so that the
     // result does not depend on where the points fall on a resonance.
-    let mut best = (f64::INFINITY, 0.0, 0.0, 0.0); // (K, ω below, ω above, phase near)
+    let mut best = (f64::INFINITY, 0.0, 0.0); // (K, ω below, ω above)
     for (i, s) in pts.iter().enumerate() {
         if s.w > peak_band_rad_per_s {
             break;
         }
-        let k = first_peak_violation(s);
+        let k = first_peak_violation(s.g, s.gd);
         if k < best.0 {
             let lo = pts[i.saturating_sub(1)].w;
             let hi = pts[(i + 1).min(GRID_POINTS - 1)].w;
-            best = (k, lo, hi, s.phase);
+            best = (k, lo, hi);
         }
     }
     for l in resonances {
@@ -270,50 +270,116 @@ pub fn largest_position_gain(
         }
         // 17 points across ±4 half-power widths of the resonance.
         let step = (0.5 * zeta).max(1e-4);
-        let near = pts[pts.partition_point(|p| p.w < w).min(GRID_POINTS - 1)].phase;
         for j in -8_i32..=8 {
             let x = w * (1.0 + step * f64::from(j));
-            let k = first_peak_violation(&sample(t, x, near));
+            let k = peak_violation_at(t, x);
             if k < best.0 {
-                best = (k, x * (1.0 - step), x * (1.0 + step), near);
+                best = (k, x * (1.0 - step), x * (1.0 + step));
             }
         }
     }
     if best.0.is_finite() {
-        let (mut a, mut b) = (best.1.ln(), best.2.ln());
-        let near = best.3;
-        let at = |x: f64| first_peak_violation(&sample(t, x.exp(), near));
-        let r = 0.5 * (5f64.sqrt() - 1.0);
-        let (mut c, mut d) = (b - r * (b - a), a + r * (b - a));
-        let (mut fc, mut fd) = (at(c), at(d));
-        for _ in 0..30 {
-            if fc < fd {
-                b = d;
-                d = c;
-                fd = fc;
-                c = b - r * (b - a);
-                fc = at(c);
-            } else {
-                a = c;
-                c = d;
-                fc = fd;
-                d = a + r * (b - a);
-                fd = at(d);
-            }
-        }
-        kp = kp.min(best.0.min(fc).min(fd));
+        let (_, k) = minimise(
+            |x| peak_violation_at(t, x.exp()),
+            best.1.ln(),
+            best.2.ln(),
+            PEAK_TOLERANCE_LN_W,
+        );
+        kp = kp.min(best.0.min(k));
     }
     kp
 }
 
+/// Where the output-peak refinement stops (in ln ω): the gain at a minimum is flat to second
+/// order, K(x* + Δ) ≈ K* (1 + Δ²/(2ζ²)) for a resonance of damping ζ, so 1e-8 leaves K within
+/// 5e-13 relative even at ζ = 0.01 (the golden section before issue 16 stopped at a bracket of
+/// ≈ 1e-7, within 5e-11).
+pub const PEAK_TOLERANCE_LN_W: f64 = 1e-8;
+
+/// Brent's minimiser (Brent 1973, ch. 5: golden section with parabolic steps) of `f` on
+/// [a, b] to `tol` in x; the point and value found. A non-finite value only ever takes
+/// golden-section steps.
+fn minimise(f: impl Fn(f64) -> f64, a: f64, b: f64, tol: f64) -> (f64, f64) {
+    const C: f64 = 0.381_966_011_250_105_1; // (3 − √5)/2
+    let (mut a, mut b) = (a.min(b), a.max(b));
+    let mut x = a + C * (b - a);
+    let (mut w, mut v) = (x, x);
+    let mut fx = f(x);
+    let (mut fw, mut fv) = (fx, fx);
+    let (mut d, mut e) = (0.0_f64, 0.0_f64);
+    for _ in 0..100 {
+        let m = 0.5 * (a + b);
+        let t2 = 2.0 * tol;
+        if (x - m).abs() <= t2 - 0.5 * (b - a) {
+            break;
+        }
+        let mut golden = true;
+        if e.abs() > tol {
+            // Parabola through (v, fv), (w, fw), (x, fx).
+            let r = (x - w) * (fx - fv);
+            let mut q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            } else {
+                q = -q;
+            }
+            let e_old = e;
+            e = d;
+            if p.abs() < (0.5 * q * e_old).abs() && p > q * (a - x) && p < q * (b - x) {
+                d = p / q;
+                let u = x + d;
+                if u - a < t2 || b - u < t2 {
+                    d = tol.copysign(m - x);
+                }
+                golden = false;
+            }
+        }
+        if golden {
+            e = if x < m { b - x } else { a - x };
+            d = C * e;
+        }
+        let u = x + if d.abs() >= tol { d } else { tol.copysign(d) };
+        let fu = f(u);
+        if fu <= fx {
+            if u < x {
+                b = x;
+            } else {
+                a = x;
+            }
+            (v, fv, w, fw, x, fx) = (w, fw, x, fx, u, fu);
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            #[allow(clippy::float_cmp)] // the points themselves, as Brent's rule compares them
+            if fu <= fw || w == x {
+                (v, fv, w, fw) = (w, fw, u, fu);
+            } else if fu <= fv || v == x || v == w {
+                (v, fv) = (u, fu);
+            }
+        }
+    }
+    (x, fx)
+}
+
+/// [`first_peak_violation`] of `t` at ω (no phase needed).
+fn peak_violation_at(t: &Transfer<2>, w: f64) -> f64 {
+    let [g, gd] = t.eval(w);
+    first_peak_violation(g, gd)
+}
+
 /// The smallest positive gain K at which |K G_δ/(1 + K G)| reaches [`PEAK_MAX`] at the
-/// frequency of `s` (infinite when it never does): the smallest positive root of
-/// K² (|G_δ|² − M²|G|²) − 2M² Re G K − M² = 0, in the form without cancellation.
+/// frequency of `g` = G, `gd` = G_δ (infinite when it never does): the smallest positive
+/// root of K² (|G_δ|² − M²|G|²) − 2M² Re G K − M² = 0, in the form without cancellation.
 #[allow(clippy::similar_names)]
-fn first_peak_violation(s: &Sample) -> f64 {
+fn first_peak_violation(g: Complex<f64>, gd: Complex<f64>) -> f64 {
     let m2 = PEAK_MAX * PEAK_MAX;
-    let a = s.gd.norm_sqr() - m2 * s.g.norm_sqr();
-    let bh = m2 * s.g.re; // the quadratic is a K² − 2 bh K − M², negative at K = 0
+    let a = gd.norm_sqr() - m2 * g.norm_sqr();
+    let bh = m2 * g.re; // the quadratic is a K² − 2 bh K − M², negative at K = 0
     let d = bh * bh + a * m2;
     // No positive root when the parabola opens downwards with both roots negative or
     // complex.
@@ -380,30 +446,27 @@ pub fn auto_gains(p: &Plant, partner: Partner) -> Gains {
         ..*p
     };
     let lin = Linear::new(&unit, partner);
-    // The open loop's poles (speed loop closed, position loop open): its resonances.
-    let open = Linear {
-        a: lin.open_loop_matrix(),
-        ..lin
-    };
+    let open = lin.open_loop();
+    // The open loop's poles (speed loop closed, position loop open): its resonances, from
+    // the Schur form the transfer evaluates through.
     let mut poles = [Complex::new(0.0, 0.0); super::linear::STATES];
     let mut n = 0;
-    open.for_each_eigenvalue(|l| {
+    open.for_each_pole(|l| {
         if l.im > 0.0 && n < poles.len() {
             poles[n] = l;
             n += 1;
         }
     });
     Gains {
-        kp_position: largest_position_gain(
-            &lin.open_loop(),
-            &poles[..n],
-            PEAK_BAND * ti.speed_loop_radius(),
-        ),
+        kp_position: largest_position_gain(&open, &poles[..n], PEAK_BAND * ti.speed_loop_radius()),
         ki_position: 0.0,
         kp_speed,
         ki_speed,
     }
 }
+
+#[cfg(test)]
+mod reference;
 
 #[cfg(test)]
 mod tests {
@@ -613,5 +676,37 @@ mod tests {
                 last = kp;
             }
         }
+    }
+
+    /// Issue 16: the fast rule (balanced Schur evaluation, poles from its Schur form, Brent's
+    /// minimiser for the output peak, no phase where none is needed) chooses the gains of the
+    /// rule before it (`reference`: the Hessenberg evaluation, nalgebra's eigenvalues, 30
+    /// golden-section steps) on 200 random designs × 3 modes: the speed gains bitwise (the same
+    /// code), K_p,pos within 1e-9 relative. Where that comes from: the two evaluations agree
+    /// to ≤ 1e-7 (`plant::linear` tests; ≤ 1e-10 below 1e3 rad/s, where the crossovers and
+    /// the lever resonance lie), the crossings are refined to 1e-9 in ln ω, and at the peak's
+    /// minimum K is flat to second order (both refinements leave it within 1e-10). Measured
+    /// worst 2.6e-11 (these designs), 6e-12 on the bench's spread of 80 designs × 2 modes.
+    #[test]
+    fn the_fast_rule_chooses_the_gains_of_the_reference_rule() {
+        let mut worst = 0.0_f64;
+        for (spec, sizing) in crate::plant::linear::tests::random_designs(200, 11) {
+            for mode in Mode::ALL {
+                let partner = Partner::of(mode);
+                let Ok(p) = Plant::new(&spec, &sizing, Gains::default(), 5e-5, 0.5) else {
+                    continue;
+                };
+                let (new, old) = (auto_gains(&p, partner), reference::auto_gains(&p, partner));
+                assert!(
+                    new.kp_speed.to_bits() == old.kp_speed.to_bits()
+                        && new.ki_speed.to_bits() == old.ki_speed.to_bits(),
+                    "{mode:?}: {new:?} vs {old:?}"
+                );
+                let e = (new.kp_position / old.kp_position - 1.0).abs();
+                worst = worst.max(e);
+                assert!(e <= 1e-9, "{mode:?}: {new:?} vs {old:?}");
+            }
+        }
+        eprintln!("worst relative change of K_p,pos: {worst:.2e}");
     }
 }
