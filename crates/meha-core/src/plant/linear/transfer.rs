@@ -30,6 +30,7 @@ pub struct Transfer<const K: usize> {
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[allow(clippy::large_enum_variant)] // on the stack either way; boxing would allocate
 enum Form<const K: usize> {
     Schur(SchurTransfer<K>),
     Hessenberg(HessenbergTransfer<K>, [Complex<f64>; STATES]),
@@ -42,21 +43,20 @@ impl<const K: usize> Transfer<K> {
             n == STATES || n == STATES - 1,
             "a transfer uses 7 or 8 states"
         );
-        let form = match SchurTransfer::new(a, b, &c, n) {
-            Some(s) => Form::Schur(s),
-            None => {
-                let mut poles = [Complex::new(f64::NAN, 0.0); STATES];
-                if n == STATES {
-                    poles.copy_from_slice(a.complex_eigenvalues().as_slice());
-                } else {
-                    let e = a
-                        .fixed_view::<7, 7>(0, 0)
-                        .into_owned()
-                        .complex_eigenvalues();
-                    poles[..n].copy_from_slice(e.as_slice());
-                }
-                Form::Hessenberg(HessenbergTransfer::new(a, b, c, n), poles)
+        let form = if let Some(s) = SchurTransfer::new(a, b, &c, n) {
+            Form::Schur(s)
+        } else {
+            let mut poles = [Complex::new(f64::NAN, 0.0); STATES];
+            if n == STATES {
+                poles.copy_from_slice(a.complex_eigenvalues().as_slice());
+            } else {
+                let e = a
+                    .fixed_view::<7, 7>(0, 0)
+                    .into_owned()
+                    .complex_eigenvalues();
+                poles[..n].copy_from_slice(e.as_slice());
             }
+            Form::Hessenberg(HessenbergTransfer::new(a, b, c, n), poles)
         };
         Self { form }
     }
@@ -134,6 +134,7 @@ fn balance(m: &mut [[f64; STATES]; STATES], n: usize) -> [f64; STATES] {
             if (c + r) / f < 0.95 * s {
                 converged = false;
                 d[i] *= f;
+                #[allow(clippy::needless_range_loop)] // row i and column i together
                 for j in 0..n {
                     m[i][j] /= f;
                     m[j][i] *= f;
