@@ -249,7 +249,7 @@ pub fn largest_position_gain(
     }
     // The output peak: the first violating gain per frequency, minimised over the grid and
     // around each lightly damped resonance (whose peak may fall between grid points), then
-    // refined between the points around the minimum (golden section in log ω), so that the
+    // refined between the points around the minimum (Brent's minimiser in log ω, [`minimise`]), so that the
     // result does not depend on where the points fall on a resonance.
     let mut best = (f64::INFINITY, 0.0, 0.0); // (K, ω below, ω above)
     for (i, s) in pts.iter().enumerate() {
