@@ -66,12 +66,29 @@ pub fn simulate_many_with(
     jobs: &[(&Spec, &Sizing, &Run)],
     kernel: LaneKernel,
 ) -> Vec<Result<Metrics, SimError>> {
-    let mut out: Vec<Option<Result<Metrics, SimError>>> = vec![None; jobs.len()];
-    let mut sims: Vec<Option<Sim<'_>>> = Vec::with_capacity(jobs.len());
+    let sims: Vec<Result<Sim<'_>, SimError>> = jobs
+        .iter()
+        .map(|(spec, sizing, run)| Sim::new(spec, sizing, run, true))
+        .collect();
+    simulate_sims(sims, kernel)
+        .into_iter()
+        .map(|r| r.map(|(m, _)| m))
+        .collect()
+}
+
+/// Run prepared simulations (e.g. warm-started ones, [`Sim::with_start`]) as
+/// [`simulate_many_with`] runs its jobs, results in order: the metrics and the state after
+/// each run's last step, bitwise those of [`Sim::run_to_end`] on each.
+pub(super) fn simulate_sims(
+    prepared: Vec<Result<Sim<'_>, SimError>>,
+    kernel: LaneKernel,
+) -> Vec<Result<(Metrics, State), SimError>> {
+    let mut out: Vec<Option<Result<(Metrics, State), SimError>>> = vec![None; prepared.len()];
+    let mut sims: Vec<Option<Sim<'_>>> = Vec::with_capacity(prepared.len());
     // (transient steps, window start) → (run length, job) of the jobs that share them.
     let mut groups: BTreeMap<(usize, usize), Vec<(usize, usize)>> = BTreeMap::new();
-    for (j, (spec, sizing, run)) in jobs.iter().enumerate() {
-        match Sim::new(spec, sizing, run, true) {
+    for (j, prepared) in prepared.into_iter().enumerate() {
+        match prepared {
             Ok(sim) => {
                 if lane_ready(&sim) {
                     groups
@@ -112,7 +129,7 @@ pub fn simulate_many_with(
     }
     for (j, sim) in sims.into_iter().enumerate() {
         if let Some(sim) = sim {
-            out[j] = Some(sim.run(None));
+            out[j] = Some(sim.run_to_end());
         }
     }
     out.into_iter()
@@ -197,7 +214,7 @@ impl Kernel {
     /// Run `sims` (4 or, with AVX-512, 8 of them) in lockstep. The loop is compiled with the
     /// kernel's instruction set enabled (pulp's `vectorize`), which is why everything it calls
     /// is `#[inline(always)]`.
-    fn run(self, sims: Vec<Sim<'_>>) -> Vec<Result<Metrics, SimError>> {
+    fn run(self, sims: Vec<Sim<'_>>) -> Vec<Result<(Metrics, State), SimError>> {
         match self {
             #[cfg(target_arch = "x86_64")]
             Kernel::Avx512(a512, a2) => {
@@ -227,7 +244,7 @@ impl Kernel {
 /// degrees, with `f64` replaced by lanes.
 #[allow(clippy::inline_always)]
 #[inline(always)]
-fn lockstep<K: Pack>(k: K, sims: Vec<Sim<'_>>) -> Vec<Result<Metrics, SimError>> {
+fn lockstep<K: Pack>(k: K, sims: Vec<Sim<'_>>) -> Vec<Result<(Metrics, State), SimError>> {
     debug_assert_eq!(sims.len(), K::N);
     let r: Vec<&Sim<'_>> = sims.iter().collect();
     let plant = Plant::lanes(k, &r.iter().map(|s| &s.plant).collect::<Vec<_>>());
@@ -308,7 +325,7 @@ fn lockstep<K: Pack>(k: K, sims: Vec<Sim<'_>>) -> Vec<Result<Metrics, SimError>>
             sim.acc = acc;
             sim.s = s;
             sim.k = sim.n_steps;
-            Ok(sim.finish())
+            Ok((sim.finish(), s))
         })
         .collect()
 }

@@ -718,6 +718,83 @@ impl<'r> Sim<'r> {
         Ok(sim)
     }
 
+    /// This crest-started sine with another start (bandwidth searches, docs/MODEL.md
+    /// "Linear model, frequency response and bandwidths"): a transient of `transient_s`
+    /// (instead of [`TRANSIENT_S`]; at the coarse step of a default-step run, in whole
+    /// coarse steps; 0: none) before the same scored window (the whole periods of the run),
+    /// and with `start` = (state, phase) the plant starting from that state with the
+    /// command's phase at `phase` (rad; the crest is 0) instead of at rest at its crest — the
+    /// warm start from an earlier run's end state. Nothing else changes (plant, steps of the
+    /// window, gains). Only for crest-started sines without a fault (others: unchanged).
+    pub(super) fn with_start(
+        mut self,
+        spec: &Spec,
+        transient_s: f64,
+        start: Option<(State, f64)>,
+    ) -> Self {
+        let sine = matches!(
+            self.run.scenario,
+            Scenario::Sine {
+                start: SineStart::Crest,
+                ..
+            }
+        );
+        if !sine || self.reference.is_some() || !(transient_s >= 0.0 && transient_s.is_finite()) {
+            return self;
+        }
+        let window = self.n_steps - self.w0;
+        let omega_c = 2.0 * PI / self.period;
+        if self.n_tr > 0 {
+            // Coarse transient: whole coarse steps of at most TRANSIENT_DT_FACTOR × dt.
+            let n_tr = (transient_s / (TRANSIENT_DT_FACTOR * self.dt)).ceil() as usize;
+            let dt_tr = if n_tr > 0 {
+                transient_s / n_tr as f64
+            } else {
+                self.dt
+            };
+            self.plant_tr = Plant {
+                dt: dt_tr,
+                electrics: plant::motor::Electrics::new(
+                    spec.motor.resistance_ohm,
+                    spec.motor.inductance_h,
+                    spec.motor.torque_constant_nm_per_a,
+                    spec.motor.back_emf_v_s_per_rad,
+                    dt_tr,
+                ),
+                ..self.plant
+            };
+            self.rot_tr = ((omega_c * dt_tr).cos(), (omega_c * dt_tr).sin());
+            self.n_tr = n_tr;
+            self.w0 = n_tr;
+        } else {
+            self.w0 = (transient_s / self.dt).round() as usize;
+        }
+        self.n_steps = self.w0 + window;
+        if let Some((state, phase)) = start {
+            self.s = State { t: 0.0, ..state };
+            self.ec = phase.cos();
+            self.es = phase.sin();
+            self.a_cmd = self.command(0, self.ec, self.es);
+            self.theta_cmd = theta_of(&self.plant, self.unit, self.inc, self.a_cmd);
+        }
+        self.stored0 = self.plant.stored_energy(&self.s);
+        self
+    }
+
+    /// The command's phase (rad, the crest 0) at the start of the run.
+    pub(super) fn start_phase(&self) -> f64 {
+        self.es.atan2(self.ec)
+    }
+
+    /// Steps of the transient, and its length (s).
+    pub(super) fn transient(&self) -> (usize, f64) {
+        if self.n_tr > 0 {
+            (self.n_tr, self.n_tr as f64 * self.plant_tr.dt)
+        } else {
+            (self.w0, self.w0 as f64 * self.dt)
+        }
+    }
+
     /// The command at step `k` with the sine's phasor (cos, sin) = (`c`, `sn`).
     #[inline]
     fn command(&mut self, k: usize, c: f64, sn: f64) -> f64 {
@@ -785,6 +862,16 @@ impl<'r> Sim<'r> {
             self.advance(trace.as_deref_mut())?;
         }
         Ok(self.finish())
+    }
+
+    /// [`Sim::run`] without a trace, also returning the state after the last step (where a
+    /// warm-started run of a bandwidth search starts, [`Sim::with_start`]).
+    pub(super) fn run_to_end(mut self) -> Result<(Metrics, State), SimError> {
+        while !self.done() {
+            self.advance(None)?;
+        }
+        let s = self.s;
+        Ok((self.finish(), s))
     }
 
     /// One step of the plant (and the fault-free reference), the command and the metrics.
