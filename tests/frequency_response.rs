@@ -227,7 +227,16 @@ fn saturation_separates_large_from_small_signal() {
 /// lanes give the scalar bits, so these are the runs the search saw).
 #[test]
 fn searches_bracket_the_bandwidth_to_one_percent() {
-    for (spec, mode, b) in bandwidths(&five()[..3], &[Mode::ActiveActive, Mode::ActiveDamped]) {
+    // The spread's lever-18 mm design with lead 1.5 mm, gear 2 and 5 mm output pistons (its
+    // ±20° lag at the bandwidth: 45.1° in the first period, 51.7° in the next, 64.4° after
+    // seven; active-damped 45.5 → 51.5 → 67.6°).
+    let mut spec = Spec::prototype();
+    spec.design.lead_mm = 1.5;
+    spec.design.gear_ratio = 2.0;
+    spec.design.output_piston_mm = 5.0;
+    spec.design.shaft_mm = 2.5;
+    spec.design.lever_mm = 18.0;
+    for (spec, mode, b) in bandwidths(&[spec], &[Mode::ActiveActive, Mode::ActiveDamped]) {
         let sizing = meha_core::size(&spec).unwrap();
         for (amplitude, r) in [
             (SMALL_SIGNAL_AMPLITUDE_DEG, b.small_signal.unwrap()),
@@ -360,4 +369,173 @@ fn the_transient_has_settled_at_low_and_high_frequency() {
     )
     .unwrap();
     assert_eq!(m.rms_error_deg.to_bits(), p.rms_error_deg.to_bits());
+}
+
+/// The sine runs of [`response::sine_jobs`] with another transient or warm-started from an
+/// earlier run's end (issue 16's study of shorter searches, docs/MODEL.md): in lanes, bitwise
+/// the scalar [`response::sine_job_scalar`] of each (metrics, end state and phase); and the
+/// cold job with the explorer's 0.2 s transient is the definition's run, bitwise
+/// [`simulate`] of [`response::sine_run`].
+#[test]
+fn warm_and_short_sine_jobs_in_lanes_equal_scalar() {
+    use meha_core::scenario::run::TRANSIENT_S;
+    let designs: Vec<(Spec, Sizing)> = five()[..3]
+        .iter()
+        .map(|s| (s.clone(), meha_core::size(s).unwrap()))
+        .collect();
+    for (amplitude, fs) in [(4.0, [9.0, 9.3, 10.1, 11.0]), (20.0, [4.2, 4.5, 4.6, 5.1])] {
+        let mut cold = Vec::new();
+        for (spec, sizing) in &designs {
+            for mode in [Mode::ActiveActive, Mode::ActiveDamped] {
+                let gains = resolve_gains(spec, sizing, mode, None).unwrap();
+                for &f in &fs {
+                    cold.push(response::SineJob {
+                        spec,
+                        sizing,
+                        mode,
+                        gains,
+                        amplitude_deg: amplitude,
+                        frequency_hz: f,
+                        transient_s: TRANSIENT_S,
+                        start: None,
+                    });
+                }
+            }
+        }
+        let ends = response::sine_jobs(&cold);
+        // The definition's run.
+        for (j, r) in cold.iter().zip(&ends) {
+            let (m, _) = r.as_ref().unwrap();
+            let run = response::sine_run(j.amplitude_deg, j.frequency_hz, j.mode, j.gains);
+            let d = simulate(j.spec, j.sizing, &run, None).unwrap();
+            assert_eq!(
+                m.amplitude_ratio.map(f64::to_bits),
+                d.amplitude_ratio.map(f64::to_bits)
+            );
+            assert_eq!(
+                m.phase_lag_deg.map(f64::to_bits),
+                d.phase_lag_deg.map(f64::to_bits)
+            );
+            assert_eq!(m.rms_error_deg.to_bits(), d.rms_error_deg.to_bits());
+        }
+        // Warm starts from the neighbouring frequency's end, with 0 and 0.02 s of transient,
+        // and cold starts with a 0.05 s transient.
+        let mut other = Vec::new();
+        for (k, j) in cold.iter().enumerate() {
+            let from = if k % 4 == 3 { k - 1 } else { k + 1 };
+            let (_, end) = ends[from].as_ref().unwrap();
+            for (transient_s, start) in [(0.0, Some(*end)), (0.02, Some(*end)), (0.05, None)] {
+                other.push(response::SineJob {
+                    transient_s,
+                    start,
+                    ..*j
+                });
+            }
+        }
+        for (j, r) in other.iter().zip(response::sine_jobs(&other)) {
+            let (m, e) = r.unwrap();
+            let (ms, es) = response::sine_job_scalar(j).unwrap();
+            assert_eq!(
+                m.amplitude_ratio.map(f64::to_bits),
+                ms.amplitude_ratio.map(f64::to_bits)
+            );
+            assert_eq!(
+                m.phase_lag_deg.map(f64::to_bits),
+                ms.phase_lag_deg.map(f64::to_bits)
+            );
+            assert_eq!(m.peak_pressure_pa.to_bits(), ms.peak_pressure_pa.to_bits());
+            assert_eq!(e.phase.to_bits(), es.phase.to_bits());
+            assert_eq!(e.state.theta.to_bits(), es.state.theta.to_bits());
+            assert_eq!(e.state.p_a.to_bits(), es.state.p_a.to_bits());
+        }
+    }
+}
+
+/// Why the searches keep the cold 0.2 s run (issue 16, docs/MODEL.md "Transient and warm
+/// start"): a warm start continues the orbit — from its own end at the same frequency, with
+/// no transient, the ±4° run of the prototype at 12 Hz (periodic there) reproduces the
+/// cold run with one period more of transient within 0.1 % and 0.1° (the extra period runs
+/// at the window's step there, at the transient's in the cold run) — but at ±20° the
+/// response at the large-signal bandwidth need not be periodic after the 0.2 s transient: on
+/// a lever-18 mm design of the spread one period more adds more than 2° of lag (measured
+/// 6.0–6.7°; on the spread's designs +0.1…+7.5°, settling over 3–7 periods, the prototype
+/// +0.4°), so no warm start or shorter transient reproduces the definition's value there.
+#[test]
+fn warm_start_continues_the_orbit_but_the_large_signal_point_is_not_periodic() {
+    use meha_core::scenario::run::TRANSIENT_S;
+    let (spec, sizing) = plant_cases::prototype();
+    let mode = Mode::ActiveDamped;
+    let gains = resolve_gains(&spec, &sizing, mode, None).unwrap();
+    let f = 12.0;
+    let cold = response::SineJob {
+        spec: &spec,
+        sizing: &sizing,
+        mode,
+        gains,
+        amplitude_deg: 4.0,
+        frequency_hz: f,
+        transient_s: TRANSIENT_S,
+        start: None,
+    };
+    let (_, end) = response::sine_job_scalar(&cold).unwrap();
+    let (warm, _) = response::sine_job_scalar(&response::SineJob {
+        transient_s: 0.0,
+        start: Some(end),
+        ..cold
+    })
+    .unwrap();
+    let (later, _) = response::sine_job_scalar(&response::SineJob {
+        transient_s: TRANSIENT_S + 1.0 / f,
+        ..cold
+    })
+    .unwrap();
+    let (w, l) = (response::point_of(f, &warm), response::point_of(f, &later));
+    eprintln!("prototype ±4° 12 Hz: warm {w:?}, cold + 1 period {l:?}");
+    assert!(
+        (w.amplitude_ratio / l.amplitude_ratio - 1.0).abs() < 1e-3,
+        "{w:?} {l:?}"
+    );
+    assert!(
+        (w.phase_lag_deg - l.phase_lag_deg).abs() < 0.1,
+        "{w:?} {l:?}"
+    );
+
+    // The spread's lever-18 mm design with lead 1.5 mm, gear 2 and 5 mm output pistons (its
+    // ±20° lag at the bandwidth: 45.1° in the first period, 51.7° in the next, 64.4° after
+    // seven; active-damped 45.5 → 51.5 → 67.6°).
+    let mut spec = Spec::prototype();
+    spec.design.lead_mm = 1.5;
+    spec.design.gear_ratio = 2.0;
+    spec.design.output_piston_mm = 5.0;
+    spec.design.shaft_mm = 2.5;
+    spec.design.lever_mm = 18.0;
+    for (spec, mode, b) in bandwidths(&[spec], &[Mode::ActiveActive, Mode::ActiveDamped]) {
+        let sizing = meha_core::size(&spec).unwrap();
+        let f = b.large_signal.unwrap().bandwidth_hz;
+        let job = response::SineJob {
+            spec: &spec,
+            sizing: &sizing,
+            mode,
+            gains: b.gains,
+            amplitude_deg: spec.requirement.amplitude_deg,
+            frequency_hz: f,
+            transient_s: TRANSIENT_S,
+            start: None,
+        };
+        let (first, _) = response::sine_job_scalar(&job).unwrap();
+        let (second, _) = response::sine_job_scalar(&response::SineJob {
+            transient_s: TRANSIENT_S + 1.0 / f,
+            ..job
+        })
+        .unwrap();
+        let (p1, p2) = (
+            response::point_of(f, &first),
+            response::point_of(f, &second),
+        );
+        eprintln!(
+            "{mode:?} lead {} ±20° at its bandwidth {f:.3} Hz: lag {:.2}° then {:.2}°",
+            spec.design.lead_mm, p1.phase_lag_deg, p2.phase_lag_deg
+        );
+        assert!(p2.phase_lag_deg - p1.phase_lag_deg > 2.0, "{p1:?} {p2:?}");
+    }
 }
