@@ -9,9 +9,10 @@
 use meha_core::params::Mode;
 use meha_core::scenario::response::{self, BandwidthJob, SineJob, point_of};
 use meha_core::scenario::{resolve_gains, tracking_many};
+use std::fmt::Write as _;
 
 #[test]
-#[ignore]
+#[ignore = "a study (≈ 20 s in release): run with --ignored --nocapture"]
 fn warm_study() {
     let n: usize = std::env::var("N")
         .ok()
@@ -75,7 +76,7 @@ fn warm_study() {
             (4.0, b.small_signal.unwrap()),
             (j.spec.requirement.amplitude_deg, b.large_signal.unwrap()),
         ] {
-            if only > 0.0 && amp != only {
+            if only > 0.0 && (amp - only).abs() > 1e-9 {
                 continue;
             }
             if !(r.bandwidth_hz > 0.8 && r.bandwidth_hz < 99.0) {
@@ -120,8 +121,7 @@ fn warm_study() {
                         response::sine_job_scalar(&src).map(|x| x.1)
                     }) {
                         Some(Ok(e)) => Some(e),
-                        Some(Err(_)) => None,
-                        None => None,
+                        Some(Err(_)) | None => None,
                     };
                     if warm.is_some() && start.is_none() {
                         jobsv.push(SineJob {
@@ -181,7 +181,7 @@ fn warm_study() {
 }
 
 #[test]
-#[ignore]
+#[ignore = "a study (≈ 10 s in release): run with --ignored --nocapture"]
 fn periods_study() {
     let n: usize = std::env::var("N")
         .ok()
@@ -240,15 +240,14 @@ fn periods_study() {
                     gains: j.gains,
                     amplitude_deg: amp,
                     frequency_hz: f,
-                    transient_s: 0.2 + k as f64 / f,
+                    transient_s: 0.2 + f64::from(k) / f,
                     start: None,
                 })
                 .collect();
-            for r in response::sine_jobs(&v) {
-                if let Ok((m, _)) = r {
-                    let p = point_of(f, &m);
-                    line += &format!(" {:.4}/{:.2}", p.amplitude_ratio, p.phase_lag_deg);
-                }
+            for (m, _) in response::sine_jobs(&v).into_iter().flatten() {
+                let p = point_of(f, &m);
+                write!(line, " {:.4}/{:.2}", p.amplitude_ratio, p.phase_lag_deg)
+                    .expect("a String takes any write");
             }
             eprintln!("{line}");
         }
