@@ -350,7 +350,7 @@ fn the_transient_has_settled_at_low_and_high_frequency() {
             let (l1, l2) = (m1.phase_lag_deg.unwrap(), m2.phase_lag_deg.unwrap());
             // ±20° at 5.5 Hz is saturated (lag 66°, beyond the 45° criterion) and not quite
             // periodic: its lag moves 0.29° from the first to the second period at dt = 2.5e-5 s
-            // and 0.33° at the default 5e-5 s (issue 16; a third period moves it 0.09° more),
+            // and 0.33° at 5e-5 s (issue 16's first round; a third period moves it 0.09° more),
             // so its bound is 0.35°; 0.3° everywhere else.
             let lag_bound = if a > 10.0 && f > 5.0 { 0.35 } else { 0.3 };
             assert!(

@@ -22,8 +22,8 @@ use std::collections::BTreeMap;
 /// [`tracking`](super::tracking) of every job `(spec, sizing, mode)`, results in job order:
 /// bitwise the results of calling `tracking` on each job, for any grouping of the jobs.
 ///
-/// Jobs whose runs have the same step schedule (all jobs on the default 5e-5 s step share
-/// one) are advanced together in lanes — eight at a time with AVX-512, four with AVX2 or the
+/// Jobs whose runs have the same step schedule (all jobs on the default step, `run::DT_MAX`,
+/// share one) are advanced together in lanes — eight at a time with AVX-512, four with AVX2 or the
 /// portable kernel; a remainder too small for a group, and runs the lanes do not cover
 /// (faults), run one by one.
 pub fn tracking_many(jobs: &[(&Spec, &Sizing, Mode)]) -> Vec<Result<Metrics, SimError>> {
@@ -53,7 +53,7 @@ pub fn tracking_many_with(
 ///
 /// Crest-started sines in degrees without a fault go through the lanes: jobs whose
 /// transients end at the same step (every default-step run does: its 0.2 s transient is
-/// 1000 or 1001 coarse steps whatever the frequency) are grouped, sorted by length and
+/// about 2 000 coarse steps of ≈ 1e-4 s whatever the frequency) are grouped, sorted by length and
 /// advanced four or eight at a time; a lane whose run is shorter is read out at its last
 /// step and idles until the longest of its group ends. Other runs (steps, series, rest
 /// starts, faults) and a remainder of fewer than four run one by one.
