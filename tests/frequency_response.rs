@@ -454,8 +454,11 @@ fn warm_and_short_sine_jobs_in_lanes_equal_scalar() {
 /// Why the searches keep the cold 0.2 s run (issue 16, docs/MODEL.md "Transient and warm
 /// start"): a warm start continues the orbit — from its own end at the same frequency, with
 /// no transient, the ±4° run of the prototype at 12 Hz (periodic there) reproduces the
-/// cold run with one period more of transient within 0.1 % and 0.1° (the extra period runs
-/// at the window's step there, at the transient's in the cold run) — but at ±20° the
+/// cold run with one period more of transient within 0.2 % and 0.1° (the extra period runs
+/// at the window's step there, at the transient's in the cold run; measured 0.135 % /
+/// 0.004° at the default 6.67e-5 s step with its 1e-4 s transient, 0.025 % / 0.006° at the
+/// earlier 5e-5 / 2e-4 s, for which the bound was 0.1 %; at ±4° stick–slip moves single
+/// points by 0.1–0.6° from period to period) — but at ±20° the
 /// response at the large-signal bandwidth need not be periodic after the 0.2 s transient: on
 /// a lever-18 mm design of the spread one period more adds more than 2° of lag (measured
 /// 6.0–6.7°; on the spread's designs +0.1…+7.5°, settling over 3–7 periods, the prototype
@@ -492,7 +495,7 @@ fn warm_start_continues_the_orbit_but_the_large_signal_point_is_not_periodic() {
     let (w, l) = (response::point_of(f, &warm), response::point_of(f, &later));
     eprintln!("prototype ±4° 12 Hz: warm {w:?}, cold + 1 period {l:?}");
     assert!(
-        (w.amplitude_ratio / l.amplitude_ratio - 1.0).abs() < 1e-3,
+        (w.amplitude_ratio / l.amplitude_ratio - 1.0).abs() < 2e-3,
         "{w:?} {l:?}"
     );
     assert!(

@@ -265,6 +265,25 @@ pub struct Stored {
 }
 
 impl Plant {
+    /// The same plant advanced with step `dt` (s): the step and the electrics' exact
+    /// zero-order-hold factors, which depend on it (eqs. 3-5..3-7); every other block is the
+    /// same. `spec` is the one this plant was built from.
+    #[must_use]
+    pub fn with_step(&self, spec: &Spec, dt: f64) -> Self {
+        let m = &spec.motor;
+        Self {
+            dt,
+            electrics: Electrics::new(
+                m.resistance_ohm,
+                m.inductance_h,
+                m.torque_constant_nm_per_a,
+                m.back_emf_v_s_per_rad,
+                dt,
+            ),
+            ..*self
+        }
+    }
+
     /// The energy stored in state `s` (J), per active MEHA.
     pub fn stored_energy(&self, s: &State) -> Stored {
         let c = &self.circuit;

@@ -561,17 +561,7 @@ impl<'r> Sim<'r> {
         if period > 0.0 {
             dt = period / (period / dt).ceil();
         }
-        let plant = Plant {
-            dt,
-            electrics: plant::motor::Electrics::new(
-                spec.motor.resistance_ohm,
-                spec.motor.inductance_h,
-                spec.motor.torque_constant_nm_per_a,
-                spec.motor.back_emf_v_s_per_rad,
-                dt,
-            ),
-            ..probe
-        };
+        let plant = probe.with_step(spec, dt);
         if !(dt.is_finite() && dt > 0.0 && t_end / dt <= MAX_STEPS) {
             return Err(bad(
                 "dt_s",
@@ -602,17 +592,7 @@ impl<'r> Sim<'r> {
             let n_tr = (window_start_t / dt_tr).round() as usize;
             n_steps = n_tr + ((t_end - window_start_t) / dt).round() as usize;
             w0 = n_tr;
-            let plant_tr = Plant {
-                dt: dt_tr,
-                electrics: plant::motor::Electrics::new(
-                    spec.motor.resistance_ohm,
-                    spec.motor.inductance_h,
-                    spec.motor.torque_constant_nm_per_a,
-                    spec.motor.back_emf_v_s_per_rad,
-                    dt_tr,
-                ),
-                ..plant
-            };
+            let plant_tr = plant.with_step(spec, dt_tr);
             let rot = ((omega_c * dt_tr).cos(), (omega_c * dt_tr).sin());
             (plant_tr, n_tr, rot)
         } else {
@@ -756,17 +736,7 @@ impl<'r> Sim<'r> {
             } else {
                 self.dt
             };
-            self.plant_tr = Plant {
-                dt: dt_tr,
-                electrics: plant::motor::Electrics::new(
-                    spec.motor.resistance_ohm,
-                    spec.motor.inductance_h,
-                    spec.motor.torque_constant_nm_per_a,
-                    spec.motor.back_emf_v_s_per_rad,
-                    dt_tr,
-                ),
-                ..self.plant
-            };
+            self.plant_tr = self.plant.with_step(spec, dt_tr);
             self.rot_tr = ((omega_c * dt_tr).cos(), (omega_c * dt_tr).sin());
             self.n_tr = n_tr;
             self.w0 = n_tr;
