@@ -303,7 +303,7 @@ def pareto_rows(
     maximize = [d == "max" for _, d in grid.objectives]
     status = np.asarray(designs["status"])
     pos: np.ndarray = np.arange(len(status)) if among is None else np.sort(np.asarray(among, dtype=np.int64))
-    pos = pos[status[pos] == "ok"]
+    pos = np.asarray(pos[status[pos] == "ok"])  # numpy >= 2.4 types a masked index as Any
     if pos.size == 0:
         return pos
     objectives = np.column_stack([np.asarray(designs[n], dtype=np.float64)[pos] for n in names])
