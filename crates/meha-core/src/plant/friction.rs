@@ -62,6 +62,25 @@ pub fn karnopp<R: Real>(
     drive: R,
     dt_m: R,
 ) -> (R, R::Mask, R) {
+    if R::any(!stuck) {
+        karnopp_at(f, f.magnitude_where(v, !stuck), v, stuck, drive, dt_m)
+    } else {
+        karnopp_at(f, v.lit(0.0), v, stuck, drive, dt_m)
+    }
+}
+
+/// [`karnopp`] with the sliding friction magnitude at `v` given, `sliding` =
+/// `f.magnitude_where(v, !stuck)` (eq. 3-51; the step computes it once for the motor, for
+/// its mid-step speed prediction too). Bitwise the same as [`karnopp`].
+#[inline(always)]
+pub fn karnopp_at<R: Real>(
+    f: &Stribeck<R>,
+    sliding_magnitude: R,
+    v: R,
+    stuck: R::Mask,
+    drive: R,
+    dt_m: R,
+) -> (R, R::Mask, R) {
     let zero = v.lit(0.0);
     // Stuck: held while |drive| ≤ F_s (friction = −drive); breakaway with F_s (eq. 3-51 at
     // v = 0).
@@ -81,7 +100,7 @@ pub fn karnopp<R: Real>(
     // step, −F_s there).
     let sliding = !stuck;
     let (v_slide, stop, fr_slide) = if R::any(sliding) {
-        let fr = -f.magnitude_where(v, sliding).copysign(v);
+        let fr = -sliding_magnitude.copysign(v);
         let v1 = v + dt_m * (drive + fr);
         let stop = (v1 * v).le(zero);
         if R::any(stop & sliding) {

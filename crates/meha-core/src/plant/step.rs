@@ -1,7 +1,7 @@
 //! One fixed step of the closed-loop plant: a pure function of (&Plant, &mut State, command).
 //!
-//! Scheme (docs/MODEL.md): controller sample → exact electrical update (zero-order-hold
-//! voltage) → semi-implicit (symplectic) Euler of the two mechanical DOFs with Karnopp
+//! Scheme (docs/MODEL.md): controller sample at the motor speed predicted at mid-step → exact
+//! electrical update (zero-order-hold voltage) → semi-implicit (symplectic) Euler of the two mechanical DOFs with Karnopp
 //! friction, forces from the pressures at the start of the step → pressures from the flows
 //! of the *new* velocities → check valves and accumulator. No allocation, no `dyn`.
 //!
@@ -12,7 +12,7 @@
 
 use super::Plant;
 use super::chambers::channel_drop;
-use super::friction::{Stribeck, karnopp};
+use super::friction::{Stribeck, karnopp, karnopp_at};
 use super::refeed::Accumulator;
 use super::state::{Power, State, StepOut};
 use crate::error::SimError;
@@ -119,29 +119,51 @@ pub fn advance<R: Real>(p: &Plant<R>, s: &mut State<R>, theta_cmd: R) -> (StepOu
     let n_p = s.roles.pistons;
     let damped = s.roles.damped;
 
-    // Controller (Fig. 3-10) and electrics (eqs. 3-5..3-7).
-    let (w_cmd, v_dem, v_sat) = s
-        .ctrl
-        .output(&p.gains, &p.limits, theta_cmd, s.theta, s.omega);
-    let el = p.electrics.step(s.current, v_dem, s.omega, p.current_limit);
-    let saturated = v_sat | el.current_limited;
-    s.ctrl.integrate(
-        &p.gains, &p.limits, theta_cmd, s.theta, s.omega, w_cmd, el.voltage, saturated, dt,
-    );
-
-    // Motor DOF (eqs. 3-8, 3-45..3-50): rotor + gear train + ballscrew + input pistons.
+    // Motor DOF (eqs. 3-8, 3-45..3-50): rotor + gear train + ballscrew + input pistons, its
+    // forces from the state at the start of the step.
     let v_nut = p.screw * s.omega; // eqs. 3-45, 3-47 (lead per radian)
     let q_in = c.area_input * v_nut; // eq. 3-49
     let drop_c = channel_drop(c.channel_r, c.channel_k, q_in);
     let f_nut = c.area_input * (s.p_a - s.p_b + two * drop_c); // eq. 3-50 + channel drops
-    let t_motor = p.electrics.torque_constant * el.mean_current; // eq. 3-6
-    let drive_m = t_motor - p.screw * f_nut; // eqs. 3-46, 3-48
     // Input seals hold their own chambers' pressures (node ± channel drop), docs/MODEL.md.
     let fr_motor = p
         .friction_motor
         .at((s.p_a + drop_c).abs() + (s.p_b - drop_c).abs(), zero);
-    let (omega1, m_stuck, t_fr_in) = karnopp(
+    let fr_sliding = fr_motor.magnitude_where(s.omega, !s.motor_stuck); // eq. 3-51
+
+    // The motor speed predicted at mid-step, what the held voltage acts on (issue 16,
+    // docs/MODEL.md "Integrator and step size"): ω + dt/2 × the acceleration at the start of
+    // the step (eqs. 3-6, 3-46, 3-48, 3-51 with the current, pressures and kinetic friction
+    // there; no extra plant evaluation), at rest while stuck and not past rest (friction
+    // stops a reversal). The speed PI and the back-EMF sampled at the step's start instead
+    // act dt/2 late: 0.55–0.84 % on peak currents at 1e-4 s.
+    let accel =
+        (p.electrics.torque_constant * s.current - p.screw * f_nut - fr_sliding.copysign(s.omega))
+            * p.inv_inertia_motor;
+    let predicted = s.omega + half * dt * accel;
+    let omega_mid = R::select(
+        s.motor_stuck | (predicted * s.omega).lt(zero),
+        zero,
+        predicted,
+    );
+
+    // Controller (Fig. 3-10) and electrics (eqs. 3-5..3-7) at the predicted speed.
+    let (w_cmd, v_dem, v_sat) = s
+        .ctrl
+        .output(&p.gains, &p.limits, theta_cmd, s.theta, omega_mid);
+    let el = p
+        .electrics
+        .step(s.current, v_dem, omega_mid, p.current_limit);
+    let saturated = v_sat | el.current_limited;
+    s.ctrl.integrate(
+        &p.gains, &p.limits, theta_cmd, s.theta, omega_mid, w_cmd, el.voltage, saturated, dt,
+    );
+
+    let t_motor = p.electrics.torque_constant * el.mean_current; // eq. 3-6
+    let drive_m = t_motor - p.screw * f_nut; // eqs. 3-46, 3-48
+    let (omega1, m_stuck, t_fr_in) = karnopp_at(
         &fr_motor,
+        fr_sliding,
         s.omega,
         s.motor_stuck,
         drive_m,

@@ -15,14 +15,14 @@ use crate::sizing::Sizing;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-/// Largest default step (s): the convergence study of docs/MODEL.md. Issue 16, round three
-/// (the Karnopp reversal located inside the step): every metric of the prototype and the
-/// extreme designs within 0.45 % of the dt → 0 limit, 0.33 % on halving, with the transient
-/// at [`TRANSIENT_DT_FACTOR`] × it (≈ 1e-4 s); 6.7e-5 s gives 0.59 % and 1e-4 s 0.65–0.84 %
-/// (peak current of active-active runs: the controller's zero-order hold and the
-/// semi-implicit Euler, no longer the stick–slip events). 5e-5 s before (4e-5 s before
-/// issue 16).
-pub const DT_MAX: f64 = 6.67e-5;
+/// Largest default step (s): the convergence study of docs/MODEL.md. Issue 16, round four
+/// (the speed PI and back-EMF at the motor speed predicted at mid-step, `plant::step`):
+/// every metric of the prototype and the extreme designs within 0.45 % of the dt → 0 limit,
+/// 0.33 % on halving, with the transient at [`TRANSIENT_DT_FACTOR`] × it (8e-5 s). Fixed
+/// steps are not smooth in dt (stick–slip events): 9e-5 s gives 0.51 %, 1.2e-4 s 0.62 %
+/// (minimum pressure of the lever-35/piston-5 design, active-damped). 6.67e-5 s before
+/// (round three), 5e-5 s in round one, 4e-5 s before issue 16.
+pub const DT_MAX: f64 = 1e-4;
 /// Default step as a fraction of the stability limit 2/|λ|max (–): |λ| dt ≤ 0.2.
 pub const DT_SAFETY: f64 = 0.1;
 /// Transient before the scored window of a crest-started sine (s): with 0.1 s the peak
@@ -33,12 +33,14 @@ pub const TRANSIENT_S: f64 = 0.2;
 /// Step of a crest-started sine's transient as a multiple of the window's step (–), when the
 /// step is the default (an explicit `dt_s` is used throughout). The transient only has to
 /// bring the plant onto its periodic orbit (check-valve pump-up, integrators); its states are
-/// handed to the window's finer step. 1.5 × 6.67e-5 s = 1e-4 s: the check valves' pump-up in
-/// the transient sets the mean pressure of the window, and with the reversal located inside
-/// the step a coarser transient pumps more (2e-4 s moves the minimum pressure of the
-/// lever-35/piston-5 design by 0.7–1.4 %). Was 4 × 5e-5 s = 2e-4 s. Convergence and
-/// transient studies: docs/MODEL.md.
-pub const TRANSIENT_DT_FACTOR: f64 = 1.5;
+/// handed to the window's step. The check valves' pump-up in the transient sets the mean
+/// pressure of the window, and it grows with the transient's step: with the 1e-4 s window,
+/// a transient at 1e-4 / 1.2e-4 s moves the minimum pressure of the lever-35/piston-5 design
+/// (active-damped) by 0.58 / 0.63 % from the dt → 0 limit, at 8e-5 s 0.43 %. So since round
+/// four the transient is *finer* than the window: 0.8 × 1e-4 s = 8e-5 s (2 500 + 3 334 steps
+/// at 3 Hz instead of 2 000 + 4 998). Was 1.5 × 6.67e-5 s = 1e-4 s (round three), 4 × 5e-5 s
+/// before. Convergence and transient studies: docs/MODEL.md.
+pub const TRANSIENT_DT_FACTOR: f64 = 0.8;
 /// Transient before the scored window of a rest-started sine (s): the start-up and the
 /// check-valve pump-up take about one period more.
 pub const TRANSIENT_REST_PERIODS: f64 = 2.0;
@@ -575,7 +577,8 @@ impl<'r> Sim<'r> {
         let omega_c = if period > 0.0 { 2.0 * PI / period } else { 0.0 };
         let (rot_c, rot_s) = ((omega_c * dt).cos(), (omega_c * dt).sin());
         // Default step on a crest-started sine: the transient at TRANSIENT_DT_FACTOR × dt
-        // (whole steps in the transient), the window at dt.
+        // (whole steps in the transient; since round four of issue 16 finer than the window,
+        // the name `coarse` kept from when it was coarser), the window at dt.
         let coarse = coarse_transient
             && run.dt_s.or(spec.simulation.dt_s).is_none()
             && run.fault_at_s.is_none()
@@ -585,8 +588,7 @@ impl<'r> Sim<'r> {
                     start: SineStart::Crest,
                     ..
                 }
-            )
-            && TRANSIENT_DT_FACTOR > 1.0;
+            );
         let (plant_tr, n_tr, rot_tr) = if coarse {
             let dt_tr = window_start_t / (window_start_t / (TRANSIENT_DT_FACTOR * dt)).ceil();
             let n_tr = (window_start_t / dt_tr).round() as usize;
