@@ -808,9 +808,9 @@ fn default_step_is_converged() {
 
 /// The issue-16 form of the convergence study (docs/MODEL.md): the default run is within
 /// 0.5 % of the dt → 0 limit on every metric, the limit taken as the run at a tenth of the
-/// default step throughout (≈ 6.7e-6 s since issue 16's round three; at 5e-6 s it was within
-/// 0.031 % of the run at 2.5e-6 s on these designs, and the default run's worst change is
-/// 0.445 % against 6.7e-6 s, 0.459 % against 5e-6 s, so it stands in for the limit to far
+/// default step throughout (1e-5 s since issue 16's round four, which is within 0.034 % of
+/// the run at 2.5e-6 s on every metric of these designs; the default run's worst change is
+/// 0.434 % against 1e-5 s and 0.448 % against 5e-6 s, so it stands in for the limit to far
 /// better than the 0.5 % bound).
 #[test]
 fn default_step_is_within_the_bound_of_the_dt_limit() {
@@ -835,7 +835,8 @@ fn default_step_is_within_the_bound_of_the_dt_limit() {
 }
 
 /// Transient study of issue 6 (docs/MODEL.md): the default run's transient at
-/// `TRANSIENT_DT_FACTOR` × dt changes every metric by < 0.5 % against the same run with the
+/// `TRANSIENT_DT_FACTOR` × dt (coarser than the window until issue 16's round three, finer
+/// since round four: 8e-5 s against 1e-4 s) changes every metric by < 0.5 % against the same run with the
 /// window's step throughout (`simulate_fixed_step`), on the convergence study's designs.
 #[test]
 fn coarse_transient_matches_the_fixed_step_run() {
