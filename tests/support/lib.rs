@@ -34,38 +34,49 @@ pub fn workspace_root() -> std::path::PathBuf {
     std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// The `meha-explore` binary, (re)built once per test process with the test's profile.
+/// The `meha-explore` binary the end-to-end tests run: the release build users run, (re)built
+/// once per test process into the running test's target directory (`target/release/`).
 ///
 /// `CARGO_BIN_EXE_*` only exists inside the package that owns a binary; this root package
-/// uses `meha-explore` as a library, so it asks cargo to build the binary into the same
-/// target directory as the running test (`target/<profile>/`) and returns its path.
+/// uses `meha-explore` as a library, so it asks cargo to build the binary. Always the release
+/// profile, whatever the test's: `cargo build -p meha-explore` resolves features apart from the
+/// root package's test build, so a dev-profile binary was a second compile of meha-core and
+/// meha-explore anyway, and the release binary is the one `.ci/python.sh`
+/// builds next — one compile serves both, and the end-to-end runs go at full speed.
 pub fn meha_explore_bin() -> std::path::PathBuf {
     static BIN: std::sync::OnceLock<std::path::PathBuf> = std::sync::OnceLock::new();
     BIN.get_or_init(|| {
         let exe = std::env::current_exe().expect("test executable path");
-        // target/<profile>/deps/<test> → target/<profile>
-        let dir = exe
+        // target/<profile>/deps/<test> → target/
+        let target = exe
             .parent()
+            .and_then(std::path::Path::parent)
             .and_then(std::path::Path::parent)
             .expect("test executable in target/<profile>/deps")
             .to_owned();
         let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-        let mut cmd = std::process::Command::new(cargo);
-        cmd.args([
-            "build",
-            "--quiet",
-            "-p",
-            "meha-explore",
-            "--bin",
-            "meha-explore",
-        ])
-        .current_dir(workspace_root());
-        if dir.file_name().is_some_and(|n| n == "release") {
-            cmd.arg("--release");
-        }
-        let status = cmd.status().expect("run cargo build for meha-explore");
-        assert!(status.success(), "cargo build -p meha-explore failed");
-        let bin = dir.join(format!("meha-explore{}", std::env::consts::EXE_SUFFIX));
+        let status = std::process::Command::new(cargo)
+            .args([
+                "build",
+                "--quiet",
+                "--locked",
+                "--release",
+                "-p",
+                "meha-explore",
+                "--bin",
+                "meha-explore",
+            ])
+            .env("CARGO_TARGET_DIR", &target)
+            .current_dir(workspace_root())
+            .status()
+            .expect("run cargo build for meha-explore");
+        assert!(
+            status.success(),
+            "cargo build --release -p meha-explore failed"
+        );
+        let bin = target
+            .join("release")
+            .join(format!("meha-explore{}", std::env::consts::EXE_SUFFIX));
         assert!(bin.exists(), "{} not built", bin.display());
         bin
     })
