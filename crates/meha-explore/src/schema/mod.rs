@@ -41,8 +41,8 @@ pub use judging::{
     Constraint, Direction, Objective, bandwidth_criterion, cavitation_criterion, default_objectives,
 };
 pub use search::{
-    Budget, DEFAULT_GENERATIONS, DEFAULT_POPULATION, MAX_EVALUATIONS, MAX_GENERATIONS,
-    MAX_POPULATION, MIN_POPULATION, Method, Search,
+    Budget, DEFAULT_GENERATIONS, DEFAULT_POPULATION, MAX_ETA, MAX_EVALUATIONS, MAX_GENERATIONS,
+    MAX_POPULATION, MIN_POPULATION, Method, Operators, Search,
 };
 pub use settings::{GridSection, OutputConfig};
 pub use source::suggest;

@@ -1,7 +1,9 @@
 //! `[search]`: how the designs of a file are chosen. `method = "grid"` (the default)
 //! enumerates every combination of the variables' values; `method = "nsga2"` searches them
-//! (Deb et al. 2002) with `population`, a budget of `generations` or `evaluations`, and a
-//! `seed`.
+//! (Deb et al. 2002) with `population`, a budget of `generations` or `evaluations`, a
+//! `seed`, and optionally the operators' parameters (`crossover_probability`,
+//! `crossover_eta`, `mutation_probability`, `mutation_eta`; Deb et al. 2002's values when
+//! not given).
 
 use super::source::{Source, hint};
 use crate::error::ConfigError;
@@ -43,8 +45,26 @@ impl Method {
     }
 }
 
+/// Largest distribution index of SBX and polynomial mutation (–): at 10⁶ a child lies
+/// within ≈ 10⁻⁶ of its parent's spread, far past any use (pymoo's default is 15–20).
+pub const MAX_ETA: f64 = 1e6;
+
+/// The operators' parameters a file may set (`None`: the search's default,
+/// [`crate::search::Settings::new`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Operators {
+    /// Probability that a pair of parents is crossed, in `[0, 1]`.
+    pub crossover_probability: Option<f64>,
+    /// SBX distribution index `η_c`, in `[0, MAX_ETA]`.
+    pub crossover_eta: Option<f64>,
+    /// Per-gene mutation probability, in `[0, 1]` (default `1 / variables`).
+    pub mutation_probability: Option<f64>,
+    /// Polynomial-mutation distribution index `η_m`, in `[0, MAX_ETA]`.
+    pub mutation_eta: Option<f64>,
+}
+
 /// The `[search]` section.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Search {
     /// The method.
     pub method: Method,
@@ -56,6 +76,8 @@ pub struct Search {
     pub budget: Budget,
     /// Seed of the search's random numbers: one seed, one result, for any thread count.
     pub seed: u64,
+    /// The operators' parameters given in the file.
+    pub operators: Operators,
     /// Line of `method` (0 when not given).
     pub line: usize,
 }
@@ -67,6 +89,7 @@ impl Default for Search {
             population: DEFAULT_POPULATION,
             budget: Budget::Generations(DEFAULT_GENERATIONS),
             seed: 0,
+            operators: Operators::default(),
             line: 0,
         }
     }
@@ -74,7 +97,17 @@ impl Default for Search {
 
 /// `[search]`.
 pub(crate) fn search(src: &Source<'_>, table: &DeTable<'_>) -> Result<Search, ConfigError> {
-    const KEYS: [&str; 5] = ["method", "population", "generations", "evaluations", "seed"];
+    const KEYS: [&str; 9] = [
+        "method",
+        "population",
+        "generations",
+        "evaluations",
+        "seed",
+        "crossover_probability",
+        "crossover_eta",
+        "mutation_probability",
+        "mutation_eta",
+    ];
     let t = src.table("[search]", table, &KEYS)?;
     let mut s = Search::default();
     if let Some(name) = t.string("method")? {
@@ -134,5 +167,19 @@ pub(crate) fn search(src: &Source<'_>, table: &DeTable<'_>) -> Result<Search, Co
     if let Some(seed) = t.whole("seed", 0, i64::MAX)? {
         s.seed = seed as u64;
     }
+    let within = |key: &str, hi: f64, range: &str| -> Result<Option<f64>, ConfigError> {
+        match t.finite(key, &format!("a number in {range}"))? {
+            Some(x) if (0.0..=hi).contains(&x) => Ok(Some(x)),
+            Some(_) => Err(t.err(key, format!("outside the allowed range {range}"))),
+            None => Ok(None),
+        }
+    };
+    let eta_range = format!("[0, {MAX_ETA:e}]");
+    s.operators = Operators {
+        crossover_probability: within("crossover_probability", 1.0, "[0, 1]")?,
+        crossover_eta: within("crossover_eta", MAX_ETA, &eta_range)?,
+        mutation_probability: within("mutation_probability", 1.0, "[0, 1]")?,
+        mutation_eta: within("mutation_eta", MAX_ETA, &eta_range)?,
+    };
     Ok(s)
 }

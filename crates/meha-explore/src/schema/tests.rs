@@ -322,7 +322,23 @@ fn search_section() {
             population: 48,
             budget: Budget::Evaluations(16000),
             seed: 7,
+            operators: Operators::default(),
             line: 4,
+        }
+    );
+    let s = parse(
+        "[design]\nlead_mm = { min = 0.5, max = 3 }\n[search]\nmethod = \"nsga2\"\n\
+         crossover_eta = 15\ncrossover_probability = 1\nmutation_probability = 0.25\n\
+         mutation_eta = 0\n",
+    )
+    .unwrap();
+    assert_eq!(
+        s.search().operators,
+        Operators {
+            crossover_probability: Some(1.0),
+            crossover_eta: Some(15.0),
+            mutation_probability: Some(0.25),
+            mutation_eta: Some(0.0),
         }
     );
     let s = parse("[design]\nlead_mm = [1, 2]\n[search]\nmethod = \"nsga2\"\ngenerations = 3\n")
@@ -377,6 +393,30 @@ fn search_section() {
             &["[search] seed = -1", "[0, 9223372036854775807]"],
         ),
         (&with("seed = \"x\"\n"), &["found a string"]),
+        (
+            &with("crossover_eta = 1e7\n"),
+            &["g.toml:5: [search] crossover_eta = 1e7", "[0, 1e6]"],
+        ),
+        (
+            &with("mutation_eta = -1\n"),
+            &["g.toml:5: [search] mutation_eta = -1", "[0, 1e6]"],
+        ),
+        (
+            &with("crossover_probability = 1.5\n"),
+            &["g.toml:5: [search] crossover_probability = 1.5", "[0, 1]"],
+        ),
+        (
+            &with("mutation_probability = nan\n"),
+            &["[search] mutation_probability", "finite"],
+        ),
+        (
+            &with("crossover_eta = \"x\"\n"),
+            &["expected a number in [0, 1e6], found a string"],
+        ),
+        (
+            "[search]\nmethod = \"grid\"\ncrossover_eta = 15\n",
+            &["[search] crossover_eta", "applies to a search only"],
+        ),
         (
             "[search]\nmethod = \"nsga2\"\n",
             &[

@@ -108,7 +108,15 @@ pub fn settings(schema: &Schema, overrides: Overrides) -> Result<Settings, Explo
     if i64::try_from(seed).is_err() {
         return Err(bad(format!("seed = {seed}: outside [0, 2^63 - 1]")));
     }
-    Ok(Settings::new(population as usize, budget, seed))
+    let mut settings = Settings::new(population as usize, budget, seed);
+    let o = s.operators;
+    settings.crossover_probability = o
+        .crossover_probability
+        .unwrap_or(settings.crossover_probability);
+    settings.crossover_eta = o.crossover_eta.unwrap_or(settings.crossover_eta);
+    settings.mutation_probability = o.mutation_probability.or(settings.mutation_probability);
+    settings.mutation_eta = o.mutation_eta.unwrap_or(settings.mutation_eta);
+    Ok(settings)
 }
 
 /// A search error on a schema the file format has already checked (a bug if it happens):
@@ -227,5 +235,36 @@ mod tests {
             let e = settings(&s, o).unwrap_err().to_string();
             assert!(e.contains(want), "{e}");
         }
+    }
+
+    #[test]
+    fn the_files_operator_settings_reach_the_search_and_the_rest_keep_their_defaults() {
+        let file = |extra: &str| {
+            Schema::parse(
+                &format!("[search]\nmethod = \"nsga2\"\n{extra}[design]\nlead_mm = [1, 2]\n"),
+                Path::new("p.toml"),
+            )
+            .unwrap()
+        };
+        let default = settings(&file(""), Overrides::default()).unwrap();
+        let d = Settings::new(default.population, default.budget, default.seed);
+        assert_eq!(default, d);
+        let st = settings(
+            &file("crossover_eta = 15\nmutation_probability = 0.5\n"),
+            Overrides::default(),
+        )
+        .unwrap();
+        assert_eq!(st.crossover_eta, 15.0);
+        assert_eq!(st.mutation_probability, Some(0.5));
+        assert_eq!(st.crossover_probability, d.crossover_probability);
+        assert_eq!(st.mutation_eta, d.mutation_eta);
+        let st = settings(
+            &file("crossover_probability = 0.5\nmutation_eta = 5\n"),
+            Overrides::default(),
+        )
+        .unwrap();
+        assert_eq!((st.crossover_probability, st.mutation_eta), (0.5, 5.0));
+        assert_eq!(st.crossover_eta, d.crossover_eta);
+        assert_eq!(st.mutation_probability, None);
     }
 }
