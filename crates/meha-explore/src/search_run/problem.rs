@@ -254,17 +254,22 @@ mod tests {
             Overrides::default(),
         )
         .unwrap();
-        assert_eq!(st.crossover_eta, 15.0);
-        assert_eq!(st.mutation_probability, Some(0.5));
-        assert_eq!(st.crossover_probability, d.crossover_probability);
-        assert_eq!(st.mutation_eta, d.mutation_eta);
+        let want = Settings {
+            crossover_eta: 15.0,
+            mutation_probability: Some(0.5),
+            ..d.clone()
+        };
+        assert_eq!(st, want);
         let st = settings(
             &file("crossover_probability = 0.5\nmutation_eta = 5\n"),
             Overrides::default(),
         )
         .unwrap();
-        assert_eq!((st.crossover_probability, st.mutation_eta), (0.5, 5.0));
-        assert_eq!(st.crossover_eta, d.crossover_eta);
-        assert_eq!(st.mutation_probability, None);
+        let want = Settings {
+            crossover_probability: 0.5,
+            mutation_eta: 5.0,
+            ..d
+        };
+        assert_eq!(st, want);
     }
 }
