@@ -136,3 +136,60 @@ fn tracking_score_is_continuous_in_the_lever() {
         }
     }
 }
+
+/// Issue 16: the explorer's `tracking_with_bandwidths` takes the linear bandwidth of an
+/// `auto`-tuned job from the gain rule's own decomposition; the rows are bitwise those of
+/// `tracking_many` + `add_bandwidths` (which rebuild the plant), for auto gains, explicit
+/// gains with a position integrator (the closed-loop path) and a design at an operating
+/// temperature (the rule's plant is then the nominal one: nothing is shared), nonlinear
+/// bandwidths off (all) and on (the prototype).
+#[test]
+fn the_shared_linear_bandwidth_is_bitwise_the_rebuilt_one() {
+    use meha_core::scenario::response::{add_bandwidths, tracking_with_bandwidths};
+    let mut specs = vec![
+        Spec::prototype(),
+        design(0.5, 3.0, 6.0, 28.0),
+        design(2.0, 1.5, 8.0, 35.0),
+    ];
+    let mut explicit = Spec::prototype();
+    explicit.controller.kp_position_per_s = Some(80.0);
+    explicit.controller.ki_position_per_s2 = Some(40.0);
+    explicit.controller.kp_speed_v_s_per_rad = Some(0.04);
+    explicit.controller.ki_speed_v_per_rad = Some(6.0);
+    specs.push(explicit);
+    let mut warm = Spec::prototype();
+    warm.fluid.temperature_c = Some(60.0);
+    specs.push(warm);
+    let sized: Vec<(Spec, Sizing)> = specs
+        .into_iter()
+        .map(|s| {
+            let z = meha_core::size(&s).unwrap();
+            (s, z)
+        })
+        .collect();
+    let jobs: Vec<(&Spec, &Sizing, Mode)> = sized
+        .iter()
+        .flat_map(|(s, z)| [Mode::ActiveActive, Mode::ActiveDamped].map(|m| (s, z, m)))
+        .collect();
+    // The nonlinear searches on the prototype only (their runs dominate a debug build).
+    for (nonlinear, jobs) in [(false, &jobs[..]), (true, &jobs[..2])] {
+        let shared = tracking_with_bandwidths(jobs, nonlinear);
+        let mut rebuilt = tracking_many(jobs);
+        add_bandwidths(jobs, &mut rebuilt, nonlinear);
+        for (a, b) in shared.iter().zip(&rebuilt) {
+            let (a, b) = (a.as_ref().unwrap(), b.as_ref().unwrap());
+            assert!(a.bandwidth_linear_hz.is_some_and(|f| f > 1.0), "{a:?}");
+            assert_eq!(
+                serde_json::to_string(a).unwrap(),
+                serde_json::to_string(b).unwrap()
+            );
+            for (x, y) in [
+                (a.bandwidth_linear_hz, b.bandwidth_linear_hz),
+                (a.bandwidth_small_signal_hz, b.bandwidth_small_signal_hz),
+                (a.bandwidth_large_signal_hz, b.bandwidth_large_signal_hz),
+            ] {
+                assert_eq!(x.map(f64::to_bits), y.map(f64::to_bits));
+            }
+        }
+    }
+}

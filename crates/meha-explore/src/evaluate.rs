@@ -37,8 +37,8 @@ use crate::perturb::Perturbation;
 use crate::rest_start::rest_peak_pressure;
 use crate::schema::{Constraint, Direction, Schema};
 use meha_core::params::Mode;
-use meha_core::scenario::response::add_bandwidths;
-use meha_core::scenario::{Metrics, tracking, tracking_many};
+use meha_core::scenario::response::{add_bandwidths, tracking_with_bandwidths};
+use meha_core::scenario::{Metrics, tracking};
 use meha_core::sizing::{Bound, Sizing, size_unchecked};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
@@ -264,8 +264,9 @@ impl<'s> Evaluator<'s> {
             .collect();
         let nonlinear = self.schema.base().simulation.bandwidth;
         let results = catch_unwind(AssertUnwindSafe(|| {
-            let mut tracked = tracking_many(&jobs);
-            add_bandwidths(&jobs, &mut tracked, nonlinear);
+            // tracking_many + add_bandwidths, the linear bandwidth from the gain rule's own
+            // decomposition (bitwise the same rows as one_by_one's).
+            let tracked = tracking_with_bandwidths(&jobs, nonlinear);
             let rest: Vec<_> = if layout.rest() {
                 jobs.iter()
                     .map(|&(spec, sizing, m)| rest_peak_pressure(spec, sizing, m))

@@ -20,7 +20,7 @@ use super::{Partner, Plant};
 use nalgebra::{Complex, SMatrix, SVector};
 
 mod transfer;
-pub use transfer::{HessenbergTransfer, Transfer};
+pub use transfer::{HessenbergTransfer, MAX_COUPLING, Transfer};
 
 /// Number of states (–).
 pub const STATES: usize = 8;
@@ -174,6 +174,60 @@ impl Linear {
     }
 }
 
+/// The closed-loop deflection response δ/δ_cmd (–) of one design, mode and set of gains,
+/// evaluated on the imaginary axis in the form that shares the most work (docs/MODEL.md,
+/// *Linear model*).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum DeflectionLoop {
+    /// A proportional position loop (K_i,pos = 0): δ/δ_cmd = K G_δ/(1 + K G) from the open
+    /// loop at unit position gain, `open` = (G, G_δ) — the transfer the `auto` rule decomposes
+    /// ([`super::tuning::auto_rule`]), so the rule's gains and this response share one Schur
+    /// form. Exact: the closed loop is A_ol − K b₁ e_θᵀ with input K b₁ (b₁ the input at
+    /// unit gain; the position gain enters nowhere else).
+    Proportional {
+        /// The open loop at K_p,pos = 1, outputs θ/e and δ/e ([`Linear::open_loop`]).
+        open: Transfer<2>,
+        /// K_p,pos (1/s).
+        kp: f64,
+    },
+    /// With a position integrator: the closed loop itself ([`Linear::closed_loop`]).
+    Closed(Transfer<1>),
+}
+
+impl DeflectionLoop {
+    /// δ/δ_cmd of `p` (its gains) in the mode of `partner`.
+    pub fn new(p: &Plant, partner: Partner) -> Self {
+        let g = p.gains;
+        if g.ki_position == 0.0 {
+            let unit = Plant {
+                gains: super::Gains {
+                    kp_position: 1.0,
+                    ..g
+                },
+                ..*p
+            };
+            Self::Proportional {
+                open: Linear::new(&unit, partner).open_loop(),
+                kp: g.kp_position,
+            }
+        } else {
+            Self::Closed(Linear::new(p, partner).closed_loop())
+        }
+    }
+
+    /// δ/δ_cmd at ω (rad/s).
+    #[inline]
+    pub fn eval(&self, w: f64) -> Complex<f64> {
+        match self {
+            Self::Proportional { open, kp } => {
+                let [g, gd] = open.eval(w);
+                gd * *kp / (g * *kp + 1.0)
+            }
+            Self::Closed(t) => t.eval(w)[0],
+        }
+    }
+}
+
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
@@ -284,6 +338,7 @@ pub(crate) mod tests {
         const TOL_LU: f64 = 2e-9;
         const TOL_H: f64 = 1e-7;
         let (mut worst_lu, mut worst_h) = (0.0_f64, 0.0_f64);
+        let (mut sections, mut transfers) = (0_usize, 0_usize);
         for (spec, sizing) in random_designs(60, 16) {
             for mode in Mode::ALL {
                 let partner = Partner::of(mode);
@@ -299,7 +354,10 @@ pub(crate) mod tests {
                     let n = lin.dynamic_states();
                     let ol = lin.open_loop();
                     let cl = lin.closed_loop();
+                    let dl = DeflectionLoop::new(&p, partner);
                     assert!(ol.is_schur() && cl.is_schur());
+                    sections += usize::from(ol.is_sections()) + usize::from(cl.is_sections());
+                    transfers += 2;
                     let mut a_ol = lin.a;
                     for i in 0..STATES {
                         a_ol[(i, THETA)] += lin.b[i];
@@ -318,8 +376,9 @@ pub(crate) mod tests {
                             ws.push(l.im);
                         }
                     });
-                    // (fast, Hessenberg, dense LU) of G = θ/e, G_δ = δ/e and δ/δ_cmd.
-                    let mut vals = [const { Vec::new() }; 3];
+                    // (fast, Hessenberg, dense LU) of G = θ/e, G_δ = δ/e and δ/δ_cmd, and
+                    // δ/δ_cmd as the linear bandwidth reads it (`DeflectionLoop`).
+                    let mut vals = [const { Vec::new() }; 4];
                     for &w in &ws {
                         // Dense complex LU with partial pivoting of (jωI − A) x = b.
                         let lu = |a: &Matrix| {
@@ -337,9 +396,14 @@ pub(crate) mod tests {
                             xo[THETA],
                             xo[DELTA] * lin.theta_per_delta,
                             xc[DELTA] * lin.theta_per_delta,
+                            xc[DELTA] * lin.theta_per_delta,
                         ];
-                        let got = ol.eval(w).into_iter().chain(cl.eval(w));
-                        let hess = ol_ref.eval(w).into_iter().chain(cl_ref.eval(w));
+                        let got = ol.eval(w).into_iter().chain(cl.eval(w)).chain([dl.eval(w)]);
+                        let hess = ol_ref
+                            .eval(w)
+                            .into_iter()
+                            .chain(cl_ref.eval(w))
+                            .chain(cl_ref.eval(w));
                         for (k, ((a, h), d)) in got.zip(hess).zip(dense).enumerate() {
                             vals[k].push((a, h, d));
                         }
@@ -360,7 +424,8 @@ pub(crate) mod tests {
             }
         }
         eprintln!(
-            "worst difference: {worst_lu:.2e} to the dense LU, {worst_h:.2e} to the Hessenberg path"
+            "worst difference: {worst_lu:.2e} to the dense LU, {worst_h:.2e} to the Hessenberg path; \
+             {sections} of {transfers} transfers in sections"
         );
     }
 }

@@ -4,7 +4,7 @@
 //! and the closed-loop output peak |δ/δ_cmd| ≤ 1.3. Every step is a continuous function of
 //! the design: no candidate list, no switching.
 
-use super::linear::{Linear, Transfer};
+use super::linear::{DeflectionLoop, Linear, Transfer};
 use super::{Gains, Partner, Plant};
 use nalgebra::Complex;
 
@@ -428,6 +428,13 @@ pub fn margins(t: &Transfer<2>) -> Margins {
 /// 0.1 K_m) and K_i,ω = K_i R/K_t — then K_p,pos = [`largest_position_gain`] of the
 /// linearised loop with that speed loop; K_i,pos = 0.
 pub fn auto_gains(p: &Plant, partner: Partner) -> Gains {
+    auto_rule(p, partner).0
+}
+
+/// [`auto_gains`] and the closed-loop deflection response at those gains, from the open loop
+/// the rule decomposed ([`DeflectionLoop::Proportional`]): bitwise the
+/// [`DeflectionLoop::new`] of `p` with the returned gains.
+pub fn auto_rule(p: &Plant, partner: Partner) -> (Gains, DeflectionLoop) {
     let e = &p.electrics;
     let (r, kt, ke) = (e.resistance, e.torque_constant, e.back_emf);
     let ti = TwoInertia::of(p, partner);
@@ -457,12 +464,16 @@ pub fn auto_gains(p: &Plant, partner: Partner) -> Gains {
             n += 1;
         }
     });
-    Gains {
-        kp_position: largest_position_gain(&open, &poles[..n], PEAK_BAND * ti.speed_loop_radius()),
-        ki_position: 0.0,
-        kp_speed,
-        ki_speed,
-    }
+    let kp = largest_position_gain(&open, &poles[..n], PEAK_BAND * ti.speed_loop_radius());
+    (
+        Gains {
+            kp_position: kp,
+            ki_position: 0.0,
+            kp_speed,
+            ki_speed,
+        },
+        DeflectionLoop::Proportional { open, kp },
+    )
 }
 
 #[cfg(test)]

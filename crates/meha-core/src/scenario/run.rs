@@ -8,6 +8,7 @@ use super::trace::{Energy, Trace};
 use crate::error::{ParamError, SimError};
 use crate::lanes::{Pack, Real};
 use crate::params::{GainRule, Mode, Spec};
+use crate::plant::linear::DeflectionLoop;
 use crate::plant::{
     self, Gains, INCREMENTS_PER_REV, Partner, Plant, State, StepOut, Stored, stability,
 };
@@ -119,8 +120,27 @@ pub fn resolve_gains(
     mode: Mode,
     choice: Option<&GainsChoice>,
 ) -> Result<Gains, SimError> {
+    resolve_gains_sharing(spec, sizing, mode, choice).map(|(g, _)| g)
+}
+
+/// [`resolve_gains`], and when the `auto` rule chose them on this very plant (no operating
+/// temperature) the closed-loop deflection response it leaves behind, bitwise
+/// [`plant::linear::DeflectionLoop::new`] of the design's plant with those gains: the linear
+/// bandwidth then needs no second plant and no second decomposition.
+pub fn resolve_gains_sharing(
+    spec: &Spec,
+    sizing: &Sizing,
+    mode: Mode,
+    choice: Option<&GainsChoice>,
+) -> Result<(Gains, Option<DeflectionLoop>), SimError> {
     let c = &spec.controller;
-    let auto = || auto_gains(spec, sizing, mode);
+    let mut shared = None;
+    let mut auto = || {
+        auto_rule(spec, sizing, mode).map(|(g, l)| {
+            shared = l;
+            g
+        })
+    };
     let g = match choice {
         Some(GainsChoice::Auto) => auto()?,
         Some(GainsChoice::Explicit(g)) => *g,
@@ -164,7 +184,7 @@ pub fn resolve_gains(
             }));
         }
     }
-    Ok(g)
+    Ok((g, shared))
 }
 
 /// The `auto` gain rule ([`plant::tuning::auto_gains`], docs/MODEL.md) for the design
@@ -177,6 +197,17 @@ pub fn resolve_gains(
 /// fluid state (the `[fluid]` values without a temperature), as a controller tuned once
 /// would; the supply voltage does not enter the linear model.
 pub fn auto_gains(spec: &Spec, sizing: &Sizing, mode: Mode) -> Result<Gains, SimError> {
+    auto_rule(spec, sizing, mode).map(|(g, _)| g)
+}
+
+/// [`auto_gains`] and, without an operating temperature (then the rule's plant is the
+/// design's), the rule's closed-loop deflection response at those gains
+/// ([`plant::tuning::auto_rule`]).
+fn auto_rule(
+    spec: &Spec,
+    sizing: &Sizing,
+    mode: Mode,
+) -> Result<(Gains, Option<DeflectionLoop>), SimError> {
     if spec.fluid.temperature_c.is_some() {
         let mut nominal = spec.clone();
         nominal.fluid.temperature_c = None;
@@ -188,16 +219,19 @@ pub fn auto_gains(spec: &Spec, sizing: &Sizing, mode: Mode) -> Result<Gains, Sim
             DT_MAX,
             AUTO_LEVER_RANGE,
         )?;
-        return Ok(plant::tuning::auto_gains(&plant, Partner::of(mode)));
+        return Ok((plant::tuning::auto_gains(&plant, Partner::of(mode)), None));
     }
     let plant = Plant::new(spec, sizing, Gains::default(), DT_MAX, AUTO_LEVER_RANGE)?;
-    Ok(plant::tuning::auto_gains(&plant, Partner::of(mode)))
+    let (g, l) = plant::tuning::auto_rule(&plant, Partner::of(mode));
+    Ok((g, Some(l)))
 }
 
 /// Lever range of the plant the `auto` rule linearises (rad): the rule reads the fitted
 /// lever only at neutral (exact to < 1e-5, docs/MODEL.md); one fixed range makes the gains
-/// independent of the scenario.
-const AUTO_LEVER_RANGE: f64 = 0.5;
+/// independent of the scenario. The linear bandwidth's plant
+/// ([`super::response::linear_loop`]) uses the same range, so the two share the rule's
+/// decomposition.
+pub(crate) const AUTO_LEVER_RANGE: f64 = 0.5;
 
 /// Online metric accumulators of the scored window, for one run (`f64`) or for lanes of
 /// runs (`scenario::batch`): both add their samples with [`Acc::sample`].
@@ -441,6 +475,17 @@ impl<'r> Sim<'r> {
         coarse_transient: bool,
     ) -> Result<Self, SimError> {
         let gains = resolve_gains(spec, sizing, run.mode, run.gains.as_ref())?;
+        Self::with_gains(spec, sizing, run, coarse_transient, gains)
+    }
+
+    /// [`Sim::new`] with the gains already resolved (`resolve_gains` of `run.gains`).
+    pub(super) fn with_gains(
+        spec: &Spec,
+        sizing: &Sizing,
+        run: &'r Run,
+        coarse_transient: bool,
+        gains: Gains,
+    ) -> Result<Self, SimError> {
         let partner = Partner::of(run.mode);
         if run.fault_at_s.is_some() && run.mode != Mode::ActiveActive {
             return Err(SimError::Param(ParamError::Inconsistent {

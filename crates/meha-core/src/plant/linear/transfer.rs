@@ -11,12 +11,22 @@
 //!   eigenvector basis and no residue is formed: near-double poles (the speed-loop placement
 //!   puts two pole pairs on one circle) cost no accuracy. The diagonal blocks of T are the
 //!   poles ([`Transfer::for_each_pole`]).
+//!   Then (issue 16, round three) T is block-diagonalised by the Sylvester equations between
+//!   its diagonal blocks (Bavely–Stewart), so each evaluation is a sum of ≈ 4 first- and
+//!   second-order sections with one division each (≈ 140 instructions for both outputs of
+//!   the open loop instead of ≈ 650); where a coupling exceeds [`MAX_COUPLING`] (two poles too
+//!   close, 0.5 % of the transfers) or two blocks share a pole (an 8-state open loop has two
+//!   integrators) the back-substitution through T is kept.
 //! * [`HessenbergTransfer`]: the evaluation before issue 16 (Hessenberg form of A, one
 //!   Gaussian elimination per frequency), kept as the reference the fast path is tested against
 //!   and as its fallback should the Schur iteration not converge.
 
 use super::{Matrix, STATES, Vector};
 use nalgebra::{Complex, SMatrix};
+
+mod sections;
+pub use sections::MAX_COUPLING;
+use sections::Sections;
 
 /// Iterations the Schur decomposition may take before the Hessenberg path takes over (–);
 /// a 7×7 or 8×8 matrix converges in ≈ 10–20.
@@ -32,6 +42,7 @@ pub struct Transfer<const K: usize> {
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[allow(clippy::large_enum_variant)] // on the stack either way; boxing would allocate
 enum Form<const K: usize> {
+    Sections(Sections<K>),
     Schur(SchurTransfer<K>),
     Hessenberg(HessenbergTransfer<K>, [Complex<f64>; STATES]),
 }
@@ -44,7 +55,10 @@ impl<const K: usize> Transfer<K> {
             "a transfer uses 7 or 8 states"
         );
         let form = if let Some(s) = SchurTransfer::new(a, b, &c, n) {
-            Form::Schur(s)
+            match Sections::of(&s) {
+                Some(d) => Form::Sections(d),
+                None => Form::Schur(s),
+            }
         } else {
             let mut poles = [Complex::new(f64::NAN, 0.0); STATES];
             if n == STATES {
@@ -65,6 +79,7 @@ impl<const K: usize> Transfer<K> {
     #[inline]
     pub fn eval(&self, w: f64) -> [Complex<f64>; K] {
         match &self.form {
+            Form::Sections(d) => d.eval(w),
             Form::Schur(s) => s.eval(w),
             Form::Hessenberg(h, _) => h.eval(w),
         }
@@ -74,14 +89,23 @@ impl<const K: usize> Transfer<K> {
     /// blocks of the Schur form (a complex pair as λ and its conjugate).
     pub fn for_each_pole(&self, mut f: impl FnMut(Complex<f64>)) {
         match &self.form {
+            Form::Sections(d) => d.for_each_pole(f),
             Form::Schur(s) => s.for_each_pole(f),
             Form::Hessenberg(h, poles) => poles[..h.n].iter().for_each(|l| f(*l)),
         }
     }
 
-    /// Whether the fast (Schur) path is in use; false only if its iteration did not converge.
+    /// Whether the Schur form is in use (block-diagonalised or not); false only if its
+    /// iteration did not converge.
     pub fn is_schur(&self) -> bool {
-        matches!(self.form, Form::Schur(_))
+        matches!(self.form, Form::Schur(_) | Form::Sections(_))
+    }
+
+    /// Whether the Schur form was block-diagonalised into first- and second-order sections
+    /// (false: the coupling between two blocks was too ill-conditioned, [`MAX_COUPLING`], and
+    /// the transfer is evaluated by back-substitution through the Schur form).
+    pub fn is_sections(&self) -> bool {
+        matches!(self.form, Form::Sections(_))
     }
 }
 
@@ -248,23 +272,8 @@ impl<const K: usize> SchurTransfer<K> {
     }
 
     fn for_each_pole(&self, mut f: impl FnMut(Complex<f64>)) {
-        for &(_, rows, [p, q, r, s]) in self.blocks[..self.n_blocks].iter().rev() {
-            if rows == 2 {
-                // Eigenvalues of [[p, q], [r, s]]: (p + s)/2 ± √(((p − s)/2)² + q r).
-                let mean = 0.5 * (p + s);
-                let h = 0.5 * (p - s);
-                let disc = h * h + q * r;
-                if disc < 0.0 {
-                    let im = (-disc).sqrt();
-                    f(Complex::new(mean, im));
-                    f(Complex::new(mean, -im));
-                } else {
-                    f(Complex::new(mean + disc.sqrt(), 0.0));
-                    f(Complex::new(mean - disc.sqrt(), 0.0));
-                }
-            } else {
-                f(Complex::new(p, 0.0));
-            }
+        for &(_, rows, e) in self.blocks[..self.n_blocks].iter().rev() {
+            block_poles(rows, e, &mut f);
         }
     }
 
@@ -327,6 +336,27 @@ impl<const K: usize> SchurTransfer<K> {
             }
             Complex::new(r, m)
         })
+    }
+}
+
+/// The poles of a diagonal block of a real Schur form (a 2×2 block's pair as λ and its
+/// conjugate, or its two real eigenvalues).
+fn block_poles(rows: usize, [p, q, r, s]: [f64; 4], f: &mut impl FnMut(Complex<f64>)) {
+    if rows == 2 {
+        // Eigenvalues of [[p, q], [r, s]]: (p + s)/2 ± √(((p − s)/2)² + q r).
+        let mean = 0.5 * (p + s);
+        let h = 0.5 * (p - s);
+        let disc = h * h + q * r;
+        if disc < 0.0 {
+            let im = (-disc).sqrt();
+            f(Complex::new(mean, im));
+            f(Complex::new(mean, -im));
+        } else {
+            f(Complex::new(mean + disc.sqrt(), 0.0));
+            f(Complex::new(mean - disc.sqrt(), 0.0));
+        }
+    } else {
+        f(Complex::new(p, 0.0));
     }
 }
 

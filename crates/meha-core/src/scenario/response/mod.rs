@@ -15,9 +15,10 @@ use super::metrics::Metrics;
 use super::run::{GainsChoice, Run};
 use crate::error::SimError;
 use crate::params::{Mode, Spec};
-use crate::plant::linear::{Linear, Transfer};
+use crate::plant::linear::{DeflectionLoop, Linear, Transfer};
 use crate::plant::{Gains, Partner, Plant};
 use crate::sizing::Sizing;
+use nalgebra::Complex;
 use serde::Serialize;
 use std::f64::consts::{FRAC_1_SQRT_2, PI};
 
@@ -104,6 +105,47 @@ impl ResponsePoint {
     }
 }
 
+/// A closed-loop deflection response δ/δ_cmd (–) on the imaginary axis: what
+/// [`linear_point`], [`linear_response`] and [`linear_bandwidth`] read.
+pub trait Deflection {
+    /// δ/δ_cmd at ω (rad/s).
+    fn deflection(&self, w: f64) -> Complex<f64>;
+}
+
+impl Deflection for Transfer<1> {
+    #[inline]
+    fn deflection(&self, w: f64) -> Complex<f64> {
+        self.eval(w)[0]
+    }
+}
+
+impl Deflection for DeflectionLoop {
+    #[inline]
+    fn deflection(&self, w: f64) -> Complex<f64> {
+        self.eval(w)
+    }
+}
+
+/// The closed-loop deflection response of `spec`/`sizing` in `mode` with `gains`, as the
+/// linear bandwidth reads it ([`DeflectionLoop`]; for the `auto` gains bitwise the response
+/// the rule leaves behind, so the explorer takes it from the tracking run's preparation,
+/// [`tracking_with_bandwidths`]).
+pub fn linear_loop(
+    spec: &Spec,
+    sizing: &Sizing,
+    mode: Mode,
+    gains: Gains,
+) -> Result<DeflectionLoop, SimError> {
+    let plant = Plant::new(
+        spec,
+        sizing,
+        gains,
+        super::run::DT_MAX,
+        super::run::AUTO_LEVER_RANGE,
+    )?;
+    Ok(DeflectionLoop::new(&plant, Partner::of(mode)))
+}
+
 /// The linearised closed loop of `spec`/`sizing` in `mode` with `gains`.
 pub fn linear_model(
     spec: &Spec,
@@ -116,8 +158,12 @@ pub fn linear_model(
 }
 
 /// The linear closed-loop response at `frequency_hz` of the deflection transfer `t`.
-pub fn linear_point(t: &Transfer<1>, frequency_hz: f64, near_lag_deg: f64) -> ResponsePoint {
-    let [h] = t.eval(2.0 * PI * frequency_hz);
+pub fn linear_point<T: Deflection + ?Sized>(
+    t: &T,
+    frequency_hz: f64,
+    near_lag_deg: f64,
+) -> ResponsePoint {
+    let h = t.deflection(2.0 * PI * frequency_hz);
     let mut lag = -h.arg().to_degrees();
     lag += 360.0 * ((near_lag_deg - lag) / 360.0).round();
     ResponsePoint {
@@ -129,7 +175,10 @@ pub fn linear_point(t: &Transfer<1>, frequency_hz: f64, near_lag_deg: f64) -> Re
 
 /// The linear response at each of `frequencies_hz` (ascending), the lag unwrapped along
 /// them from the first (taken in (−180°, 180°]).
-pub fn linear_response(t: &Transfer<1>, frequencies_hz: &[f64]) -> Vec<ResponsePoint> {
+pub fn linear_response<T: Deflection + ?Sized>(
+    t: &T,
+    frequencies_hz: &[f64],
+) -> Vec<ResponsePoint> {
     let mut near = 0.0;
     frequencies_hz
         .iter()
@@ -146,7 +195,7 @@ pub fn linear_response(t: &Transfer<1>, frequencies_hz: &[f64]) -> Vec<ResponseP
 /// failure of each condition, refined by regula falsi (Illinois) in log f to 1e-9 relative.
 /// A condition that fails at the start reports 0; one that never fails up to
 /// [`LINEAR_END_HZ`] reports that frequency.
-pub fn linear_bandwidth(t: &Transfer<1>) -> LinearBandwidth {
+pub fn linear_bandwidth<T: Deflection + ?Sized>(t: &T) -> LinearBandwidth {
     let ratio = 10f64.powf(1.0 / 10.0);
     let first = linear_point(t, LINEAR_START_HZ, 0.0);
     let gain = |p: &ResponsePoint| (p.amplitude_ratio / GAIN_LIMIT).ln();
@@ -279,13 +328,25 @@ pub struct BandwidthJob<'a> {
 /// [`LARGE_PER_SMALL`] × the design's small-signal bandwidth. Errors: the plant cannot be built, a sine run
 /// failed (divergence, step limit).
 pub fn bandwidths_many(jobs: &[BandwidthJob<'_>]) -> Vec<Result<Bandwidths, SimError>> {
+    bandwidths_many_known(jobs, &[])
+}
+
+/// [`bandwidths_many`], with `known[i]` job i's linear bandwidth where it was already
+/// computed ([`tracking_with_bandwidths`]: from the `auto` rule's decomposition, bitwise what
+/// [`linear_loop`] gives).
+fn bandwidths_many_known(
+    jobs: &[BandwidthJob<'_>],
+    known: &[Option<LinearBandwidth>],
+) -> Vec<Result<Bandwidths, SimError>> {
     let mut out: Vec<Result<Bandwidths, SimError>> = Vec::with_capacity(jobs.len());
     let mut searches: Vec<SearchJob<'_>> = Vec::new();
     let mut slot: Vec<Option<usize>> = Vec::with_capacity(jobs.len());
-    for j in jobs {
+    for (i, j) in jobs.iter().enumerate() {
         let prepared = (|| {
-            let lin = linear_model(j.spec, j.sizing, j.mode, j.gains)?;
-            let linear = linear_bandwidth(&lin.closed_loop());
+            let linear = match known.get(i).copied().flatten() {
+                Some(l) => l,
+                None => linear_bandwidth(&linear_loop(j.spec, j.sizing, j.mode, j.gains)?),
+            };
             let b = Bandwidths {
                 gains: j.gains,
                 linear,
@@ -384,7 +445,54 @@ pub fn add_bandwidths(
     results: &mut [Result<Metrics, SimError>],
     nonlinear: bool,
 ) {
+    add_bandwidths_known(jobs, results, &[], nonlinear);
+}
+
+/// The explorer's standard runs with their bandwidths: bitwise [`super::tracking_many`] then
+/// [`add_bandwidths`], but the linear bandwidth of a job whose gains the `auto` rule chose
+/// comes from the rule's own decomposition of the open loop (no second plant, no second
+/// Schur form; docs/MODEL.md, *Linear model*).
+pub fn tracking_with_bandwidths(
+    jobs: &[(&Spec, &Sizing, Mode)],
+    nonlinear: bool,
+) -> Vec<Result<Metrics, SimError>> {
+    let runs: Vec<Run> = jobs
+        .iter()
+        .map(|(spec, _, mode)| super::tracking_run(spec, *mode))
+        .collect();
+    let mut known = Vec::with_capacity(jobs.len());
+    let sims: Vec<_> = jobs
+        .iter()
+        .zip(&runs)
+        .map(|(&(spec, sizing, mode), run)| {
+            let (gains, shared) =
+                super::run::resolve_gains_sharing(spec, sizing, mode, run.gains.as_ref())
+                    .inspect_err(|_| known.push(None))?;
+            known.push(shared.map(|l| linear_bandwidth(&l)));
+            super::run::Sim::with_gains(spec, sizing, run, true, gains)
+        })
+        .collect();
+    let mut results: Vec<Result<Metrics, SimError>> =
+        super::batch::simulate_sims(sims, super::LaneKernel::Auto)
+            .into_iter()
+            .map(|r| r.map(|(m, _)| m))
+            .collect();
+    add_bandwidths_known(jobs, &mut results, &known, nonlinear);
+    results
+}
+
+/// [`add_bandwidths`] with `known[i]` job i's linear bandwidth where already computed.
+fn add_bandwidths_known(
+    jobs: &[(&Spec, &Sizing, Mode)],
+    results: &mut [Result<Metrics, SimError>],
+    known: &[Option<LinearBandwidth>],
+    nonlinear: bool,
+) {
     let ok: Vec<usize> = (0..jobs.len()).filter(|&i| results[i].is_ok()).collect();
+    let known: Vec<Option<LinearBandwidth>> = ok
+        .iter()
+        .map(|&i| known.get(i).copied().flatten())
+        .collect();
     let metrics: Vec<Metrics> = ok
         .iter()
         .filter_map(|&i| results[i].as_ref().ok().copied())
@@ -409,7 +517,7 @@ pub fn add_bandwidths(
             }
         })
         .collect();
-    let found = bandwidths_many(&bj);
+    let found = bandwidths_many_known(&bj, &known);
     for (&i, b) in ok.iter().zip(found) {
         match b {
             Ok(b) => {

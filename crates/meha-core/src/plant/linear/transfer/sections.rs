@@ -1,0 +1,289 @@
+//! The Schur form block-diagonalised into first- and second-order sections (issue 16,
+//! round three; docs/MODEL.md, *Linear model*): the fast evaluation of [`super::Transfer`],
+//! with the back-substitution through the Schur form as its fallback.
+
+use super::{STATES, SchurTransfer, block_poles};
+use nalgebra::Complex;
+
+/// Largest entry of a coupling X between two diagonal blocks of the Schur form that the
+/// block diagonalisation accepts (–; balanced coordinates). Beyond it the two blocks' poles
+/// are too close for the similarity [[I, X], [0, I]] to be well conditioned (its condition
+/// number is ≈ ‖X‖²) and the transfer keeps the back-substitution through the Schur form.
+/// docs/MODEL.md, *Linear model*, has the measurement behind the value.
+pub const MAX_COUPLING: f64 = 1e4;
+
+/// One first- or second-order section of a block-diagonalised Schur form: the 1×1 block p
+/// (H_k = α_k/(s − p)) or the 2×2 block B (H_k = (α_k s + β_k)/(s² − tr B s + det B)).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Section<const K: usize> {
+    /// Rows of the block (1 or 2).
+    rows: usize,
+    /// The block's entries [p, q, r, s] (a 1×1 block uses p): its poles.
+    block: [f64; 4],
+    /// tr B (the pole p of a 1×1 block).
+    tr: f64,
+    /// det B (unused for a 1×1 block).
+    det: f64,
+    /// Residue numerators α_k (s-coefficient) and β_k (constant).
+    alpha: [f64; K],
+    beta: [f64; K],
+}
+
+/// The Schur form block-diagonalised by solving the Sylvester equations between its diagonal
+/// blocks (Bavely & Stewart 1979, without reordering): T = S diag(B_i) S⁻¹ with S a product
+/// of [[I, X], [0, I]], so H_k(s) = Σ_i (c_k S)_iᵀ (sI − B_i)⁻¹ (S⁻¹ b)_i, a sum of first-
+/// and second-order sections: one division per section and frequency.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Sections<const K: usize> {
+    secs: [Section<K>; STATES],
+    n_secs: usize,
+}
+
+impl<const K: usize> Sections<K> {
+    /// The sections of `s`; `None` when a coupling exceeds [`MAX_COUPLING`] or a Sylvester
+    /// equation is singular (two blocks share a pole).
+    #[allow(clippy::needless_range_loop)] // blocks of rows and columns of T together
+    pub(super) fn of(s: &SchurTransfer<K>) -> Option<Self> {
+        // The blocks top down, and T.
+        let mut order = [(0_usize, 0_usize, [0.0; 4]); STATES];
+        let nb = s.n_blocks;
+        for (o, b) in order.iter_mut().zip(s.blocks[..nb].iter().rev()) {
+            *o = *b;
+        }
+        let n = order[nb - 1].0 + order[nb - 1].1;
+        let mut t = [[0.0; STATES]; STATES];
+        for &(top, rows, [p, q, r, v]) in &order[..nb] {
+            t[top][top] = p;
+            if rows == 2 {
+                t[top][top + 1] = q;
+                t[top + 1][top] = r;
+                t[top + 1][top + 1] = v;
+            }
+        }
+        for j in 0..n {
+            for k in 0..n {
+                if s.cols[j][k] != 0.0 {
+                    t[k][j] = s.cols[j][k];
+                }
+            }
+        }
+        let (mut b, mut c) = (s.b, s.c);
+        for i in 0..nb.saturating_sub(1) {
+            let (top, rows, _) = order[i];
+            let r1 = top + rows;
+            // T11 X − X T22 = −T12, one block column of T22 at a time (left to right):
+            // T11 X_j − X_j B_j = −T12_j + Σ_{m < j} X_m T22_mj.
+            let mut x = [[0.0; STATES]; 2];
+            for &(tj, rj, _) in &order[i + 1..nb] {
+                let mut m = nalgebra::Matrix4::<f64>::identity();
+                let mut v = nalgebra::Vector4::<f64>::zeros();
+                for jj in 0..rj {
+                    for a in 0..rows {
+                        let row = a + rows * jj;
+                        let mut rhs = -t[top + a][tj + jj];
+                        for mm in r1..tj {
+                            rhs += x[a][mm] * t[mm][tj + jj];
+                        }
+                        v[row] = rhs;
+                        for a2 in 0..rows {
+                            m[(row, a2 + rows * jj)] = t[top + a][top + a2];
+                        }
+                        for j2 in 0..rj {
+                            let col = a + rows * j2;
+                            let e = t[tj + j2][tj + jj];
+                            if col == row {
+                                m[(row, col)] -= e;
+                            } else {
+                                m[(row, col)] = -e;
+                            }
+                        }
+                    }
+                }
+                let y = m.full_piv_lu().solve(&v)?;
+                for jj in 0..rj {
+                    for a in 0..rows {
+                        x[a][tj + jj] = y[a + rows * jj];
+                    }
+                }
+            }
+            let worst = x[..rows]
+                .iter()
+                .flat_map(|r| &r[r1..n])
+                .fold(0.0_f64, |w, v| {
+                    if v.is_finite() {
+                        w.max(v.abs())
+                    } else {
+                        f64::INFINITY
+                    }
+                });
+            if !(worst <= MAX_COUPLING) {
+                return None;
+            }
+            // b₁ ← b₁ − X b₂, c₂ ← c₂ + Xᵀ c₁.
+            for a in 0..rows {
+                b[top + a] -= (r1..n).map(|j| x[a][j] * b[j]).sum::<f64>();
+            }
+            for ck in &mut c {
+                for j in r1..n {
+                    ck[j] += (0..rows).map(|a| x[a][j] * ck[top + a]).sum::<f64>();
+                }
+            }
+        }
+        let mut secs = [Section {
+            rows: 0,
+            block: [0.0; 4],
+            tr: 0.0,
+            det: 0.0,
+            alpha: [0.0; K],
+            beta: [0.0; K],
+        }; STATES];
+        for (sec, &(top, rows, e)) in secs.iter_mut().zip(&order[..nb]) {
+            let [p, q, r, v] = e;
+            *sec = if rows == 1 {
+                Section {
+                    rows,
+                    block: e,
+                    tr: p,
+                    det: 0.0,
+                    alpha: std::array::from_fn(|k| c[k][top] * b[top]),
+                    beta: [0.0; K],
+                }
+            } else {
+                let (b1, b2) = (b[top], b[top + 1]);
+                Section {
+                    rows,
+                    block: e,
+                    tr: p + v,
+                    det: p * v - q * r,
+                    alpha: std::array::from_fn(|k| c[k][top] * b1 + c[k][top + 1] * b2),
+                    beta: std::array::from_fn(|k| {
+                        let (c1, c2) = (c[k][top], c[k][top + 1]);
+                        c1 * (q * b2 - v * b1) + c2 * (r * b1 - p * b2)
+                    }),
+                }
+            };
+        }
+        let finite = secs[..nb]
+            .iter()
+            .all(|s| s.alpha.iter().chain(&s.beta).all(|v| v.is_finite()));
+        finite.then_some(Self { secs, n_secs: nb })
+    }
+
+    pub(super) fn for_each_pole(&self, mut f: impl FnMut(Complex<f64>)) {
+        for sec in &self.secs[..self.n_secs] {
+            block_poles(sec.rows, sec.block, &mut f);
+        }
+    }
+
+    /// Σ over the sections, in real arithmetic: a 1×1 section α/(jω − p), a 2×2 one
+    /// (β + jωα)/((det − ω²) − jω tr).
+    #[inline]
+    pub(super) fn eval(&self, w: f64) -> [Complex<f64>; K] {
+        let w2 = w * w;
+        let (mut re, mut im) = ([0.0; K], [0.0; K]);
+        for sec in &self.secs[..self.n_secs] {
+            if sec.rows == 1 {
+                let p = sec.tr;
+                let den = p * p + w2;
+                if den == 0.0 {
+                    return [Complex::new(f64::INFINITY, 0.0); K];
+                }
+                let inv = 1.0 / den;
+                let (fr, fi) = (-p * inv, -w * inv);
+                for k in 0..K {
+                    re[k] += sec.alpha[k] * fr;
+                    im[k] += sec.alpha[k] * fi;
+                }
+            } else {
+                let dr = sec.det - w2;
+                let wt = w * sec.tr;
+                let den = dr * dr + wt * wt;
+                if den == 0.0 {
+                    return [Complex::new(f64::INFINITY, 0.0); K];
+                }
+                let inv = 1.0 / den;
+                let (dr, wt) = (dr * inv, wt * inv);
+                for k in 0..K {
+                    let (a, b) = (w * sec.alpha[k], sec.beta[k]);
+                    re[k] += b * dr - a * wt;
+                    im[k] += a * dr + b * wt;
+                }
+            }
+        }
+        std::array::from_fn(|k| Complex::new(re[k], im[k]))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::super::tests::random_designs;
+    use super::super::super::{DELTA, Linear, THETA, Vector};
+    use super::super::SchurTransfer;
+    use super::*;
+    use crate::params::Mode;
+    use crate::plant::{Gains, Partner, Plant};
+
+    /// The sections against the back-substitution through the same Schur form (the path
+    /// they replace, `SchurTransfer::eval`), on 100 random designs × 3 modes, the open loop
+    /// of the auto rule (unit position gain) and the closed loop at the auto gains, on 400
+    /// log-spaced frequencies over 10 … 1e5 rad/s plus each lightly damped pole. Error
+    /// relative to |H|, or to 1e-4 of the transfer's peak where smaller (as the dense-LU
+    /// test in `plant::linear`). The similarity's condition number is ≈ (1 + ‖X‖)², so the
+    /// error is bounded by ≈ ε (1 + max‖X‖)² ≈ 2e-8 at [`MAX_COUPLING`]; tolerance 1e-9,
+    /// measured 2.5e-12 (most couplings are ≤ 10, docs/MODEL.md). At least 95 % of the
+    /// transfers must be in sections (measured 99.x %).
+    #[test]
+    fn sections_equal_the_back_substitution() {
+        const FLOOR: f64 = 1e-4;
+        const TOL: f64 = 1e-9;
+        let (mut worst, mut used, mut all) = (0.0_f64, 0_usize, 0_usize);
+        for (spec, sizing) in random_designs(100, 7) {
+            for mode in Mode::ALL {
+                let partner = Partner::of(mode);
+                let g = crate::scenario::resolve_gains(&spec, &sizing, mode, None).unwrap();
+                let unit = Gains {
+                    kp_position: 1.0,
+                    ..g
+                };
+                for (gains, open) in [(unit, true), (g, false)] {
+                    let p = Plant::new(&spec, &sizing, gains, 4e-5, 0.5).unwrap();
+                    let lin = Linear::new(&p, partner);
+                    let n = lin.dynamic_states();
+                    let a_ol = lin.open_loop_matrix();
+                    let mut c_theta = Vector::zeros();
+                    c_theta[THETA] = 1.0;
+                    let mut c_delta = Vector::zeros();
+                    c_delta[DELTA] = lin.theta_per_delta;
+                    let (a, c) = if open {
+                        (a_ol, [c_theta, c_delta])
+                    } else {
+                        (lin.a, [c_delta, c_theta])
+                    };
+                    let s = SchurTransfer::new(&a, &lin.b, &c, n).unwrap();
+                    all += 1;
+                    let Some(d) = Sections::of(&s) else { continue };
+                    used += 1;
+                    let mut ws: Vec<f64> = (0..400)
+                        .map(|i| 10.0 * 1e4_f64.powf(f64::from(i) / 399.0))
+                        .collect();
+                    d.for_each_pole(|l| {
+                        if l.im > 10.0 && -l.re < 0.3 * l.norm() {
+                            ws.push(l.im);
+                        }
+                    });
+                    let vals: Vec<_> = ws.iter().map(|&w| (s.eval(w), d.eval(w))).collect();
+                    for k in 0..2 {
+                        let peak = vals.iter().fold(0.0_f64, |m, v| m.max(v.0[k].norm()));
+                        for (v, w) in vals.iter().zip(&ws) {
+                            let e = (v.0[k] - v.1[k]).norm() / v.0[k].norm().max(FLOOR * peak);
+                            worst = worst.max(e);
+                            assert!(e <= TOL, "{mode:?} ω {w}: {} vs {}", v.0[k], v.1[k]);
+                        }
+                    }
+                }
+            }
+        }
+        eprintln!("worst difference {worst:.2e}; {used} of {all} transfers in sections");
+        assert!(used * 100 >= 95 * all, "{used} of {all}");
+    }
+}
