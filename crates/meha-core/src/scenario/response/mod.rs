@@ -190,9 +190,18 @@ pub fn linear_response<T: Deflection + ?Sized>(
         .collect()
 }
 
+/// Where the linear bandwidth's refinement stops on the condition's value (–; the gain's
+/// ln(|H|/0.707), the lag's (45° − lag)/45°): 1e-12 is 4.5e-11° of lag or 1e-12 in ln|H|, a
+/// frequency within ≈ 1e-12 relative on the examples' slopes (1.4° per 0.1 % at the −45°
+/// point), and above the evaluation's round-off. Without it a converged end could stall the
+/// bracket (issue 16: the returned midpoint of a stalled bracket moved the bandwidth by up to
+/// 4e-5 under 1e-14 changes of the transfer).
+pub const LINEAR_ROOT_TOLERANCE: f64 = 1e-12;
+
 /// The linear bandwidth of the deflection transfer `t` (sec. 2.2's criterion): a scan of
 /// 10 points per decade from [`LINEAR_START_HZ`] (lag unwrapped along it) to the first
-/// failure of each condition, refined by regula falsi (Illinois) in log f to 1e-9 relative.
+/// failure of each condition, refined by regula falsi (Illinois) in log f to 1e-9 relative
+/// or a condition value within [`LINEAR_ROOT_TOLERANCE`] of 0.
 /// A condition that fails at the start reports 0; one that never fails up to
 /// [`LINEAR_END_HZ`] reports that frequency.
 pub fn linear_bandwidth<T: Deflection + ?Sized>(t: &T) -> LinearBandwidth {
@@ -216,6 +225,11 @@ pub fn linear_bandwidth<T: Deflection + ?Sized>(t: &T) -> LinearBandwidth {
             };
             let m = linear_point(t, x.exp(), lo.phase_lag_deg);
             let gm = g(&m);
+            if gm.abs() < LINEAR_ROOT_TOLERANCE {
+                // At the root to round-off: the bracket may no longer shrink (the next
+                // step lands on this end again), so its midpoint would not be the root.
+                return m.frequency_hz;
+            }
             if gm >= 0.0 {
                 lo = m;
                 glo = gm;
