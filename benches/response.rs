@@ -1,9 +1,9 @@
 //! Cost of the bandwidth outputs (issues 11, 16) per design and mode, on the spread of
 //! designs that track in both modes: the `auto` gain rule, the linear bandwidth (linearise +
 //! scan), and the two nonlinear searches (`add_bandwidths` after the tracking runs, as the
-//! explorer calls it). Prints once the sine runs per search; with `MEHA_BENCH_DUMP=<file>`
-//! writes the three bandwidths of every (design, mode), one line each, to compare two
-//! versions of the search.
+//! explorer calls it). Prints once the sine runs and plant steps per search; with
+//! `MEHA_BENCH_DUMP=<file>` writes the three bandwidths of every (design, mode), one line
+//! each, to compare two versions of the search.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use meha_core::params::Mode;
@@ -49,11 +49,14 @@ fn bandwidths(c: &mut Criterion) {
         .collect();
     let found = response::bandwidths_many(&bj);
     let (mut small, mut large, mut n) = (0, 0, 0);
+    let (mut small_steps, mut large_steps) = (0, 0);
     let mut dump = String::new();
     for b in found.iter().flatten() {
         if let (Some(s), Some(l)) = (b.small_signal, b.large_signal) {
             small += s.runs;
             large += l.runs;
+            small_steps += s.steps;
+            large_steps += l.steps;
             n += 1;
             writeln!(
                 dump,
@@ -68,9 +71,11 @@ fn bandwidths(c: &mut Criterion) {
     }
     eprintln!(
         "{n} searched (design, mode): sine runs per search {:.2} small signal, {:.2} large \
-         signal",
+         signal; plant steps per search {:.0} small signal, {:.0} large signal",
         small as f64 / f64::from(n.max(1)),
         large as f64 / f64::from(n.max(1)),
+        small_steps as f64 / f64::from(n.max(1)),
+        large_steps as f64 / f64::from(n.max(1)),
     );
 
     let mut g = c.benchmark_group("response");

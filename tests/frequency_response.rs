@@ -223,8 +223,9 @@ fn saturation_separates_large_from_small_signal() {
 }
 
 /// The searches close to 1 %: lo meets the criterion, hi fails it, hi/lo ≤ 1.01 and the
-/// reported bandwidth lies between them (checked by scalar runs at lo and hi: the batch's
-/// lanes give the scalar bits, so these are the runs the search saw).
+/// reported bandwidth lies between them (checked by scalar runs at lo and hi at the
+/// searches' own steps, [`response::search_steps`]: the batch's lanes give the scalar
+/// bits, so these are the runs the search saw).
 #[test]
 fn searches_bracket_the_bandwidth_to_one_percent() {
     // The spread's lever-18 mm design with lead 1.5 mm, gear 2 and 5 mm output pistons (its
@@ -248,12 +249,17 @@ fn searches_bracket_the_bandwidth_to_one_percent() {
                 "{r:?}"
             );
             let point = |f: f64| {
-                let m = simulate(
-                    &spec,
-                    &sizing,
-                    &response::sine_run(amplitude, f, mode, b.gains),
-                    None,
-                )
+                let (m, _) = response::sine_job_scalar(&response::SineJob {
+                    spec: &spec,
+                    sizing: &sizing,
+                    mode,
+                    gains: b.gains,
+                    amplitude_deg: amplitude,
+                    frequency_hz: f,
+                    transient_s: meha_core::scenario::run::TRANSIENT_S,
+                    start: None,
+                    steps: response::search_steps(amplitude),
+                })
                 .unwrap();
                 response::point_of(f, &m)
             };
@@ -371,8 +377,9 @@ fn the_transient_has_settled_at_low_and_high_frequency() {
     assert_eq!(m.rms_error_deg.to_bits(), p.rms_error_deg.to_bits());
 }
 
-/// The sine runs of [`response::sine_jobs`] with another transient or warm-started from an
-/// earlier run's end (issue 16's study of shorter searches, docs/MODEL.md): in lanes, bitwise
+/// The sine runs of [`response::sine_jobs`] with another transient, warm-started from an
+/// earlier run's end (issue 16's study of shorter searches, docs/MODEL.md) or at the
+/// searches' own steps ([`response::search_steps`]): in lanes, bitwise
 /// the scalar [`response::sine_job_scalar`] of each (metrics, end state and phase); and the
 /// cold job with the explorer's 0.2 s transient is the definition's run, bitwise
 /// [`simulate`] of [`response::sine_run`].
@@ -398,6 +405,7 @@ fn warm_and_short_sine_jobs_in_lanes_equal_scalar() {
                         frequency_hz: f,
                         transient_s: TRANSIENT_S,
                         start: None,
+                    steps: None,
                     });
                 }
             }
@@ -428,6 +436,14 @@ fn warm_and_short_sine_jobs_in_lanes_equal_scalar() {
                 other.push(response::SineJob {
                     transient_s,
                     start,
+                    ..*j
+                });
+            }
+            // The searches' own steps (their runs), cold and warm.
+            for start in [None, Some(*end)] {
+                other.push(response::SineJob {
+                    start,
+                    steps: response::search_steps(j.amplitude_deg),
                     ..*j
                 });
             }
@@ -479,6 +495,7 @@ fn warm_start_continues_the_orbit_but_the_large_signal_point_is_not_periodic() {
         frequency_hz: f,
         transient_s: TRANSIENT_S,
         start: None,
+        steps: None,
     };
     let (_, end) = response::sine_job_scalar(&cold).unwrap();
     let (warm, _) = response::sine_job_scalar(&response::SineJob {
@@ -524,6 +541,7 @@ fn warm_start_continues_the_orbit_but_the_large_signal_point_is_not_periodic() {
             frequency_hz: f,
             transient_s: TRANSIENT_S,
             start: None,
+            steps: None,
         };
         let (first, _) = response::sine_job_scalar(&job).unwrap();
         let (second, _) = response::sine_job_scalar(&response::SineJob {
@@ -540,5 +558,78 @@ fn warm_start_continues_the_orbit_but_the_large_signal_point_is_not_periodic() {
             spec.design.lead_mm, p1.phase_lag_deg, p2.phase_lag_deg
         );
         assert!(p2.phase_lag_deg - p1.phase_lag_deg > 2.0, "{p1:?} {p2:?}");
+    }
+}
+
+/// Issue 16's accuracy guard for the searches' own steps ([`response::search_steps`],
+/// docs/MODEL.md "Step of the search runs"): both nonlinear bandwidths within 0.5 % of the
+/// dt → 0 limit — the issue's bound, the one the tracking runs' step meets — taken as the
+/// same search with every run at a tenth of the tracking run's default step throughout
+/// (≈ 6.7e-6 s; within 0.013 % of the search at a twentieth on the study's designs). On the
+/// cases where the step study (`search_transient_study step_study`, 9 designs × 3 modes)
+/// measured the largest changes — the 8 mm pistons active-active at ±4° (0.301 %), gear 3
+/// with lead 1.5 mm active-active at ±20° (0.214 %) — and the prototype active-damped. The
+/// reference runs without the tracking run as its first point (all its runs at the fine
+/// step); the explorer's search has it (at the tracking run's step), as here.
+#[test]
+fn search_steps_are_within_the_bound_of_the_dt_limit() {
+    use meha_core::scenario::run::{DT_MAX, DT_SAFETY};
+    let tenth = response::SineSteps {
+        window_s: DT_MAX / 10.0,
+        window_safety: DT_SAFETY / 10.0,
+        transient_s: DT_MAX / 10.0,
+        transient_safety: DT_SAFETY / 10.0,
+    };
+    let cases = [
+        (plant_cases::with_design(&[("output_piston_mm", 8.0)]), Mode::ActiveActive),
+        (
+            plant_cases::with_design(&[("gear_ratio", 3.0), ("lead_mm", 1.5)]),
+            Mode::ActiveActive,
+        ),
+        (plant_cases::prototype(), Mode::ActiveDamped),
+    ];
+    let tracked: Vec<_> = cases
+        .iter()
+        .map(|((s, z), m)| tracking(s, z, *m).unwrap())
+        .collect();
+    let jobs: Vec<BandwidthJob<'_>> = cases
+        .iter()
+        .zip(&tracked)
+        .map(|(((spec, sizing), mode), t)| BandwidthJob {
+            spec,
+            sizing,
+            mode: *mode,
+            gains: resolve_gains(spec, sizing, *mode, None).unwrap(),
+            tracking: Some(t),
+            nonlinear: true,
+        })
+        .collect();
+    let fine: Vec<BandwidthJob<'_>> = jobs
+        .iter()
+        .map(|j| BandwidthJob {
+            tracking: None,
+            ..*j
+        })
+        .collect();
+    let got = response::bandwidths_many(&jobs);
+    let limit = response::bandwidths_many_at(&fine, |_| Some(tenth));
+    for ((g, r), j) in got.iter().zip(&limit).zip(&jobs) {
+        let (g, r) = (g.as_ref().unwrap(), r.as_ref().unwrap());
+        for (a, b) in [
+            (g.small_signal.unwrap(), r.small_signal.unwrap()),
+            (g.large_signal.unwrap(), r.large_signal.unwrap()),
+        ] {
+            let d = (a.bandwidth_hz / b.bandwidth_hz - 1.0).abs();
+            eprintln!(
+                "{:?} piston {} mm, gear {}: {:.4} Hz against {:.4} Hz at dt/10: {:.3} %",
+                j.mode,
+                j.spec.design.output_piston_mm,
+                j.spec.design.gear_ratio,
+                a.bandwidth_hz,
+                b.bandwidth_hz,
+                100.0 * d
+            );
+            assert!(d < 5e-3, "{:?}: {a:?} vs {b:?}", j.mode);
+        }
     }
 }

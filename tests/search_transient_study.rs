@@ -5,10 +5,14 @@
 //! modes; `AMP=4` or `AMP=20` for one amplitude), and the lag over later periods. A study:
 //! `cargo test --release --test search_transient_study -- --ignored --nocapture`; it
 //! asserts its conclusion, that no cheaper start reaches the tolerance a search would need
-//! (0.1 % on the gain, 0.05° on the lag) on every point.
+//! (0.1 % on the gain, 0.05° on the lag) on every point. And the study of the searches'
+//! own steps (`step_study`, docs/MODEL.md "Step of the search runs"; `WIN`, `TR`: lists of
+//! candidate window and transient steps, `SAFETY_W`, `SAFETY_T`: their stability fractions,
+//! `SPREAD_EVERY`: compare every n-th spread job with the dt/10 searches too).
 use meha_core::params::Mode;
-use meha_core::scenario::response::{self, BandwidthJob, SineJob, point_of};
+use meha_core::scenario::response::{self, BandwidthJob, SineJob, SineSteps, point_of};
 use meha_core::scenario::{resolve_gains, tracking_many};
+use meha_tests::plant_cases::{self, EXTREMES};
 use std::fmt::Write as _;
 
 #[test]
@@ -93,6 +97,7 @@ fn warm_study() {
                     frequency_hz: f,
                     transient_s: 0.2,
                     start: None,
+                    steps: None,
                 };
                 let Ok((m0, _)) = response::sine_job_scalar(&base) else {
                     continue;
@@ -242,6 +247,7 @@ fn periods_study() {
                     frequency_hz: f,
                     transient_s: 0.2 + f64::from(k) / f,
                     start: None,
+                    steps: None,
                 })
                 .collect();
             for (m, _) in response::sine_jobs(&v).into_iter().flatten() {
@@ -251,5 +257,306 @@ fn periods_study() {
             }
             eprintln!("{line}");
         }
+    }
+}
+
+/// The convergence study's designs (the prototype and `EXTREMES`), each with its auto gains
+/// and tracking run, in every mode.
+fn step_study_jobs() -> Vec<(String, meha_core::Spec, meha_core::Sizing, Mode)> {
+    let mut cases = vec![("prototype".to_string(), plant_cases::prototype())];
+    for (name, kv) in EXTREMES {
+        cases.push((name.to_string(), plant_cases::with_design(kv)));
+    }
+    let mut out = Vec::new();
+    for (name, (s, z)) in cases {
+        for mode in Mode::ALL {
+            out.push((name.clone(), s.clone(), z.clone(), mode));
+        }
+    }
+    out
+}
+
+/// The steps of a variant of the study.
+fn steps_label(v: Option<Option<SineSteps>>) -> String {
+    let Some(s) = v else {
+        return "search_steps (the default)".into();
+    };
+    s.map_or("tracking default".into(), |s| {
+        format!(
+            "win {:.3e} ({:.3}×lim) tr {:.3e} ({:.3}×lim)",
+            s.window_s, s.window_safety, s.transient_s, s.transient_safety
+        )
+    })
+}
+
+/// Issue 16's step study of the search runs (docs/MODEL.md, "Step of the search runs"):
+/// every nonlinear bandwidth of the convergence study's 9 designs × 3 modes searched with
+/// the sine runs at candidate steps, against the same search at a tenth of the default step
+/// throughout (the dt → 0 limit, itself checked against a twentieth); and the amplitude
+/// ratio and lag of single runs at the reference bandwidths; and the plant steps per search
+/// on the bench's spread (80 designs × 2 modes). `cargo test --release --test
+/// search_transient_study step_study -- --ignored --nocapture`.
+#[test]
+#[ignore = "a study (≈ 1 min in release): run with --ignored --nocapture"]
+fn step_study() {
+    let with = |jobs: &[BandwidthJob<'_>], v: Option<Option<SineSteps>>| match v {
+        Some(st) => response::bandwidths_many_at(jobs, |_| st),
+        None => response::bandwidths_many(jobs),
+    };
+    let cases = step_study_jobs();
+    let tracked: Vec<_> = cases
+        .iter()
+        .map(|(_, s, z, m)| meha_core::scenario::tracking(s, z, *m).unwrap())
+        .collect();
+    let jobs: Vec<BandwidthJob<'_>> = cases
+        .iter()
+        .zip(&tracked)
+        .map(|((_, spec, sizing, mode), t)| BandwidthJob {
+            spec,
+            sizing,
+            mode: *mode,
+            gains: resolve_gains(spec, sizing, *mode, None).unwrap(),
+            tracking: Some(t),
+            nonlinear: true,
+        })
+        .collect();
+    for (j, (name, ..)) in jobs.iter().zip(&cases) {
+        let limit = meha_core::plant::stability::step_limit(
+            &meha_core::plant::Plant::new(j.spec, j.sizing, j.gains, 6.67e-5, 0.5).unwrap(),
+            meha_core::plant::Partner::of(j.mode),
+        )
+        .0;
+        eprintln!("{name:24} {:13} stability limit {limit:.3e} s", j.mode.name());
+    }
+    let today = SineSteps {
+        window_s: meha_core::scenario::run::DT_MAX,
+        window_safety: meha_core::scenario::run::DT_SAFETY,
+        transient_s: 1e-4,
+        transient_safety: 0.15,
+    };
+    // The dt → 0 limit: a tenth of the default step throughout (window and transient), as
+    // the tracking runs' study; checked against a twentieth.
+    let tenth = SineSteps {
+        window_s: today.window_s,
+        window_safety: today.window_safety,
+        transient_s: today.window_s,
+        transient_safety: today.window_safety,
+    }
+    .scaled(0.1);
+    let fine: Vec<_> = jobs.iter().map(|j| BandwidthJob { tracking: None, ..*j }).collect();
+    let reference = response::bandwidths_many_at(&fine, |_| Some(tenth));
+    let finer = response::bandwidths_many_at(&fine, |_| Some(tenth.scaled(0.5)));
+    let bw = |b: &Result<response::Bandwidths, _>| {
+        let b = b.as_ref().unwrap();
+        [
+            b.small_signal.unwrap().bandwidth_hz,
+            b.large_signal.unwrap().bandwidth_hz,
+        ]
+    };
+    let compare = |label: &str, got: &[Result<response::Bandwidths, meha_core::SimError>]| {
+        let mut worst = [(0.0f64, String::new()), (0.0f64, String::new())];
+        for ((r, g), (name, _, _, mode)) in reference.iter().zip(got).zip(&cases) {
+            let (r, g) = (bw(r), bw(g));
+            for k in 0..2 {
+                let d = (g[k] / r[k] - 1.0).abs();
+                if d > worst[k].0 {
+                    worst[k] = (d, format!("{name}, {}", mode.name()));
+                }
+            }
+        }
+        eprintln!(
+            "{label:60} ±4°: {:.3} % ({}) ±20°: {:.3} % ({})",
+            100.0 * worst[0].0,
+            worst[0].1,
+            100.0 * worst[1].0,
+            worst[1].1
+        );
+        worst[0].0.max(worst[1].0)
+    };
+    compare("reference dt/20 against dt/10", &finer);
+    // The conclusion: the searches' own steps keep every bandwidth within the issue's 0.5 %.
+    let adopted = response::bandwidths_many(&jobs);
+    assert!(compare("search_steps (the default)", &adopted) < 5e-3);
+    // Some(steps): every run at `steps` (Some(None): the tracking run's default step);
+    // None: the adopted default, `response::search_steps` of each amplitude.
+    let mut variants: Vec<Option<Option<SineSteps>>> = vec![None, Some(None)];
+    let w_list: Vec<f64> = std::env::var("WIN")
+        .ok()
+        .map(|s| s.split(',').map(|x| x.parse().unwrap()).collect())
+        .unwrap_or(vec![6.67e-5, 1e-4, 1.33e-4]);
+    let t_list: Vec<f64> = std::env::var("TR")
+        .ok()
+        .map(|s| s.split(',').map(|x| x.parse().unwrap()).collect())
+        .unwrap_or(vec![1e-4, 1.5e-4, 2e-4]);
+    let env = |k: &str, d: f64| std::env::var(k).ok().and_then(|s| s.parse().ok()).unwrap_or(d);
+    let (safety_w, safety_t) = (env("SAFETY_W", 0.1), env("SAFETY_T", 0.15));
+    for &w in &w_list {
+        for &t in &t_list {
+            variants.push(Some(Some(SineSteps {
+                window_s: w,
+                window_safety: safety_w,
+                transient_s: t,
+                transient_safety: safety_t,
+            })));
+        }
+    }
+    for v in &variants {
+        let got = with(&jobs, *v);
+        compare(&steps_label(*v), &got);
+        // Single runs at the reference bandwidths (fixed frequencies).
+        let mut sj = Vec::new();
+        let mut rj = Vec::new();
+        for (j, r) in jobs.iter().zip(&reference) {
+            let r = bw(r);
+            for (amp, f) in [(4.0, r[0]), (j.spec.requirement.amplitude_deg, r[1])] {
+                let job = SineJob {
+                    spec: j.spec,
+                    sizing: j.sizing,
+                    mode: j.mode,
+                    gains: j.gains,
+                    amplitude_deg: amp,
+                    frequency_hz: f,
+                    transient_s: 0.2,
+                    start: None,
+                    steps: v.unwrap_or_else(|| response::search_steps(amp)),
+                };
+                sj.push(job);
+                rj.push(SineJob {
+                    steps: Some(tenth),
+                    ..job
+                });
+            }
+        }
+        let (a, b) = (response::sine_jobs(&sj), response::sine_jobs(&rj));
+        let (mut dg, mut dl) = ([0.0f64; 2], [0.0f64; 2]);
+        for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+            let (p, q) = (
+                point_of(sj[k].frequency_hz, &x.as_ref().unwrap().0),
+                point_of(sj[k].frequency_hz, &y.as_ref().unwrap().0),
+            );
+            dg[k % 2] = dg[k % 2].max((p.amplitude_ratio / q.amplitude_ratio - 1.0).abs());
+            dl[k % 2] = dl[k % 2].max((p.phase_lag_deg - q.phase_lag_deg).abs());
+        }
+        eprintln!(
+            "{:60}   at the reference bandwidth: ±4° gain {:.3} % lag {:.3}°, ±20° gain {:.3} % lag {:.3}°",
+            "",
+            100.0 * dg[0],
+            dl[0],
+            100.0 * dg[1],
+            dl[1]
+        );
+    }
+    // Cost on the bench's spread.
+    let spread: Vec<_> = meha_tests::spread(80)
+        .into_iter()
+        .filter_map(|s| {
+            let z = meha_core::size(&s).ok()?;
+            Some((s, z))
+        })
+        .collect();
+    let modes = [Mode::ActiveActive, Mode::ActiveDamped];
+    let sj: Vec<_> = spread
+        .iter()
+        .flat_map(|(s, z)| modes.map(|m| (s, z, m)))
+        .collect();
+    let st = tracking_many(&sj);
+    let sjobs: Vec<BandwidthJob<'_>> = sj
+        .iter()
+        .zip(&st)
+        .filter_map(|(&(spec, sizing, mode), t)| {
+            Some(BandwidthJob {
+                spec,
+                sizing,
+                mode,
+                gains: resolve_gains(spec, sizing, mode, None).ok()?,
+                tracking: Some(t.as_ref().ok()?),
+                nonlinear: true,
+            })
+        })
+        .collect();
+    let every: usize = env("SPREAD_EVERY", 0.0) as usize;
+    if every > 0 {
+        let sub: Vec<BandwidthJob<'_>> = sjobs.iter().step_by(every).copied().collect();
+        let fine: Vec<_> = sub.iter().map(|j| BandwidthJob { tracking: None, ..*j }).collect();
+        let r = response::bandwidths_many_at(&fine, |_| Some(tenth));
+        for v in &variants {
+            let got = with(&sub, *v);
+            let mut d: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
+            for ((a, b), sj) in got.iter().zip(&r).zip(&sub) {
+                let (Ok(a), Ok(b)) = (a, b) else { continue };
+                for (k, (x, y)) in [
+                    (a.small_signal.unwrap(), b.small_signal.unwrap()),
+                    (a.large_signal.unwrap(), b.large_signal.unwrap()),
+                ]
+                .into_iter()
+                .enumerate()
+                {
+                    if y.bandwidth_hz > 0.0 {
+                        let e = (x.bandwidth_hz / y.bandwidth_hz - 1.0).abs();
+                        // Another crossing (the search assumes one): not a step effect.
+                        if e > 0.05 {
+                            eprintln!(
+                                "  other crossing at {}°: lead {} gear {} piston {} {:?}: {x:?} vs {y:?}",
+                                [4, 20][k],
+                                sj.spec.design.lead_mm,
+                                sj.spec.design.gear_ratio,
+                                sj.spec.design.output_piston_mm,
+                                sj.mode
+                            );
+                            continue;
+                        }
+                        if e > 0.005 {
+                            eprintln!(
+                                "  over 0.5 % at {}°: lead {} gear {} piston {} {:?}: {x:?} vs {y:?}",
+                                [4, 20][k],
+                                sj.spec.design.lead_mm,
+                                sj.spec.design.gear_ratio,
+                                sj.spec.design.output_piston_mm,
+                                sj.mode
+                            );
+                        }
+                        d[k].push(e);
+                    }
+                }
+            }
+            for x in &mut d {
+                x.sort_by(f64::total_cmp);
+            }
+            let q = |x: &Vec<f64>, p: f64| 100.0 * x[((x.len() - 1) as f64 * p) as usize];
+            eprintln!(
+                "spread/{every} vs dt/10 {:54} ±4° median {:.3} p90 {:.3} max {:.3} %, ±20° median {:.3} p90 {:.3} max {:.3} % ({} searches)",
+                steps_label(*v),
+                q(&d[0], 0.5),
+                q(&d[0], 0.9),
+                q(&d[0], 1.0),
+                q(&d[1], 0.5),
+                q(&d[1], 0.9),
+                q(&d[1], 1.0),
+                d[0].len()
+            );
+        }
+    }
+    for v in &variants {
+        let t0 = std::time::Instant::now();
+        let got = with(&sjobs, *v);
+        let el = t0.elapsed().as_secs_f64();
+        let (mut runs, mut steps, mut n) = ([0usize; 2], [0usize; 2], 0usize);
+        for b in got.iter().flatten() {
+            let (s, l) = (b.small_signal.unwrap(), b.large_signal.unwrap());
+            runs[0] += s.runs;
+            runs[1] += l.runs;
+            steps[0] += s.steps;
+            steps[1] += l.steps;
+            n += 1;
+        }
+        let n = n as f64;
+        eprintln!(
+            "spread {:60} ±4°: {:.2} runs {:.0} steps, ±20°: {:.2} runs {:.0} steps; {el:.2} s",
+            steps_label(*v),
+            runs[0] as f64 / n,
+            steps[0] as f64 / n,
+            runs[1] as f64 / n,
+            steps[1] as f64 / n,
+        );
     }
 }

@@ -408,6 +408,8 @@ pub(super) struct Sim<'r> {
     pub(super) n_nom: f64,
     pub(super) inc: f64,
     pub(super) dt: f64,
+    /// The stability limit of the run's plant (s, [`stability::step_limit`]).
+    pub(super) limit: f64,
     pub(super) period: f64,
     pub(super) n_steps: usize,
     pub(super) w0: usize,
@@ -666,6 +668,7 @@ impl<'r> Sim<'r> {
             n_nom,
             inc,
             dt,
+            limit,
             period,
             n_steps,
             w0,
@@ -751,6 +754,57 @@ impl<'r> Sim<'r> {
             self.a_cmd = self.command(0, self.ec, self.es);
             self.theta_cmd = theta_of(&self.plant, self.unit, self.inc, self.a_cmd);
         }
+        self.stored0 = self.plant.stored_energy(&self.s);
+        self
+    }
+
+    /// This default-step crest-started sine at the steps of its own (the bandwidth
+    /// searches' sine runs, `response::SineSteps`; docs/MODEL.md "Step of the search
+    /// runs"): the scored window at min(`window_s`, `window_safety` × the stability limit),
+    /// lowered to divide the period, and the transient (its length unchanged) at
+    /// min(`transient_s`, `transient_safety` × the limit), lowered to divide it. The same
+    /// start, command and window otherwise. Only for runs on the default step (no explicit
+    /// `dt_s`) without a fault: others are returned unchanged (an explicit step is used
+    /// throughout, as in every run).
+    pub(super) fn with_steps(
+        mut self,
+        spec: &Spec,
+        window_s: f64,
+        window_safety: f64,
+        transient_s: f64,
+        transient_safety: f64,
+    ) -> Self {
+        let own = self.run.dt_s.or(spec.simulation.dt_s).is_none()
+            && self.reference.is_none()
+            && self.period > 0.0
+            && matches!(
+                self.run.scenario,
+                Scenario::Sine {
+                    start: SineStart::Crest,
+                    ..
+                }
+            );
+        let dt = window_s.min(window_safety * self.limit);
+        let dt_tr = transient_s.min(transient_safety * self.limit);
+        if !own || !(dt > 0.0 && dt.is_finite() && dt_tr > 0.0 && dt_tr.is_finite()) {
+            return self;
+        }
+        let window_len = (self.n_steps - self.w0) as f64 * self.dt;
+        let (_, tr) = self.transient();
+        let dt = self.period / (self.period / dt).ceil();
+        let window = (window_len / dt).round() as usize;
+        let n_tr = (tr / dt_tr).ceil() as usize;
+        let dt_tr = if n_tr > 0 { tr / n_tr as f64 } else { dt };
+        let omega_c = 2.0 * PI / self.period;
+        self.plant = self.plant.with_step(spec, dt);
+        self.plant_tr = self.plant.with_step(spec, dt_tr);
+        self.dt = dt;
+        self.rot_c = (omega_c * dt).cos();
+        self.rot_s = (omega_c * dt).sin();
+        self.rot_tr = ((omega_c * dt_tr).cos(), (omega_c * dt_tr).sin());
+        self.n_tr = n_tr;
+        self.w0 = n_tr;
+        self.n_steps = n_tr + window;
         self.stored0 = self.plant.stored_energy(&self.s);
         self
     }

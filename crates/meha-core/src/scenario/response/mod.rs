@@ -27,7 +27,10 @@ mod sine;
 pub use search::{
     LARGE_SIGNAL_SLOPE, MAX_ROUNDS, MAX_STEP_UP, PAIR_BRACKET, SearchJob, SearchResult, search_many,
 };
-pub use sine::{EndState, SineJob, point_of, saturation_hz, sine_job_scalar, sine_jobs, sine_run};
+pub use sine::{
+    EndState, LARGE_SIGNAL_STEPS, SMALL_SIGNAL_STEPS, SineJob, SineSteps, point_of, saturation_hz,
+    search_steps, sine_job_scalar, sine_jobs, sine_run,
+};
 
 /// Gain at the bandwidth (–): −3 dB (sec. 2.2).
 pub const GAIN_LIMIT: f64 = FRAC_1_SQRT_2;
@@ -279,6 +282,16 @@ pub struct BandwidthJob<'a> {
 /// [`LARGE_PER_SMALL`] × the design's small-signal bandwidth. Errors: the plant cannot be built, a sine run
 /// failed (divergence, step limit).
 pub fn bandwidths_many(jobs: &[BandwidthJob<'_>]) -> Vec<Result<Bandwidths, SimError>> {
+    bandwidths_many_at(jobs, search_steps)
+}
+
+/// [`bandwidths_many`] with the sine runs of a search at ±A at `steps(A)` (`None`: the
+/// tracking run's default step); [`bandwidths_many`] uses [`search_steps`]. The step
+/// study's entry (docs/MODEL.md, "Step of the search runs").
+pub fn bandwidths_many_at(
+    jobs: &[BandwidthJob<'_>],
+    steps: impl Fn(f64) -> Option<SineSteps>,
+) -> Vec<Result<Bandwidths, SimError>> {
     let mut out: Vec<Result<Bandwidths, SimError>> = Vec::with_capacity(jobs.len());
     let mut searches: Vec<SearchJob<'_>> = Vec::new();
     let mut slot: Vec<Option<usize>> = Vec::with_capacity(jobs.len());
@@ -309,6 +322,7 @@ pub fn bandwidths_many(jobs: &[BandwidthJob<'_>]) -> Vec<Result<Bandwidths, SimE
                 step: GUESS_STEP,
                 known: None,
                 slope: None,
+                steps: steps(SMALL_SIGNAL_AMPLITUDE_DEG),
             };
             let large = SearchJob {
                 amplitude_deg: req.amplitude_deg,
@@ -320,6 +334,7 @@ pub fn bandwidths_many(jobs: &[BandwidthJob<'_>]) -> Vec<Result<Bandwidths, SimE
                     .filter(|_| j.spec.simulation.duration_s.is_none())
                     .map(|m| point_of(req.frequency_hz, m)),
                 slope: Some(LARGE_SIGNAL_SLOPE),
+                steps: steps(req.amplitude_deg),
                 ..small
             };
             Ok((b, Some([small, large])))
@@ -465,8 +480,9 @@ pub struct FrequencyResponse {
 
 /// The frequency response of `spec`/`sizing` for `req`: the linear response at every
 /// frequency, and with `req.nonlinear` one crest-started sine run per frequency (all in
-/// lockstep lanes, bitwise the scalar [`super::simulate`] of [`sine_run`]) and the small- and
-/// large-signal bandwidth searches. Errors: an invalid request (amplitude, frequencies, gains)
+/// lockstep lanes, bitwise the scalar [`super::simulate`] of [`sine_run`]: at the tracking
+/// run's step, as `meha-explore simulate --scenario sine`) and the small- and large-signal
+/// bandwidth searches (their runs at [`search_steps`], as in the explorer). Errors: an invalid request (amplitude, frequencies, gains)
 /// as [`SimError::Param`] naming the key, value and range; the plant cannot be built; a
 /// bandwidth search failed.
 pub fn frequency_response(

@@ -2,12 +2,12 @@
 //! stepped out from a first guess and narrowed to [`BRACKET`], every round of all searches
 //! one batch of lockstep lanes (docs/MODEL.md, "How the search steps").
 
-use super::sine::{point_of, sine_run};
+use super::sine::{SineJob, SineSteps, point_of, sine_jobs_counted};
 use super::{BRACKET, CEILING_HZ, FLOOR_FRACTION, ResponsePoint};
 use crate::error::SimError;
 use crate::params::{Mode, Spec};
 use crate::plant::Gains;
-use crate::scenario::run::Run;
+use crate::scenario::run::TRANSIENT_S;
 use crate::sizing::Sizing;
 use serde::Serialize;
 
@@ -36,6 +36,9 @@ pub struct SearchJob<'a> {
     /// known ([`LARGE_SIGNAL_SLOPE`]): the bracketing steps from a one-sided point by the
     /// Newton step margin/slope, and from the failing end of a wide bracket likewise.
     pub slope: Option<f64>,
+    /// Steps of the sine runs ([`super::search_steps`] of the amplitude; `None`: the
+    /// tracking run's default step, the runs of `meha-explore simulate --scenario sine`).
+    pub steps: Option<SineSteps>,
 }
 
 /// The result of one bandwidth search.
@@ -51,6 +54,8 @@ pub struct SearchResult {
     pub hi_hz: f64,
     /// Sine runs this search simulated (–).
     pub runs: usize,
+    /// Plant steps of those runs (–): the search's cost.
+    pub steps: usize,
 }
 
 /// Largest upward step of the bracketing from a point that meets the criterion (–): the
@@ -92,6 +97,7 @@ struct Search {
     step: f64,
     slope: Option<f64>,
     runs: usize,
+    steps: usize,
     done: Option<Result<SearchResult, SimError>>,
 }
 
@@ -235,6 +241,7 @@ impl Search {
             lo_hz: self.lo.map_or(0.0, |p| p.frequency_hz),
             hi_hz: self.hi.map_or(self.ceiling, |p| p.frequency_hz),
             runs: self.runs,
+            steps: self.steps,
         }));
     }
 
@@ -319,7 +326,8 @@ impl Search {
 /// that search with the error.
 ///
 /// The search assumes one crossing near the guess: stepping out from the guess, it stops
-/// at the first frequency pair that brackets one.
+/// at the first frequency pair that brackets one. Each job's sine runs are at its
+/// [`SearchJob::steps`].
 pub fn search_many(jobs: &[SearchJob<'_>]) -> Vec<Result<SearchResult, SimError>> {
     let mut searches: Vec<Search> = jobs
         .iter()
@@ -335,6 +343,7 @@ pub fn search_many(jobs: &[SearchJob<'_>]) -> Vec<Result<SearchResult, SimError>
             step: j.step.max(1.0 + 1e-3),
             slope: j.slope,
             runs: 0,
+            steps: 0,
             done: None,
         })
         .collect();
@@ -371,24 +380,30 @@ pub fn search_many(jobs: &[SearchJob<'_>]) -> Vec<Result<SearchResult, SimError>
         if pending.is_empty() {
             break;
         }
-        let runs: Vec<Run> = pending
+        let batch: Vec<SineJob<'_>> = pending
             .iter()
-            .map(|&(i, f)| sine_run(jobs[i].amplitude_deg, f, jobs[i].mode, jobs[i].gains))
+            .map(|&(i, f)| SineJob {
+                spec: jobs[i].spec,
+                sizing: jobs[i].sizing,
+                mode: jobs[i].mode,
+                gains: jobs[i].gains,
+                amplitude_deg: jobs[i].amplitude_deg,
+                frequency_hz: f,
+                transient_s: TRANSIENT_S,
+                start: None,
+                steps: jobs[i].steps,
+            })
             .collect();
-        let batch: Vec<(&Spec, &Sizing, &Run)> = pending
-            .iter()
-            .zip(&runs)
-            .map(|(&(i, _), r)| (jobs[i].spec, jobs[i].sizing, r))
-            .collect();
-        let results = crate::scenario::simulate_many(&batch);
-        for (&(i, f), r) in pending.iter().zip(results) {
+        let (results, counts) = sine_jobs_counted(&batch);
+        for ((&(i, f), r), n) in pending.iter().zip(results).zip(counts) {
             let s = &mut searches[i];
             if s.done.is_some() {
                 continue;
             }
             s.runs += 1;
+            s.steps += n;
             match r {
-                Ok(m) => s.add(point_of(f, &m)),
+                Ok((m, _)) => s.add(point_of(f, &m)),
                 // A sine that diverges (lever out of range, pressure, speed) does not meet
                 // the criterion at that frequency.
                 Err(SimError::Diverged { .. }) => s.add(ResponsePoint {
@@ -436,6 +451,7 @@ mod tests {
             step: GUESS_STEP,
             slope,
             runs: 0,
+            steps: 0,
             done: None,
         };
         for &p in points {

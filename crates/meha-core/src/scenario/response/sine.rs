@@ -10,7 +10,7 @@ use crate::params::{Mode, Spec};
 use crate::plant::{Gains, Partner, Plant};
 use crate::scenario::command::{CommandUnit, Scenario, SineStart};
 use crate::scenario::metrics::Metrics;
-use crate::scenario::run::{GainsChoice, Run};
+use crate::scenario::run::{DT_MAX, DT_SAFETY, GainsChoice, Run};
 use crate::sizing::Sizing;
 use std::f64::consts::PI;
 
@@ -44,9 +44,87 @@ pub struct EndState {
     pub phase: f64,
 }
 
+/// The steps of a sine run of its own, instead of the tracking run's default
+/// (docs/MODEL.md, "Step of the search runs"): the scored window at
+/// min(`window_s`, `window_safety` × the stability limit `stability::step_limit`), lowered
+/// to divide the period, the transient at min(`transient_s`, `transient_safety` × the
+/// limit), lowered to divide the transient. Only for runs on the default step: an explicit
+/// `[simulation] dt_s` is used throughout, as in every run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SineSteps {
+    /// Largest window step (s).
+    pub window_s: f64,
+    /// Largest window step as a fraction of the stability limit (–).
+    pub window_safety: f64,
+    /// Largest transient step (s).
+    pub transient_s: f64,
+    /// Largest transient step as a fraction of the stability limit (–).
+    pub transient_safety: f64,
+}
+
+/// The steps of the small-signal (±4°) searches' sine runs (issue 16; docs/MODEL.md, "Step
+/// of the search runs"): the window at the tracking run's step (min([`DT_MAX`], [`DT_SAFETY`]
+/// × the stability limit `stability::step_limit`), the 0.2 s transient at 1.5e-4 s (≤ 0.15 ×
+/// the limit, as the tracking run's transient). Against the same searches at a tenth of the
+/// default step throughout: every ±4° bandwidth of the convergence study's 9 designs × 3
+/// modes within 0.301 % (0.248 % with the tracking run's 1e-4 s transient), of the bench's
+/// spread (80 designs × 2 modes) within 0.361 % (0.281 %). A coarser window moves the ±4°
+/// bandwidth most (the lag rises 3–4° per 1 % of frequency there): 1e-4 s passes on those
+/// designs (0.397 % / 0.434 %) but moves `examples/quick.toml`'s lead-2…3 mm active-active
+/// designs (13–14 Hz) by up to 0.70 % against the tracking run's step.
+pub const SMALL_SIGNAL_STEPS: SineSteps = SineSteps {
+    window_s: DT_MAX,
+    window_safety: DT_SAFETY,
+    transient_s: 1.5e-4,
+    transient_safety: 0.15,
+};
+
+/// The steps of the large-signal (±20°) searches' sine runs (issue 16; docs/MODEL.md, "Step
+/// of the search runs"): the window at 2e-4 s, the transient at the tracking run's 1e-4 s,
+/// bounded by the stability limit as the tracking run's steps (window ≤ 0.1 ×, transient ≤
+/// 0.15 × the limit). Against the same searches at a
+/// tenth of the default step: every ±20° bandwidth of the convergence study's designs within
+/// 0.214 % (0.118 % at the tracking run's step), of the spread within 0.223 % (0.132 %).
+/// The window hardly matters at ±20°, the transient does: at 1.5e-4 s one spread design
+/// (lead 2 mm, gear 2, 5 mm pistons, active-damped, still settling after 0.2 s) moves by
+/// 0.88 %.
+pub const LARGE_SIGNAL_STEPS: SineSteps = SineSteps {
+    window_s: 2e-4,
+    window_safety: 0.1,
+    transient_s: 1e-4,
+    transient_safety: 0.15,
+};
+
+/// The steps of a bandwidth search's sine runs at ±`amplitude_deg`: [`SMALL_SIGNAL_STEPS`]
+/// at ±4°, [`LARGE_SIGNAL_STEPS`] at ±20° (Table 2-2's requirement), `None` — the tracking
+/// run's default step — at any other amplitude (not studied).
+pub fn search_steps(amplitude_deg: f64) -> Option<SineSteps> {
+    if (amplitude_deg - super::SMALL_SIGNAL_AMPLITUDE_DEG).abs() < 1e-9 {
+        Some(SMALL_SIGNAL_STEPS)
+    } else if (amplitude_deg - 20.0).abs() < 1e-9 {
+        Some(LARGE_SIGNAL_STEPS)
+    } else {
+        None
+    }
+}
+
+impl SineSteps {
+    /// The steps scaled by `factor` (the step study's references: `factor` 0.1 is the run at a
+    /// tenth of the default step throughout, as the tracking runs' dt → 0 study).
+    pub fn scaled(self, factor: f64) -> Self {
+        Self {
+            window_s: self.window_s * factor,
+            window_safety: self.window_safety * factor,
+            transient_s: self.transient_s * factor,
+            transient_safety: self.transient_safety * factor,
+        }
+    }
+}
+
 /// One sine run of a bandwidth search: [`sine_run`] of `amplitude_deg` at `frequency_hz`
-/// with a transient of `transient_s` and, with `start`, warm-started from an earlier run's
-/// end (its state, the command's phase continuing from it) instead of at rest at the crest.
+/// with a transient of `transient_s`, at the steps `steps` (`None`: the tracking run's
+/// default) and, with `start`, warm-started from an earlier run's end (its state, the
+/// command's phase continuing from it) instead of at rest at the crest.
 #[derive(Debug, Clone, Copy)]
 pub struct SineJob<'a> {
     /// The design.
@@ -66,16 +144,27 @@ pub struct SineJob<'a> {
     pub transient_s: f64,
     /// Warm start (`None`: at rest at the crest).
     pub start: Option<EndState>,
+    /// Steps of the run (`None`: the tracking run's default step and coarse transient).
+    pub steps: Option<SineSteps>,
 }
 
 impl SineJob<'_> {
     fn prepare<'r>(&self, run: &'r Run) -> Result<crate::scenario::run::Sim<'r>, SimError> {
-        let sim = crate::scenario::run::Sim::new(self.spec, self.sizing, run, true)?;
-        Ok(sim.with_start(
+        let sim = crate::scenario::run::Sim::new(self.spec, self.sizing, run, true)?.with_start(
             self.spec,
             self.transient_s,
             self.start.map(|e| (e.state, e.phase)),
-        ))
+        );
+        Ok(match self.steps {
+            Some(st) => sim.with_steps(
+                self.spec,
+                st.window_s,
+                st.window_safety,
+                st.transient_s,
+                st.transient_safety,
+            ),
+            None => sim,
+        })
     }
 
     fn run(&self) -> Run {
@@ -92,8 +181,20 @@ fn end_phase(frequency_hz: f64, start_phase: f64, transient_s: f64) -> f64 {
 /// The sine runs of `jobs` in lockstep lanes ([`crate::scenario::simulate_many`]'s grouping), results
 /// in job order: each point's metrics and where it ended; bitwise [`sine_job_scalar`] of each.
 pub fn sine_jobs(jobs: &[SineJob<'_>]) -> Vec<Result<(Metrics, EndState), SimError>> {
+    sine_jobs_counted(jobs).0
+}
+
+/// [`sine_jobs`] and the plant steps each job's run takes (0 for a run that could not be
+/// prepared).
+pub(super) fn sine_jobs_counted(
+    jobs: &[SineJob<'_>],
+) -> (Vec<Result<(Metrics, EndState), SimError>>, Vec<usize>) {
     let runs: Vec<Run> = jobs.iter().map(SineJob::run).collect();
     let sims: Vec<_> = jobs.iter().zip(&runs).map(|(j, r)| j.prepare(r)).collect();
+    let steps: Vec<usize> = sims
+        .iter()
+        .map(|s| s.as_ref().map_or(0, |s| s.n_steps))
+        .collect();
     let phases: Vec<(f64, f64)> = sims
         .iter()
         .map(|s| {
@@ -101,7 +202,7 @@ pub fn sine_jobs(jobs: &[SineJob<'_>]) -> Vec<Result<(Metrics, EndState), SimErr
                 .map_or((0.0, 0.0), |s| (s.start_phase(), s.transient().1))
         })
         .collect();
-    crate::scenario::batch::simulate_sims(sims, crate::scenario::LaneKernel::Auto)
+    let out = crate::scenario::batch::simulate_sims(sims, crate::scenario::LaneKernel::Auto)
         .into_iter()
         .zip(jobs.iter().zip(phases))
         .map(|(r, (j, (p0, tr)))| {
@@ -110,7 +211,8 @@ pub fn sine_jobs(jobs: &[SineJob<'_>]) -> Vec<Result<(Metrics, EndState), SimErr
                 (m, EndState { state, phase })
             })
         })
-        .collect()
+        .collect();
+    (out, steps)
 }
 
 /// One [`SineJob`] on the scalar path (the reference the lanes of [`sine_jobs`] equal).
