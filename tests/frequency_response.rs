@@ -405,7 +405,7 @@ fn warm_and_short_sine_jobs_in_lanes_equal_scalar() {
                         frequency_hz: f,
                         transient_s: TRANSIENT_S,
                         start: None,
-                    steps: None,
+                        steps: None,
                     });
                 }
             }
@@ -581,7 +581,10 @@ fn search_steps_are_within_the_bound_of_the_dt_limit() {
         transient_safety: DT_SAFETY / 10.0,
     };
     let cases = [
-        (plant_cases::with_design(&[("output_piston_mm", 8.0)]), Mode::ActiveActive),
+        (
+            plant_cases::with_design(&[("output_piston_mm", 8.0)]),
+            Mode::ActiveActive,
+        ),
         (
             plant_cases::with_design(&[("gear_ratio", 3.0), ("lead_mm", 1.5)]),
             Mode::ActiveActive,

@@ -326,7 +326,10 @@ fn step_study() {
             meha_core::plant::Partner::of(j.mode),
         )
         .0;
-        eprintln!("{name:24} {:13} stability limit {limit:.3e} s", j.mode.name());
+        eprintln!(
+            "{name:24} {:13} stability limit {limit:.3e} s",
+            j.mode.name()
+        );
     }
     let today = SineSteps {
         window_s: meha_core::scenario::run::DT_MAX,
@@ -343,7 +346,13 @@ fn step_study() {
         transient_safety: today.window_safety,
     }
     .scaled(0.1);
-    let fine: Vec<_> = jobs.iter().map(|j| BandwidthJob { tracking: None, ..*j }).collect();
+    let fine: Vec<_> = jobs
+        .iter()
+        .map(|j| BandwidthJob {
+            tracking: None,
+            ..*j
+        })
+        .collect();
     let reference = response::bandwidths_many_at(&fine, |_| Some(tenth));
     let finer = response::bandwidths_many_at(&fine, |_| Some(tenth.scaled(0.5)));
     let bw = |b: &Result<response::Bandwidths, _>| {
@@ -388,7 +397,12 @@ fn step_study() {
         .ok()
         .map(|s| s.split(',').map(|x| x.parse().unwrap()).collect())
         .unwrap_or(vec![1e-4, 1.5e-4, 2e-4]);
-    let env = |k: &str, d: f64| std::env::var(k).ok().and_then(|s| s.parse().ok()).unwrap_or(d);
+    let env = |k: &str, d: f64| {
+        std::env::var(k)
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(d)
+    };
     let (safety_w, safety_t) = (env("SAFETY_W", 0.1), env("SAFETY_T", 0.15));
     for &w in &w_list {
         for &t in &t_list {
@@ -477,7 +491,13 @@ fn step_study() {
     let every: usize = env("SPREAD_EVERY", 0.0) as usize;
     if every > 0 {
         let sub: Vec<BandwidthJob<'_>> = sjobs.iter().step_by(every).copied().collect();
-        let fine: Vec<_> = sub.iter().map(|j| BandwidthJob { tracking: None, ..*j }).collect();
+        let fine: Vec<_> = sub
+            .iter()
+            .map(|j| BandwidthJob {
+                tracking: None,
+                ..*j
+            })
+            .collect();
         let r = response::bandwidths_many_at(&fine, |_| Some(tenth));
         for v in &variants {
             let got = with(&sub, *v);
