@@ -276,9 +276,27 @@ fn step_study_jobs() -> Vec<(String, meha_core::Spec, meha_core::Sizing, Mode)> 
     out
 }
 
-/// The steps of a variant of the study.
-fn steps_label(v: Option<Option<SineSteps>>) -> String {
-    let Some(s) = v else {
+/// A variant of the step study.
+#[derive(Debug, Clone, Copy)]
+enum Variant {
+    /// The adopted default, `response::search_steps` of each amplitude.
+    Adopted,
+    /// Every run at these steps (`None`: the tracking run's default step).
+    At(Option<SineSteps>),
+}
+
+impl Variant {
+    fn steps(self, amplitude_deg: f64) -> Option<SineSteps> {
+        match self {
+            Variant::Adopted => response::search_steps(amplitude_deg),
+            Variant::At(s) => s,
+        }
+    }
+}
+
+/// The label of a variant of the study.
+fn steps_label(v: Variant) -> String {
+    let Variant::At(s) = v else {
         return "search_steps (the default)".into();
     };
     s.map_or("tracking default".into(), |s| {
@@ -299,10 +317,8 @@ fn steps_label(v: Option<Option<SineSteps>>) -> String {
 #[test]
 #[ignore = "a study (≈ 1 min in release): run with --ignored --nocapture"]
 fn step_study() {
-    let with = |jobs: &[BandwidthJob<'_>], v: Option<Option<SineSteps>>| match v {
-        Some(st) => response::bandwidths_many_at(jobs, |_| st),
-        None => response::bandwidths_many(jobs),
-    };
+    let with =
+        |jobs: &[BandwidthJob<'_>], v: Variant| response::bandwidths_many_at(jobs, |a| v.steps(a));
     let cases = step_study_jobs();
     let tracked: Vec<_> = cases
         .iter()
@@ -386,9 +402,7 @@ fn step_study() {
     // The conclusion: the searches' own steps keep every bandwidth within the 0.5 %.
     let adopted = response::bandwidths_many(&jobs);
     assert!(compare("search_steps (the default)", &adopted) < 5e-3);
-    // Some(steps): every run at `steps` (Some(None): the tracking run's default step);
-    // None: the adopted default, `response::search_steps` of each amplitude.
-    let mut variants: Vec<Option<Option<SineSteps>>> = vec![None, Some(None)];
+    let mut variants = vec![Variant::Adopted, Variant::At(None)];
     let w_list: Vec<f64> = std::env::var("WIN")
         .ok()
         .map(|s| s.split(',').map(|x| x.parse().unwrap()).collect())
@@ -406,7 +420,7 @@ fn step_study() {
     let (safety_w, safety_t) = (env("SAFETY_W", 0.1), env("SAFETY_T", 0.15));
     for &w in &w_list {
         for &t in &t_list {
-            variants.push(Some(Some(SineSteps {
+            variants.push(Variant::At(Some(SineSteps {
                 window_s: w,
                 window_safety: safety_w,
                 transient_s: t,
@@ -432,7 +446,7 @@ fn step_study() {
                     frequency_hz: f,
                     transient_s: 0.2,
                     start: None,
-                    steps: v.unwrap_or_else(|| response::search_steps(amp)),
+                    steps: v.steps(amp),
                 };
                 sj.push(job);
                 rj.push(SineJob {

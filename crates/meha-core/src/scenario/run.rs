@@ -786,7 +786,7 @@ impl<'r> Sim<'r> {
             );
         let dt = window_s.min(window_safety * self.limit);
         let dt_tr = transient_s.min(transient_safety * self.limit);
-        if !own || !(dt > 0.0 && dt.is_finite() && dt_tr > 0.0 && dt_tr.is_finite()) {
+        if !(own && dt > 0.0 && dt.is_finite() && dt_tr > 0.0 && dt_tr.is_finite()) {
             return self;
         }
         let window_len = (self.n_steps - self.w0) as f64 * self.dt;

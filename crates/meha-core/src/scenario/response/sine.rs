@@ -111,6 +111,7 @@ pub fn search_steps(amplitude_deg: f64) -> Option<SineSteps> {
 impl SineSteps {
     /// The steps scaled by `factor` (the step study's references: `factor` 0.1 is the run at a
     /// tenth of the default step throughout, as the tracking runs' dt → 0 study).
+    #[must_use]
     pub fn scaled(self, factor: f64) -> Self {
         Self {
             window_s: self.window_s * factor,
@@ -184,11 +185,12 @@ pub fn sine_jobs(jobs: &[SineJob<'_>]) -> Vec<Result<(Metrics, EndState), SimErr
     sine_jobs_counted(jobs).0
 }
 
+/// The result of one sine job: its metrics and where it ended.
+type SineResult = Result<(Metrics, EndState), SimError>;
+
 /// [`sine_jobs`] and the plant steps each job's run takes (0 for a run that could not be
 /// prepared).
-pub(super) fn sine_jobs_counted(
-    jobs: &[SineJob<'_>],
-) -> (Vec<Result<(Metrics, EndState), SimError>>, Vec<usize>) {
+pub(super) fn sine_jobs_counted(jobs: &[SineJob<'_>]) -> (Vec<SineResult>, Vec<usize>) {
     let runs: Vec<Run> = jobs.iter().map(SineJob::run).collect();
     let sims: Vec<_> = jobs.iter().zip(&runs).map(|(j, r)| j.prepare(r)).collect();
     let steps: Vec<usize> = sims
