@@ -567,8 +567,9 @@ fn warm_start_continues_the_orbit_but_the_large_signal_point_is_not_periodic() {
 /// same search with every run at a tenth of the tracking run's default step throughout
 /// (≈ 6.7e-6 s; within 0.013 % of the search at a twentieth on the study's designs). On the
 /// cases where the step study (`search_transient_study step_study`, 9 designs × 3 modes)
-/// measured the largest changes — the 8 mm pistons active-active at ±4° (0.301 %), gear 3
-/// with lead 1.5 mm active-active at ±20° (0.214 %) — and the prototype active-damped. The
+/// measured the largest changes — the 8 mm pistons active-active at ±4° (0.248 %, the
+/// tracking run's step), gear 3 with lead 1.5 mm active-active at ±20° (0.225 %) — and the
+/// prototype active-damped (0.112 % / 0.131 %). The
 /// reference runs without the tracking run as its first point (all its runs at the fine
 /// step); the explorer's search has it (at the tracking run's step), as here.
 #[test]

@@ -28,8 +28,8 @@ pub use search::{
     LARGE_SIGNAL_SLOPE, MAX_ROUNDS, MAX_STEP_UP, PAIR_BRACKET, SearchJob, SearchResult, search_many,
 };
 pub use sine::{
-    EndState, LARGE_SIGNAL_STEPS, SMALL_SIGNAL_STEPS, SineJob, SineSteps, point_of, saturation_hz,
-    search_steps, sine_job_scalar, sine_jobs, sine_run,
+    EndState, LARGE_SIGNAL_STEPS, SineJob, SineSteps, point_of, saturation_hz, search_steps,
+    sine_job_scalar, sine_jobs, sine_run,
 };
 
 /// Gain at the bandwidth (–): −3 dB (sec. 2.2).

@@ -10,7 +10,7 @@ use crate::params::{Mode, Spec};
 use crate::plant::{Gains, Partner, Plant};
 use crate::scenario::command::{CommandUnit, Scenario, SineStart};
 use crate::scenario::metrics::Metrics;
-use crate::scenario::run::{DT_MAX, DT_SAFETY, GainsChoice, Run};
+use crate::scenario::run::{GainsChoice, Run};
 use crate::sizing::Sizing;
 use std::f64::consts::PI;
 
@@ -62,29 +62,15 @@ pub struct SineSteps {
     pub transient_safety: f64,
 }
 
-/// The steps of the small-signal (±4°) searches' sine runs (issue 16; docs/MODEL.md, "Step
-/// of the search runs"): the window at the tracking run's step (min([`DT_MAX`], [`DT_SAFETY`]
-/// × the stability limit `stability::step_limit`), the 0.2 s transient at 1.5e-4 s (≤ 0.15 ×
-/// the limit, as the tracking run's transient). Against the same searches at a tenth of the
-/// default step throughout: every ±4° bandwidth of the convergence study's 9 designs × 3
-/// modes within 0.301 % (0.248 % with the tracking run's 1e-4 s transient), of the bench's
-/// spread (80 designs × 2 modes) within 0.361 % (0.281 %). A coarser window moves the ±4°
-/// bandwidth most (the lag rises 3–4° per 1 % of frequency there): 1e-4 s passes on those
-/// designs (0.397 % / 0.434 %) but moves `examples/quick.toml`'s lead-2…3 mm active-active
-/// designs (13–14 Hz) by up to 0.70 % against the tracking run's step.
-pub const SMALL_SIGNAL_STEPS: SineSteps = SineSteps {
-    window_s: DT_MAX,
-    window_safety: DT_SAFETY,
-    transient_s: 1.5e-4,
-    transient_safety: 0.15,
-};
-
 /// The steps of the large-signal (±20°) searches' sine runs (issue 16; docs/MODEL.md, "Step
 /// of the search runs"): the window at 2e-4 s, the transient at the tracking run's 1e-4 s,
-/// bounded by the stability limit as the tracking run's steps (window ≤ 0.1 ×, transient ≤
-/// 0.15 × the limit). Against the same searches at a
+/// bounded by the stability limit as the tracking run's steps are (window ≤ 0.1 ×,
+/// transient ≤ 0.15 × the limit `stability::step_limit`). A search reads only each run's
+/// amplitude ratio and lag, whole-period projections, which converge at a coarser step than
+/// the stick–slip peaks that set the tracking run's step. Against the same searches at a
 /// tenth of the default step: every ±20° bandwidth of the convergence study's designs within
-/// 0.214 % (0.118 % at the tracking run's step), of the spread within 0.223 % (0.132 %).
+/// 0.225 % (0.118 % at the tracking run's step), of the bench's spread (80 designs × 2 modes)
+/// within 0.231 % (0.132 %), for 42 % fewer plant steps per ±20° search.
 /// The window hardly matters at ±20°, the transient does: at 1.5e-4 s one spread design
 /// (lead 2 mm, gear 2, 5 mm pistons, active-damped, still settling after 0.2 s) moves by
 /// 0.88 %.
@@ -95,17 +81,17 @@ pub const LARGE_SIGNAL_STEPS: SineSteps = SineSteps {
     transient_safety: 0.15,
 };
 
-/// The steps of a bandwidth search's sine runs at ±`amplitude_deg`: [`SMALL_SIGNAL_STEPS`]
-/// at ±4°, [`LARGE_SIGNAL_STEPS`] at ±20° (Table 2-2's requirement), `None` — the tracking
-/// run's default step — at any other amplitude (not studied).
+/// The steps of a bandwidth search's sine runs at ±`amplitude_deg`: [`LARGE_SIGNAL_STEPS`]
+/// at ±20° (Table 2-2's requirement), `None` — the tracking run's default step — at any
+/// other amplitude. At ±4° no coarser step keeps every bandwidth within 0.5 % (docs/MODEL.md,
+/// "Step of the search runs"): the convergence study's designs and the bench's spread pass
+/// with a 1e-4 s window or a 1.5e-4 s transient (≤ 0.434 % against the dt/10 search), but
+/// `examples/quick.toml`'s lead-2…3 mm active-active designs (±4° bandwidths of 13–14 Hz)
+/// move by up to 0.70 % (1e-4 s window and 1.5e-4 s transient) and 0.77 % (1.5e-4 s
+/// transient alone) against the tracking run's step, all upwards like the step's own error.
+/// Other amplitudes were not studied.
 pub fn search_steps(amplitude_deg: f64) -> Option<SineSteps> {
-    if (amplitude_deg - super::SMALL_SIGNAL_AMPLITUDE_DEG).abs() < 1e-9 {
-        Some(SMALL_SIGNAL_STEPS)
-    } else if (amplitude_deg - 20.0).abs() < 1e-9 {
-        Some(LARGE_SIGNAL_STEPS)
-    } else {
-        None
-    }
+    ((amplitude_deg - 20.0).abs() < 1e-9).then_some(LARGE_SIGNAL_STEPS)
 }
 
 impl SineSteps {
