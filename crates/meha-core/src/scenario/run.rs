@@ -8,6 +8,7 @@ use super::trace::{Energy, Trace};
 use crate::error::{ParamError, SimError};
 use crate::lanes::{Pack, Real};
 use crate::params::{GainRule, Mode, Spec};
+use crate::plant::linear::DeflectionLoop;
 use crate::plant::{
     self, Gains, INCREMENTS_PER_REV, Partner, Plant, State, StepOut, Stored, stability,
 };
@@ -121,8 +122,27 @@ pub fn resolve_gains(
     mode: Mode,
     choice: Option<&GainsChoice>,
 ) -> Result<Gains, SimError> {
+    resolve_gains_sharing(spec, sizing, mode, choice).map(|(g, _)| g)
+}
+
+/// [`resolve_gains`], and when the `auto` rule chose them on this very plant (no operating
+/// temperature) the closed-loop deflection response it leaves behind, bitwise
+/// [`plant::linear::DeflectionLoop::new`] of the design's plant with those gains: the linear
+/// bandwidth then needs no second plant and no second decomposition.
+pub fn resolve_gains_sharing(
+    spec: &Spec,
+    sizing: &Sizing,
+    mode: Mode,
+    choice: Option<&GainsChoice>,
+) -> Result<(Gains, Option<DeflectionLoop>), SimError> {
     let c = &spec.controller;
-    let auto = || auto_gains(spec, sizing, mode);
+    let mut shared = None;
+    let mut auto = || {
+        auto_rule(spec, sizing, mode).map(|(g, l)| {
+            shared = l;
+            g
+        })
+    };
     let g = match choice {
         Some(GainsChoice::Auto) => auto()?,
         Some(GainsChoice::Explicit(g)) => *g,
@@ -166,7 +186,7 @@ pub fn resolve_gains(
             }));
         }
     }
-    Ok(g)
+    Ok((g, shared))
 }
 
 /// The `auto` gain rule ([`plant::tuning::auto_gains`], docs/MODEL.md) for the design
@@ -179,6 +199,17 @@ pub fn resolve_gains(
 /// fluid state (the `[fluid]` values without a temperature), as a controller tuned once
 /// would; the supply voltage does not enter the linear model.
 pub fn auto_gains(spec: &Spec, sizing: &Sizing, mode: Mode) -> Result<Gains, SimError> {
+    auto_rule(spec, sizing, mode).map(|(g, _)| g)
+}
+
+/// [`auto_gains`] and, without an operating temperature (then the rule's plant is the
+/// design's), the rule's closed-loop deflection response at those gains
+/// ([`plant::tuning::auto_rule`]).
+fn auto_rule(
+    spec: &Spec,
+    sizing: &Sizing,
+    mode: Mode,
+) -> Result<(Gains, Option<DeflectionLoop>), SimError> {
     if spec.fluid.temperature_c.is_some() {
         let mut nominal = spec.clone();
         nominal.fluid.temperature_c = None;
@@ -190,16 +221,19 @@ pub fn auto_gains(spec: &Spec, sizing: &Sizing, mode: Mode) -> Result<Gains, Sim
             DT_MAX,
             AUTO_LEVER_RANGE,
         )?;
-        return Ok(plant::tuning::auto_gains(&plant, Partner::of(mode)));
+        return Ok((plant::tuning::auto_gains(&plant, Partner::of(mode)), None));
     }
     let plant = Plant::new(spec, sizing, Gains::default(), DT_MAX, AUTO_LEVER_RANGE)?;
-    Ok(plant::tuning::auto_gains(&plant, Partner::of(mode)))
+    let (g, l) = plant::tuning::auto_rule(&plant, Partner::of(mode));
+    Ok((g, Some(l)))
 }
 
 /// Lever range of the plant the `auto` rule linearises (rad): the rule reads the fitted
 /// lever only at neutral (exact to < 1e-5, docs/MODEL.md); one fixed range makes the gains
-/// independent of the scenario.
-const AUTO_LEVER_RANGE: f64 = 0.5;
+/// independent of the scenario. The linear bandwidth's plant
+/// ([`super::response::linear_loop`]) uses the same range, so the two share the rule's
+/// decomposition.
+pub(crate) const AUTO_LEVER_RANGE: f64 = 0.5;
 
 /// Online metric accumulators of the scored window, for one run (`f64`) or for lanes of
 /// runs (`scenario::batch`): both add their samples with [`Acc::sample`].
@@ -410,6 +444,8 @@ pub(super) struct Sim<'r> {
     pub(super) n_nom: f64,
     pub(super) inc: f64,
     pub(super) dt: f64,
+    /// The stability limit of the run's plant (s, [`stability::step_limit`]).
+    pub(super) limit: f64,
     pub(super) period: f64,
     pub(super) n_steps: usize,
     pub(super) w0: usize,
@@ -443,6 +479,17 @@ impl<'r> Sim<'r> {
         coarse_transient: bool,
     ) -> Result<Self, SimError> {
         let gains = resolve_gains(spec, sizing, run.mode, run.gains.as_ref())?;
+        Self::with_gains(spec, sizing, run, coarse_transient, gains)
+    }
+
+    /// [`Sim::new`] with the gains already resolved (`resolve_gains` of `run.gains`).
+    pub(super) fn with_gains(
+        spec: &Spec,
+        sizing: &Sizing,
+        run: &'r Run,
+        coarse_transient: bool,
+        gains: Gains,
+    ) -> Result<Self, SimError> {
         let partner = Partner::of(run.mode);
         if run.fault_at_s.is_some() && run.mode != Mode::ActiveActive {
             return Err(SimError::Param(ParamError::Inconsistent {
@@ -668,6 +715,7 @@ impl<'r> Sim<'r> {
             n_nom,
             inc,
             dt,
+            limit,
             period,
             n_steps,
             w0,
@@ -753,6 +801,57 @@ impl<'r> Sim<'r> {
             self.a_cmd = self.command(0, self.ec, self.es);
             self.theta_cmd = theta_of(&self.plant, self.unit, self.inc, self.a_cmd);
         }
+        self.stored0 = self.plant.stored_energy(&self.s);
+        self
+    }
+
+    /// This default-step crest-started sine at the steps of its own (the bandwidth
+    /// searches' sine runs, `response::SineSteps`; docs/MODEL.md "Step of the search
+    /// runs"): the scored window at min(`window_s`, `window_safety` × the stability limit),
+    /// lowered to divide the period, and the transient (its length unchanged) at
+    /// min(`transient_s`, `transient_safety` × the limit), lowered to divide it. The same
+    /// start, command and window otherwise. Only for runs on the default step (no explicit
+    /// `dt_s`) without a fault: others are returned unchanged (an explicit step is used
+    /// throughout, as in every run).
+    pub(super) fn with_steps(
+        mut self,
+        spec: &Spec,
+        window_s: f64,
+        window_safety: f64,
+        transient_s: f64,
+        transient_safety: f64,
+    ) -> Self {
+        let own = self.run.dt_s.or(spec.simulation.dt_s).is_none()
+            && self.reference.is_none()
+            && self.period > 0.0
+            && matches!(
+                self.run.scenario,
+                Scenario::Sine {
+                    start: SineStart::Crest,
+                    ..
+                }
+            );
+        let dt = window_s.min(window_safety * self.limit);
+        let dt_tr = transient_s.min(transient_safety * self.limit);
+        if !(own && dt > 0.0 && dt.is_finite() && dt_tr > 0.0 && dt_tr.is_finite()) {
+            return self;
+        }
+        let window_len = (self.n_steps - self.w0) as f64 * self.dt;
+        let (_, tr) = self.transient();
+        let dt = self.period / (self.period / dt).ceil();
+        let window = (window_len / dt).round() as usize;
+        let n_tr = (tr / dt_tr).ceil() as usize;
+        let dt_tr = if n_tr > 0 { tr / n_tr as f64 } else { dt };
+        let omega_c = 2.0 * PI / self.period;
+        self.plant = self.plant.with_step(spec, dt);
+        self.plant_tr = self.plant.with_step(spec, dt_tr);
+        self.dt = dt;
+        self.rot_c = (omega_c * dt).cos();
+        self.rot_s = (omega_c * dt).sin();
+        self.rot_tr = ((omega_c * dt_tr).cos(), (omega_c * dt_tr).sin());
+        self.n_tr = n_tr;
+        self.w0 = n_tr;
+        self.n_steps = n_tr + window;
         self.stored0 = self.plant.stored_energy(&self.s);
         self
     }

@@ -15,9 +15,10 @@ use super::metrics::Metrics;
 use super::run::{GainsChoice, Run};
 use crate::error::SimError;
 use crate::params::{Mode, Spec};
-use crate::plant::linear::{Linear, Transfer};
+use crate::plant::linear::{DeflectionLoop, Linear, Transfer};
 use crate::plant::{Gains, Partner, Plant};
 use crate::sizing::Sizing;
+use nalgebra::Complex;
 use serde::Serialize;
 use std::f64::consts::{FRAC_1_SQRT_2, PI};
 
@@ -27,7 +28,10 @@ mod sine;
 pub use search::{
     LARGE_SIGNAL_SLOPE, MAX_ROUNDS, MAX_STEP_UP, PAIR_BRACKET, SearchJob, SearchResult, search_many,
 };
-pub use sine::{EndState, SineJob, point_of, saturation_hz, sine_job_scalar, sine_jobs, sine_run};
+pub use sine::{
+    EndState, LARGE_SIGNAL_STEPS, SineJob, SineSteps, point_of, saturation_hz, search_steps,
+    sine_job_scalar, sine_jobs, sine_run,
+};
 
 /// Gain at the bandwidth (–): −3 dB (sec. 2.2).
 pub const GAIN_LIMIT: f64 = FRAC_1_SQRT_2;
@@ -104,6 +108,47 @@ impl ResponsePoint {
     }
 }
 
+/// A closed-loop deflection response δ/δ_cmd (–) on the imaginary axis: what
+/// [`linear_point`], [`linear_response`] and [`linear_bandwidth`] read.
+pub trait Deflection {
+    /// δ/δ_cmd at ω (rad/s).
+    fn deflection(&self, w: f64) -> Complex<f64>;
+}
+
+impl Deflection for Transfer<1> {
+    #[inline]
+    fn deflection(&self, w: f64) -> Complex<f64> {
+        self.eval(w)[0]
+    }
+}
+
+impl Deflection for DeflectionLoop {
+    #[inline]
+    fn deflection(&self, w: f64) -> Complex<f64> {
+        self.eval(w)
+    }
+}
+
+/// The closed-loop deflection response of `spec`/`sizing` in `mode` with `gains`, as the
+/// linear bandwidth reads it ([`DeflectionLoop`]; for the `auto` gains bitwise the response
+/// the rule leaves behind, so the explorer takes it from the tracking run's preparation,
+/// [`tracking_with_bandwidths`]).
+pub fn linear_loop(
+    spec: &Spec,
+    sizing: &Sizing,
+    mode: Mode,
+    gains: Gains,
+) -> Result<DeflectionLoop, SimError> {
+    let plant = Plant::new(
+        spec,
+        sizing,
+        gains,
+        super::run::DT_MAX,
+        super::run::AUTO_LEVER_RANGE,
+    )?;
+    Ok(DeflectionLoop::new(&plant, Partner::of(mode)))
+}
+
 /// The linearised closed loop of `spec`/`sizing` in `mode` with `gains`.
 pub fn linear_model(
     spec: &Spec,
@@ -116,8 +161,12 @@ pub fn linear_model(
 }
 
 /// The linear closed-loop response at `frequency_hz` of the deflection transfer `t`.
-pub fn linear_point(t: &Transfer<1>, frequency_hz: f64, near_lag_deg: f64) -> ResponsePoint {
-    let [h] = t.eval(2.0 * PI * frequency_hz);
+pub fn linear_point<T: Deflection + ?Sized>(
+    t: &T,
+    frequency_hz: f64,
+    near_lag_deg: f64,
+) -> ResponsePoint {
+    let h = t.deflection(2.0 * PI * frequency_hz);
     let mut lag = -h.arg().to_degrees();
     lag += 360.0 * ((near_lag_deg - lag) / 360.0).round();
     ResponsePoint {
@@ -129,7 +178,10 @@ pub fn linear_point(t: &Transfer<1>, frequency_hz: f64, near_lag_deg: f64) -> Re
 
 /// The linear response at each of `frequencies_hz` (ascending), the lag unwrapped along
 /// them from the first (taken in (−180°, 180°]).
-pub fn linear_response(t: &Transfer<1>, frequencies_hz: &[f64]) -> Vec<ResponsePoint> {
+pub fn linear_response<T: Deflection + ?Sized>(
+    t: &T,
+    frequencies_hz: &[f64],
+) -> Vec<ResponsePoint> {
     let mut near = 0.0;
     frequencies_hz
         .iter()
@@ -141,12 +193,21 @@ pub fn linear_response(t: &Transfer<1>, frequencies_hz: &[f64]) -> Vec<ResponseP
         .collect()
 }
 
+/// Where the linear bandwidth's refinement stops on the condition's value (–; the gain's
+/// ln(|H|/0.707), the lag's (45° − lag)/45°): 1e-12 is 4.5e-11° of lag or 1e-12 in ln|H|, a
+/// frequency within ≈ 1e-12 relative on the examples' slopes (1.4° per 0.1 % at the −45°
+/// point), and above the evaluation's round-off. Without it a converged end could stall the
+/// bracket (issue 16: the returned midpoint of a stalled bracket moved the bandwidth by up to
+/// 4e-5 under 1e-14 changes of the transfer).
+pub const LINEAR_ROOT_TOLERANCE: f64 = 1e-12;
+
 /// The linear bandwidth of the deflection transfer `t` (sec. 2.2's criterion): a scan of
 /// 10 points per decade from [`LINEAR_START_HZ`] (lag unwrapped along it) to the first
-/// failure of each condition, refined by regula falsi (Illinois) in log f to 1e-9 relative.
+/// failure of each condition, refined by regula falsi (Illinois) in log f to 1e-9 relative
+/// or a condition value within [`LINEAR_ROOT_TOLERANCE`] of 0.
 /// A condition that fails at the start reports 0; one that never fails up to
 /// [`LINEAR_END_HZ`] reports that frequency.
-pub fn linear_bandwidth(t: &Transfer<1>) -> LinearBandwidth {
+pub fn linear_bandwidth<T: Deflection + ?Sized>(t: &T) -> LinearBandwidth {
     let ratio = 10f64.powf(1.0 / 10.0);
     let first = linear_point(t, LINEAR_START_HZ, 0.0);
     let gain = |p: &ResponsePoint| (p.amplitude_ratio / GAIN_LIMIT).ln();
@@ -167,6 +228,11 @@ pub fn linear_bandwidth(t: &Transfer<1>) -> LinearBandwidth {
             };
             let m = linear_point(t, x.exp(), lo.phase_lag_deg);
             let gm = g(&m);
+            if gm.abs() < LINEAR_ROOT_TOLERANCE {
+                // At the root to round-off: the bracket may no longer shrink (the next
+                // step lands on this end again), so its midpoint would not be the root.
+                return m.frequency_hz;
+            }
             if gm >= 0.0 {
                 lo = m;
                 glo = gm;
@@ -279,13 +345,36 @@ pub struct BandwidthJob<'a> {
 /// [`LARGE_PER_SMALL`] × the design's small-signal bandwidth. Errors: the plant cannot be built, a sine run
 /// failed (divergence, step limit).
 pub fn bandwidths_many(jobs: &[BandwidthJob<'_>]) -> Vec<Result<Bandwidths, SimError>> {
+    bandwidths_many_at(jobs, search_steps)
+}
+
+/// [`bandwidths_many`] with the sine runs of a search at ±A at `steps(A)` (`None`: the
+/// tracking run's default step); [`bandwidths_many`] uses [`search_steps`]. The step
+/// study's entry (docs/MODEL.md, "Step of the search runs").
+pub fn bandwidths_many_at(
+    jobs: &[BandwidthJob<'_>],
+    steps: impl Fn(f64) -> Option<SineSteps>,
+) -> Vec<Result<Bandwidths, SimError>> {
+    bandwidths_many_known(jobs, &[], steps)
+}
+
+/// [`bandwidths_many_at`], with `known[i]` job i's linear bandwidth where it was already
+/// computed ([`tracking_with_bandwidths`]: from the `auto` rule's decomposition, bitwise what
+/// [`linear_loop`] gives).
+fn bandwidths_many_known(
+    jobs: &[BandwidthJob<'_>],
+    known: &[Option<LinearBandwidth>],
+    steps: impl Fn(f64) -> Option<SineSteps>,
+) -> Vec<Result<Bandwidths, SimError>> {
     let mut out: Vec<Result<Bandwidths, SimError>> = Vec::with_capacity(jobs.len());
     let mut searches: Vec<SearchJob<'_>> = Vec::new();
     let mut slot: Vec<Option<usize>> = Vec::with_capacity(jobs.len());
-    for j in jobs {
+    for (i, j) in jobs.iter().enumerate() {
         let prepared = (|| {
-            let lin = linear_model(j.spec, j.sizing, j.mode, j.gains)?;
-            let linear = linear_bandwidth(&lin.closed_loop());
+            let linear = match known.get(i).copied().flatten() {
+                Some(l) => l,
+                None => linear_bandwidth(&linear_loop(j.spec, j.sizing, j.mode, j.gains)?),
+            };
             let b = Bandwidths {
                 gains: j.gains,
                 linear,
@@ -309,6 +398,7 @@ pub fn bandwidths_many(jobs: &[BandwidthJob<'_>]) -> Vec<Result<Bandwidths, SimE
                 step: GUESS_STEP,
                 known: None,
                 slope: None,
+                steps: steps(SMALL_SIGNAL_AMPLITUDE_DEG),
             };
             let large = SearchJob {
                 amplitude_deg: req.amplitude_deg,
@@ -320,6 +410,7 @@ pub fn bandwidths_many(jobs: &[BandwidthJob<'_>]) -> Vec<Result<Bandwidths, SimE
                     .filter(|_| j.spec.simulation.duration_s.is_none())
                     .map(|m| point_of(req.frequency_hz, m)),
                 slope: Some(LARGE_SIGNAL_SLOPE),
+                steps: steps(req.amplitude_deg),
                 ..small
             };
             Ok((b, Some([small, large])))
@@ -384,7 +475,54 @@ pub fn add_bandwidths(
     results: &mut [Result<Metrics, SimError>],
     nonlinear: bool,
 ) {
+    add_bandwidths_known(jobs, results, &[], nonlinear);
+}
+
+/// The explorer's standard runs with their bandwidths: bitwise [`super::tracking_many`] then
+/// [`add_bandwidths`], but the linear bandwidth of a job whose gains the `auto` rule chose
+/// comes from the rule's own decomposition of the open loop (no second plant, no second
+/// Schur form; docs/MODEL.md, *Linear model*).
+pub fn tracking_with_bandwidths(
+    jobs: &[(&Spec, &Sizing, Mode)],
+    nonlinear: bool,
+) -> Vec<Result<Metrics, SimError>> {
+    let runs: Vec<Run> = jobs
+        .iter()
+        .map(|(spec, _, mode)| super::tracking_run(spec, *mode))
+        .collect();
+    let mut known = Vec::with_capacity(jobs.len());
+    let sims: Vec<_> = jobs
+        .iter()
+        .zip(&runs)
+        .map(|(&(spec, sizing, mode), run)| {
+            let (gains, shared) =
+                super::run::resolve_gains_sharing(spec, sizing, mode, run.gains.as_ref())
+                    .inspect_err(|_| known.push(None))?;
+            known.push(shared.map(|l| linear_bandwidth(&l)));
+            super::run::Sim::with_gains(spec, sizing, run, true, gains)
+        })
+        .collect();
+    let mut results: Vec<Result<Metrics, SimError>> =
+        super::batch::simulate_sims(sims, super::LaneKernel::Auto)
+            .into_iter()
+            .map(|r| r.map(|(m, _)| m))
+            .collect();
+    add_bandwidths_known(jobs, &mut results, &known, nonlinear);
+    results
+}
+
+/// [`add_bandwidths`] with `known[i]` job i's linear bandwidth where already computed.
+fn add_bandwidths_known(
+    jobs: &[(&Spec, &Sizing, Mode)],
+    results: &mut [Result<Metrics, SimError>],
+    known: &[Option<LinearBandwidth>],
+    nonlinear: bool,
+) {
     let ok: Vec<usize> = (0..jobs.len()).filter(|&i| results[i].is_ok()).collect();
+    let known: Vec<Option<LinearBandwidth>> = ok
+        .iter()
+        .map(|&i| known.get(i).copied().flatten())
+        .collect();
     let metrics: Vec<Metrics> = ok
         .iter()
         .filter_map(|&i| results[i].as_ref().ok().copied())
@@ -409,7 +547,7 @@ pub fn add_bandwidths(
             }
         })
         .collect();
-    let found = bandwidths_many(&bj);
+    let found = bandwidths_many_known(&bj, &known, search_steps);
     for (&i, b) in ok.iter().zip(found) {
         match b {
             Ok(b) => {
@@ -465,8 +603,9 @@ pub struct FrequencyResponse {
 
 /// The frequency response of `spec`/`sizing` for `req`: the linear response at every
 /// frequency, and with `req.nonlinear` one crest-started sine run per frequency (all in
-/// lockstep lanes, bitwise the scalar [`super::simulate`] of [`sine_run`]) and the small- and
-/// large-signal bandwidth searches. Errors: an invalid request (amplitude, frequencies, gains)
+/// lockstep lanes, bitwise the scalar [`super::simulate`] of [`sine_run`]: at the tracking
+/// run's step, as `meha-explore simulate --scenario sine`) and the small- and large-signal
+/// bandwidth searches (their runs at [`search_steps`], as in the explorer). Errors: an invalid request (amplitude, frequencies, gains)
 /// as [`SimError::Param`] naming the key, value and range; the plant cannot be built; a
 /// bandwidth search failed.
 pub fn frequency_response(
