@@ -52,8 +52,9 @@ pub fn tracking_many_with(
 /// in job order: bitwise the scalar results, for any grouping of the jobs.
 ///
 /// Crest-started sines in degrees without a fault go through the lanes: jobs whose
-/// transients end at the same step (every default-step run does: its 0.2 s transient is
-/// about 2 000 coarse steps of ≈ 1e-4 s whatever the frequency) are grouped, sorted by length and
+/// transients end at the same step (every default-step run does: its 0.2 s transient is a
+/// fixed number of steps whatever the frequency — 2 500 of 8e-5 s for a tracking run, 2 000
+/// of 1e-4 s for a bandwidth search's run) are grouped, sorted by length and
 /// advanced four or eight at a time; a lane whose run is shorter is read out at its last
 /// step and idles until the longest of its group ends. Other runs (steps, series, rest
 /// starts, faults) and a remainder of fewer than four run one by one.

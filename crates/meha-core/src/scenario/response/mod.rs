@@ -29,8 +29,8 @@ pub use search::{
     LARGE_SIGNAL_SLOPE, MAX_ROUNDS, MAX_STEP_UP, PAIR_BRACKET, SearchJob, SearchResult, search_many,
 };
 pub use sine::{
-    EndState, LARGE_SIGNAL_STEPS, SineJob, SineSteps, point_of, saturation_hz, search_steps,
-    sine_job_scalar, sine_jobs, sine_run,
+    EndState, LARGE_SIGNAL_STEPS, SMALL_SIGNAL_STEPS, SineJob, SineSteps, point_of, saturation_hz,
+    search_steps, sine_job_scalar, sine_jobs, sine_run,
 };
 
 /// Gain at the bandwidth (–): −3 dB (sec. 2.2).
@@ -43,7 +43,7 @@ pub const SMALL_SIGNAL_AMPLITUDE_DEG: f64 = 4.0;
 pub const BRACKET: f64 = 1.01;
 /// Lowest frequency the nonlinear searches go to, as a fraction of the requirement's
 /// frequency (–): a design that fails the criterion there reports a bandwidth of 0. One
-/// period at 0.75 Hz is 20 000 steps of the default 6.67e-5 s (2.9 tracking runs); a design whose
+/// period at 0.75 Hz is 20 000 steps of the ±4° searches' 6.67e-5 s window (≈ 3.4 tracking runs); a design whose
 /// bandwidth is a quarter of the requirement is out of the running anyway.
 pub const FLOOR_FRACTION: f64 = 0.25;
 /// Highest frequency the nonlinear searches go to (Hz): a design meeting the criterion

@@ -81,17 +81,31 @@ pub const LARGE_SIGNAL_STEPS: SineSteps = SineSteps {
     transient_safety: 0.15,
 };
 
+/// The steps of the small-signal (±4°) searches' sine runs: the 6.67e-5 s window and 1e-4 s
+/// transient they were studied at (the tracking run's default until issue 16's round four
+/// raised that to a 1e-4 s window after an 8e-5 s transient), bounded by the stability limit
+/// as [`LARGE_SIGNAL_STEPS`] is. Pinned rather than following the tracking run's step: at
+/// ±4° a 1e-4 s window (or a 1.5e-4 s transient) moved `examples/quick.toml`'s lead-2…3 mm
+/// active-active bandwidths (13–14 Hz) by up to 0.70 % (0.77 %) against this step, all
+/// upwards like the step's own error (docs/MODEL.md, "Step of the search runs").
+pub const SMALL_SIGNAL_STEPS: SineSteps = SineSteps {
+    window_s: 6.67e-5,
+    window_safety: 0.1,
+    transient_s: 1e-4,
+    transient_safety: 0.15,
+};
+
 /// The steps of a bandwidth search's sine runs at ±`amplitude_deg`: [`LARGE_SIGNAL_STEPS`]
-/// at ±20° (Table 2-2's requirement), `None` — the tracking run's default step — at any
-/// other amplitude. At ±4° no coarser step keeps every bandwidth within 0.5 % (docs/MODEL.md,
-/// "Step of the search runs"): the convergence study's designs and the bench's spread pass
-/// with a 1e-4 s window or a 1.5e-4 s transient (≤ 0.434 % against the dt/10 search), but
-/// `examples/quick.toml`'s lead-2…3 mm active-active designs (±4° bandwidths of 13–14 Hz)
-/// move by up to 0.70 % (1e-4 s window and 1.5e-4 s transient) and 0.77 % (1.5e-4 s
-/// transient alone) against the tracking run's step, all upwards like the step's own error.
-/// Other amplitudes were not studied.
+/// at ±20° (Table 2-2's requirement), [`SMALL_SIGNAL_STEPS`] at ±4°, `None` — the tracking
+/// run's default step — at any other amplitude (not studied).
 pub fn search_steps(amplitude_deg: f64) -> Option<SineSteps> {
-    ((amplitude_deg - 20.0).abs() < 1e-9).then_some(LARGE_SIGNAL_STEPS)
+    if (amplitude_deg - 20.0).abs() < 1e-9 {
+        Some(LARGE_SIGNAL_STEPS)
+    } else if (amplitude_deg - super::SMALL_SIGNAL_AMPLITUDE_DEG).abs() < 1e-9 {
+        Some(SMALL_SIGNAL_STEPS)
+    } else {
+        None
+    }
 }
 
 impl SineSteps {
