@@ -78,11 +78,16 @@ def test_same_inputs_same_metrics_and_no_trace() -> None:
     # The energy budget does not need the trace: the same numbers, never 0.0 J (issue 15).
     assert a.energy == b.energy
     assert b.energy["electrical_j"] > 0 and b.energy["friction_input_j"] > 0
-    # It closes: electrical in = losses + work + stored-energy change (0.1 %, the scheme's
-    # O(dt) residue; tests/plant_validation.rs measures ≤ 0.03 %).
+    # It closes: electrical in = losses + work + stored-energy change, to the scheme's O(dt)
+    # residue: 0.2 %. Measured on this tracking run (levers 20/25/30 mm x 3 modes) 0.056-0.131 %
+    # at the default 1e-4 s step with the controller at the predicted mid-step speed (issue 16,
+    # round four); 0.046-0.073 % at the previous 6.67e-5 s with the held controller, whose
+    # bound here was 0.1 %. At the same fixed step the new scheme's residue is 1.4-1.6x the
+    # old one's (docs/MODEL.md, "Integrator and step size"); tests/plant_validation.rs's
+    # steps and periods measure <= 0.033 %.
     e = b.energy
     booked = sum(v for k, v in e.items() if k != "electrical_j")
-    assert booked == pytest.approx(e["electrical_j"], rel=1e-3)
+    assert booked == pytest.approx(e["electrical_j"], rel=2e-3)
     assert len(meha.simulate(max_points=100).trace["t_s"]) <= 101
 
 
