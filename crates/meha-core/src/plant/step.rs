@@ -1,9 +1,10 @@
 //! One fixed step of the closed-loop plant: a pure function of (&Plant, &mut State, command).
 //!
 //! Scheme (docs/MODEL.md): controller sample at the motor speed predicted at mid-step → exact
-//! electrical update (zero-order-hold voltage) → semi-implicit (symplectic) Euler of the two mechanical DOFs with Karnopp
-//! friction, forces from the pressures at the start of the step → pressures from the flows
-//! of the *new* velocities → check valves and accumulator. No allocation, no `dyn`.
+//! electrical update (zero-order-hold voltage) → semi-implicit (symplectic) Euler of the two
+//! mechanical DOFs with Karnopp friction, forces from the pressures at the start of the step
+//! → pressures from the flows of the *new* velocities → check valves and accumulator. No
+//! allocation, no `dyn`.
 //!
 //! Written once for `f64` and for lanes ([`crate::lanes`]): [`advance`] is branch-free and
 //! reports the divergence checks as masks; [`step`] is the scalar step that turns the first
