@@ -9,11 +9,33 @@
 //! own steps (`step_study`, docs/MODEL.md "Step of the search runs"; `WIN`, `TR`: lists of
 //! candidate window and transient steps, `SAFETY_W`, `SAFETY_T`: their stability fractions,
 //! `SPREAD_EVERY`: compare every n-th spread job with the dt/10 searches too).
-use meha_core::params::Mode;
+use meha_core::params::{Mode, Spec};
 use meha_core::scenario::response::{self, BandwidthJob, SineJob, SineSteps, point_of};
 use meha_core::scenario::{resolve_gains, tracking_many};
+use meha_core::sizing::Sizing;
 use meha_tests::plant_cases::{self, EXTREMES};
 use std::fmt::Write as _;
+
+/// Every `every`-th design of the bench's spread (`meha_tests::spread(80)`) that can be sized.
+fn sized_spread(every: usize) -> Vec<(Spec, Sizing)> {
+    meha_tests::spread(80)
+        .into_iter()
+        .step_by(every)
+        .filter_map(|s| {
+            let z = meha_core::size(&s).ok()?;
+            Some((s, z))
+        })
+        .collect()
+}
+
+/// The spread's designs in the two modes the bench searches.
+fn in_spread_modes(spread: &[(Spec, Sizing)]) -> Vec<(&Spec, &Sizing, Mode)> {
+    let modes = [Mode::ActiveActive, Mode::ActiveDamped];
+    spread
+        .iter()
+        .flat_map(|(s, z)| modes.map(|m| (s, z, m)))
+        .collect()
+}
 
 #[test]
 #[ignore = "a study (≈ 20 s in release): run with --ignored --nocapture"]
@@ -22,19 +44,8 @@ fn warm_study() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(24);
-    let spread: Vec<_> = meha_tests::spread(80)
-        .into_iter()
-        .step_by(80 / n)
-        .filter_map(|s| {
-            let z = meha_core::size(&s).ok()?;
-            Some((s, z))
-        })
-        .collect();
-    let modes = [Mode::ActiveActive, Mode::ActiveDamped];
-    let jobs: Vec<_> = spread
-        .iter()
-        .flat_map(|(s, z)| modes.map(|m| (s, z, m)))
-        .collect();
+    let spread = sized_spread(80 / n);
+    let jobs = in_spread_modes(&spread);
     let tracked = tracking_many(&jobs);
     let mut bj = Vec::new();
     for (&(spec, sizing, mode), t) in jobs.iter().zip(&tracked) {
@@ -192,19 +203,8 @@ fn periods_study() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(16);
-    let spread: Vec<_> = meha_tests::spread(80)
-        .into_iter()
-        .step_by(80 / n)
-        .filter_map(|s| {
-            let z = meha_core::size(&s).ok()?;
-            Some((s, z))
-        })
-        .collect();
-    let modes = [Mode::ActiveActive, Mode::ActiveDamped];
-    let jobs: Vec<_> = spread
-        .iter()
-        .flat_map(|(s, z)| modes.map(|m| (s, z, m)))
-        .collect();
+    let spread = sized_spread(80 / n);
+    let jobs = in_spread_modes(&spread);
     let tracked = tracking_many(&jobs);
     let mut bj = Vec::new();
     for (&(spec, sizing, mode), t) in jobs.iter().zip(&tracked) {
@@ -475,18 +475,8 @@ fn step_study() {
         );
     }
     // Cost on the bench's spread.
-    let spread: Vec<_> = meha_tests::spread(80)
-        .into_iter()
-        .filter_map(|s| {
-            let z = meha_core::size(&s).ok()?;
-            Some((s, z))
-        })
-        .collect();
-    let modes = [Mode::ActiveActive, Mode::ActiveDamped];
-    let sj: Vec<_> = spread
-        .iter()
-        .flat_map(|(s, z)| modes.map(|m| (s, z, m)))
-        .collect();
+    let spread = sized_spread(1);
+    let sj = in_spread_modes(&spread);
     let st = tracking_many(&sj);
     let sjobs: Vec<BandwidthJob<'_>> = sj
         .iter()
