@@ -584,3 +584,250 @@ fn step_study() {
         );
     }
 }
+
+/// Every `every`-th design of `examples/quick.toml`'s grid (the prototype with its six design
+/// axes) with a lead of at least `lead_min` mm that sizes and is feasible (the explorer's
+/// `ok` rows are simulated, the infeasible ones not).
+fn quick_designs(every: usize, lead_min: f64) -> Vec<(Spec, Sizing)> {
+    let axis = |start: f64, stop: f64, step: f64| -> Vec<f64> {
+        let n = ((stop - start) / step).round() as usize;
+        (0..=n).map(|i| start + step * i as f64).collect()
+    };
+    let mut out = Vec::new();
+    let mut k = 0usize;
+    for lead in axis(1.0, 3.0, 0.25) {
+        for gear in axis(1.25, 3.5, 0.25) {
+            for input in axis(5.0, 7.0, 0.5) {
+                for output in axis(5.0, 8.0, 0.5) {
+                    for shaft in axis(2.5, 3.5, 0.25) {
+                        for lever in [20.0, 21.5, 23.33, 25.0, 27.5, 30.0] {
+                            if lead < lead_min - 1e-9 {
+                                continue;
+                            }
+                            k += 1;
+                            if k % every != 0 {
+                                continue;
+                            }
+                            let mut s = Spec::prototype();
+                            for (key, v) in [
+                                ("lead_mm", lead),
+                                ("gear_ratio", gear),
+                                ("input_piston_mm", input),
+                                ("output_piston_mm", output),
+                                ("shaft_mm", shaft),
+                                ("lever_mm", lever),
+                            ] {
+                                assert!(s.set("design", key, v), "no key {key}");
+                            }
+                            let Ok(z) = meha_core::size(&s) else { continue };
+                            if z.feasible() {
+                                out.push((s, z));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Issue 16's check of a coarser ±4° step on `examples/quick.toml` (docs/MODEL.md, "Step of
+/// the search runs"): the ±4° searches of every `QUICK_EVERY`-th (default 23) feasible
+/// design of the quick grid with a lead ≥ `LEAD_MIN` mm (default 2: the lead-2…3 mm
+/// active-active designs at 13–14 Hz that a coarser step moved by up to 0.77 % with the held
+/// controller) in the two modes, at candidate steps (`WIN`, `TR`) against the same search at
+/// 1e-5 s throughout (the step study's dt/10); per candidate the median, p99 and max change
+/// and the plant steps per search. The ±20° searches are not run (they do not feed the ±4°
+/// ones). Asserts that the adopted step keeps every ±4° bandwidth within 0.5 %.
+/// `cargo test --release --test search_transient_study quick_small_signal_step_study --
+/// --ignored --nocapture` (≈ 2 min in release on 2 cores).
+#[test]
+#[ignore = "a study (≈ 2 min in release): run with --ignored --nocapture"]
+fn quick_small_signal_step_study() {
+    use response::{SMALL_SIGNAL_AMPLITUDE_DEG, SearchJob};
+    let env = |k: &str, d: f64| {
+        std::env::var(k)
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(d)
+    };
+    // `DESIGNS`: explicit designs instead, "lead,gear,input,output,shaft,lever;…" (e.g. the
+    // ones a candidate moved most in a full run of the grid).
+    let designs = match std::env::var("DESIGNS") {
+        Ok(list) => list
+            .split(';')
+            .filter_map(|d| {
+                let v: Vec<f64> = d.split(',').map(|x| x.trim().parse().unwrap()).collect();
+                let mut s = Spec::prototype();
+                for (key, x) in [
+                    "lead_mm",
+                    "gear_ratio",
+                    "input_piston_mm",
+                    "output_piston_mm",
+                    "shaft_mm",
+                    "lever_mm",
+                ]
+                .iter()
+                .zip(v)
+                {
+                    assert!(s.set("design", key, x), "no key {key}");
+                }
+                let z = meha_core::size(&s).ok()?;
+                Some((s, z))
+            })
+            .collect(),
+        Err(_) => quick_designs(env("QUICK_EVERY", 23.0) as usize, env("LEAD_MIN", 2.0)),
+    };
+    let jobs = in_spread_modes(&designs);
+    // The ±4° search job as `bandwidths_many` builds it (guess: the smaller of 0.95 × the
+    // linear bandwidth and 1.15 × the ±4° saturation frequency).
+    let mut base: Vec<SearchJob<'_>> = Vec::new();
+    for &(spec, sizing, mode) in &jobs {
+        let Ok(gains) = resolve_gains(spec, sizing, mode, None) else {
+            continue;
+        };
+        let Ok(lin) = response::linear_loop(spec, sizing, mode, gains) else {
+            continue;
+        };
+        let linear = response::linear_bandwidth(&lin).bandwidth_hz;
+        let sat = response::saturation_hz(spec, sizing, mode, SMALL_SIGNAL_AMPLITUDE_DEG).unwrap();
+        let lin_guess = response::LINEAR_GUESS * linear;
+        let guess = if sat > 0.0 {
+            lin_guess.min(response::SMALL_GUESS * sat)
+        } else {
+            lin_guess
+        };
+        base.push(SearchJob {
+            spec,
+            sizing,
+            mode,
+            gains,
+            amplitude_deg: SMALL_SIGNAL_AMPLITUDE_DEG,
+            guess_hz: guess,
+            step: response::GUESS_STEP,
+            known: None,
+            slope: None,
+            steps: response::search_steps(SMALL_SIGNAL_AMPLITUDE_DEG),
+        });
+    }
+    eprintln!("{} ±4° searches ({} designs)", base.len(), designs.len());
+    let at = |steps: Option<SineSteps>| -> Vec<Option<response::SearchResult>> {
+        let j: Vec<SearchJob<'_>> = base.iter().map(|j| SearchJob { steps, ..*j }).collect();
+        response::search_many(&j)
+            .into_iter()
+            .map(Result::ok)
+            .collect()
+    };
+    let dt10 = 1e-5;
+    let tenth = SineSteps {
+        window_s: dt10,
+        window_safety: 0.01,
+        transient_s: dt10,
+        transient_safety: 0.015,
+    };
+    let t0 = std::time::Instant::now();
+    let reference = at(Some(tenth));
+    eprintln!("reference at 1e-5 s: {:.1} s", t0.elapsed().as_secs_f64());
+    let mut candidates = vec![response::SMALL_SIGNAL_STEPS];
+    let list = |k: &str, d: &[f64]| -> Vec<f64> {
+        std::env::var(k)
+            .ok()
+            .map(|s| s.split(',').map(|x| x.parse().unwrap()).collect())
+            .unwrap_or(d.to_vec())
+    };
+    for w in list("WIN", &[6.67e-5, 1e-4, 1.33e-4]) {
+        for t in list("TR", &[1e-4, 1.5e-4, 2e-4]) {
+            candidates.push(SineSteps {
+                window_s: w,
+                window_safety: 0.1,
+                transient_s: t,
+                transient_safety: 0.15,
+            });
+        }
+    }
+    let mut adopted_max = 0.0f64;
+    for (c, cand) in candidates.iter().enumerate() {
+        let got = at(Some(*cand));
+        let mut d: Vec<(f64, usize)> = Vec::new();
+        let (mut runs, mut steps, mut n) = (0usize, 0usize, 0usize);
+        for (i, (g, r)) in got.iter().zip(&reference).enumerate() {
+            let (Some(g), Some(r)) = (g, r) else { continue };
+            runs += g.runs;
+            steps += g.steps;
+            n += 1;
+            if r.bandwidth_hz > 0.0 && r.bandwidth_hz < response::CEILING_HZ {
+                d.push(((g.bandwidth_hz / r.bandwidth_hz - 1.0).abs(), i));
+            }
+        }
+        d.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let q = |p: f64| 100.0 * d[((d.len() - 1) as f64 * p) as usize].0;
+        let over = d.iter().filter(|x| x.0 > 5e-3).count();
+        for &(e, i) in d.iter().filter(|x| x.0 > 5e-3) {
+            let w = &base[i].spec.design;
+            eprintln!(
+                "  over 0.5 %: lead {} gear {} in {} out {} shaft {} lever {} {:?}: {:.3} % ({:?} vs {:?})",
+                w.lead_mm,
+                w.gear_ratio,
+                w.input_piston_mm,
+                w.output_piston_mm,
+                w.shaft_mm,
+                w.lever_mm,
+                base[i].mode,
+                100.0 * e,
+                got[i].unwrap(),
+                reference[i].unwrap()
+            );
+        }
+        let (worst, wi) = *d.last().unwrap();
+        let w = &base[wi];
+        eprintln!(
+            "{:60} median {:.3} p99 {:.3} max {:.3} % ({over} over 0.5 %; worst lead {} gear {} in {} out {} shaft {} lever {} {:?}: {:.4} vs {:.4} Hz); {:.2} runs {:.0} steps per search",
+            steps_label(Variant::At(Some(*cand))),
+            q(0.5),
+            q(0.99),
+            100.0 * worst,
+            w.spec.design.lead_mm,
+            w.spec.design.gear_ratio,
+            w.spec.design.input_piston_mm,
+            w.spec.design.output_piston_mm,
+            w.spec.design.shaft_mm,
+            w.spec.design.lever_mm,
+            w.mode,
+            got[wi].unwrap().bandwidth_hz,
+            reference[wi].unwrap().bandwidth_hz,
+            runs as f64 / n as f64,
+            steps as f64 / n as f64,
+        );
+        if c == 0 {
+            adopted_max = worst;
+            // The reference itself on the 8 searches the adopted step moves most: against the
+            // same search at 5e-6 s throughout (dt/20).
+            let worst8: Vec<SearchJob<'_>> = d
+                .iter()
+                .rev()
+                .take(8)
+                .map(|&(_, i)| SearchJob {
+                    steps: Some(tenth.scaled(0.5)),
+                    ..base[i]
+                })
+                .collect();
+            let finer = response::search_many(&worst8);
+            let mut dr = 0.0f64;
+            for (f, &(_, i)) in finer.iter().zip(d.iter().rev()) {
+                let (f, r) = (f.as_ref().unwrap(), reference[i].unwrap());
+                dr = dr.max((f.bandwidth_hz / r.bandwidth_hz - 1.0).abs());
+            }
+            eprintln!(
+                "reference at 1e-5 s against 5e-6 s on the adopted step's 8 largest changes: max {:.3} %",
+                100.0 * dr
+            );
+        }
+    }
+    // The conclusion on the grid's sample: the adopted ±4° step keeps every bandwidth within
+    // the issue's 0.5 % (not asserted on explicit `DESIGNS`: on the searches a step change
+    // moves most, the search's own 1 % bracket leaves some beyond 0.5 % at any step).
+    if std::env::var_os("DESIGNS").is_none() {
+        assert!(adopted_max < 5e-3, "{adopted_max}");
+    }
+}

@@ -43,8 +43,9 @@ pub const SMALL_SIGNAL_AMPLITUDE_DEG: f64 = 4.0;
 pub const BRACKET: f64 = 1.01;
 /// Lowest frequency the nonlinear searches go to, as a fraction of the requirement's
 /// frequency (–): a design that fails the criterion there reports a bandwidth of 0. One
-/// period at 0.75 Hz is 20 000 steps of the ±4° searches' 6.67e-5 s window (≈ 3.4 tracking runs); a design whose
-/// bandwidth is a quarter of the requirement is out of the running anyway.
+/// period at 0.75 Hz is 10 000 steps of the ±4° searches' 1.33e-4 s window (≈ 1.7 tracking
+/// runs); a design whose bandwidth is a quarter of the requirement is out of the running
+/// anyway.
 pub const FLOOR_FRACTION: f64 = 0.25;
 /// Highest frequency the nonlinear searches go to (Hz): a design meeting the criterion
 /// there reports this value. Above every linear bandwidth of the examples (≤ 65 Hz).

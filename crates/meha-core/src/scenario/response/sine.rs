@@ -81,15 +81,17 @@ pub const LARGE_SIGNAL_STEPS: SineSteps = SineSteps {
     transient_safety: 0.15,
 };
 
-/// The steps of the small-signal (±4°) searches' sine runs: the 6.67e-5 s window and 1e-4 s
-/// transient they were studied at (the tracking run's default until issue 16's round four
-/// raised that to a 1e-4 s window after an 8e-5 s transient), bounded by the stability limit
-/// as [`LARGE_SIGNAL_STEPS`] is. Pinned rather than following the tracking run's step: at
-/// ±4° a 1e-4 s window (or a 1.5e-4 s transient) moved `examples/quick.toml`'s lead-2…3 mm
-/// active-active bandwidths (13–14 Hz) by up to 0.70 % (0.77 %) against this step, all
-/// upwards like the step's own error (docs/MODEL.md, "Step of the search runs").
+/// The steps of the small-signal (±4°) searches' sine runs (issue 16, round five): the
+/// window at 1.33e-4 s (twice the 6.67e-5 s they were first studied at), the transient at
+/// 1e-4 s, bounded by the stability limit as [`LARGE_SIGNAL_STEPS`] is. At ±4° the transient
+/// sets the error: a 1.5e-4 s transient moves one of `examples/quick.toml`'s lead-2…3 mm
+/// active-active designs (13–14 Hz) by 0.56–0.60 % against the search at 1e-5 s throughout,
+/// while the window up to 1.67e-4 s leaves every bandwidth where the 6.67e-5 s window put it
+/// (on 2 630 quick.toml searches, lead ≥ 2 mm, both modes: max 0.370 % both, p99 0.062 %
+/// against 0.067 %; 2e-4 s moves one design by 0.573 %). 19 % fewer plant steps per ±4°
+/// search than the 6.67e-5 s window (docs/MODEL.md, "Step of the search runs").
 pub const SMALL_SIGNAL_STEPS: SineSteps = SineSteps {
-    window_s: 6.67e-5,
+    window_s: 1.33e-4,
     window_safety: 0.1,
     transient_s: 1e-4,
     transient_safety: 0.15,
