@@ -187,13 +187,20 @@ def test_gil_is_released_during_explore() -> None:
     assert during > 0
 
 
-def test_ctrl_c_stops_a_long_evaluation_between_chunks() -> None:
-    """A SIGINT that arrives while designs are evaluated (GIL released) raises
-    KeyboardInterrupt at the next chunk boundary instead of finishing the grid. The
-    interrupting thread can only run while the call has released the GIL (huge switch
-    interval), so the interrupt lands inside the call; 200,000 infeasible designs (lever
-    below the 20 mm limit: sized, not simulated) make 25 chunks."""
-    import _thread
+def test_ctrl_c_stops_a_long_evaluation_between_chunks(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A signal the kernel delivers while designs are evaluated (GIL released) raises
+    KeyboardInterrupt at the next chunk boundary instead of finishing the grid. 200,000
+    infeasible designs (lever below the 20 mm limit: sized, not simulated) make 98 chunks of
+    2,048 (≈ 2–3 s in all here). A real-time timer (``setitimer``: delivered by the kernel,
+    no thread that needs the GIL, so no scheduling race) raises SIGALRM 0.3 s into the call;
+    its handler is Python's SIGINT handler. The observable is the progress line written
+    after each chunk, through ``list.append`` (``flush``: ``list.__len__``), C code: no
+    Python bytecode runs between the chunks, so only the call's own signal check can
+    raise there. Without that check the call would finish, all 98 lines written, and raise
+    only after returning."""
+    import re
+    import signal
+    import types
 
     g = meha.Grid(
         {
@@ -204,21 +211,18 @@ def test_ctrl_c_stops_a_long_evaluation_between_chunks() -> None:
         }
     )
     assert len(g) == 200_000
-    ready = threading.Event()
-
-    def interrupt() -> None:
-        ready.set()
-        time.sleep(0)  # hand the GIL back; it returns only inside the call
-        _thread.interrupt_main()
-
-    old = sys.getswitchinterval()
-    sys.setswitchinterval(1000.0)
-    t = threading.Thread(target=interrupt, daemon=True)
+    lines: list[str] = []
+    old = signal.signal(signal.SIGALRM, signal.default_int_handler)
+    progress = types.SimpleNamespace(write=lines.append, flush=lines.__len__)
+    monkeypatch.setattr(sys, "stderr", progress)
     try:
-        t.start()
-        ready.wait()
         with pytest.raises(KeyboardInterrupt):
-            g.evaluate(threads=1)
+            signal.setitimer(signal.ITIMER_REAL, 0.3)
+            g.evaluate(threads=1, progress=True)
     finally:
-        sys.setswitchinterval(old)
-        t.join()
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
+    found = (re.search(r"(\d+)/200000 designs", x) for x in lines)
+    counts = [int(m.group(1)) for m in found if m]
+    # An interrupt inside the first chunk raises before any line is written.
+    assert not counts or counts[-1] < 200_000, lines
