@@ -605,7 +605,7 @@ fn quick_designs(every: usize, lead_min: f64) -> Vec<(Spec, Sizing)> {
                                 continue;
                             }
                             k += 1;
-                            if k % every != 0 {
+                            if !k.is_multiple_of(every) {
                                 continue;
                             }
                             let mut s = Spec::prototype();
