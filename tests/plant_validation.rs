@@ -365,9 +365,10 @@ fn energy_balance_over_whole_periods() {
             "{mode:?}: {e:?}; residual {:.4} % of the input",
             100.0 * e.residual_j() / e.electrical_j
         );
-        // 0.1 %: the residue is the O(dt) splitting of the scheme (controller, electrics and
-        // mechanics advance in sequence within a step); measured 0.02 % at dt = 2.5e-5 s.
-        assert!(e.residual_j().abs() < 1e-3 * e.electrical_j);
+        // 0.02 %: the residue is the O(dt) splitting of the scheme (controller, electrics and
+        // mechanics advance in sequence within a step); measured ≤ 0.0006 % at dt = 2.5e-5 s
+        // (≤ 0.033 % while the hinge work was booked at the step's mean rate, test 6c).
+        assert!(e.residual_j().abs() < 2e-4 * e.electrical_j);
         assert!(e.friction_input_j > 0.0 && e.resistive_j > 0.0 && e.throttling_j > 0.0);
     }
 }
@@ -409,13 +410,51 @@ fn energy_balance_closes_on_a_step() {
                 100.0 * e.residual_j() / e.electrical_j
             );
             assert!(e.electrical_j > 0.0);
-            // 0.1 %: O(dt) splitting of the scheme over a run dominated by one acceleration
-            // and one stop (measured ≤ 0.024 % at the default step).
+            // 0.02 %: O(dt) splitting of the scheme over a run dominated by one acceleration
+            // and one stop (measured ≤ 0.0066 % at the default step; ≤ 0.016 % while the
+            // hinge work was booked at the step's mean rate, test 6c).
             assert!(
-                e.residual_j().abs() < 1e-3 * e.electrical_j,
+                e.residual_j().abs() < 2e-4 * e.electrical_j,
                 "{name} {mode:?}: residual {} J of {} J",
                 e.residual_j(),
                 e.electrical_j
+            );
+        }
+    }
+}
+
+/// Test 6c: the budget closes at the default step of a tracking run (±20° at 3 Hz, the
+/// scenario `meha.simulate` runs by default) on the prototype with levers 20/25/30 mm in every
+/// mode, the runs whose residue (0.056–0.131 % of the input) was found by the Python test in
+/// round four of issue 16. It was the hinge work booked at the step's mean rate instead of as
+/// the change of the hinge spring's ½ k δ², ½ k dt ∫δ̇² dt too much (docs/MODEL.md,
+/// "Integrator and step size").
+#[test]
+fn energy_balance_closes_on_tracking_at_the_default_step() {
+    for lever_mm in [20.0, 25.0, 30.0] {
+        let (spec, sizing) = plant_cases::with_design(&[("lever_mm", lever_mm)]);
+        for mode in Mode::ALL {
+            let run = Run::new(sine(20.0, 3.0, None, SineStart::Crest), mode);
+            let (m, e) = scenario::simulate_with_energy(&spec, &sizing, &run, None).unwrap();
+            let residue = e.residual_j() / e.electrical_j;
+            eprintln!(
+                "lever {lever_mm} mm {mode:?}, dt {:.3e} s: residual {:.4} % of {:.4} J",
+                m.dt_s,
+                100.0 * residue,
+                e.electrical_j
+            );
+            assert!(
+                (9e-5..=1e-4).contains(&m.dt_s),
+                "the default step: {}",
+                m.dt_s
+            );
+            // 0.02 %: the scheme's remaining O(dt) splitting error, measured 0.0011–0.0023 %
+            // on these runs; the hinge work booked at the mean rate gave 0.056–0.131 %, so this
+            // bound tells the two apart.
+            assert!(
+                residue.abs() < 2e-4,
+                "lever {lever_mm} mm {mode:?}: residual {:.4} %",
+                100.0 * residue
             );
         }
     }

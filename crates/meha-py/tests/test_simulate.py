@@ -79,15 +79,14 @@ def test_same_inputs_same_metrics_and_no_trace() -> None:
     assert a.energy == b.energy
     assert b.energy["electrical_j"] > 0 and b.energy["friction_input_j"] > 0
     # It closes: electrical in = losses + work + stored-energy change, to the scheme's O(dt)
-    # residue: 0.2 %. Measured on this tracking run (levers 20/25/30 mm x 3 modes) 0.056-0.131 %
-    # at the default 1e-4 s step with the controller at the predicted mid-step speed (issue 16,
-    # round four); 0.046-0.073 % at the previous 6.67e-5 s with the held controller, whose
-    # bound here was 0.1 %. At the same fixed step the new scheme's residue is 1.4-1.6x the
-    # old one's (docs/MODEL.md, "Integrator and step size"); tests/plant_validation.rs's
-    # steps and periods measure <= 0.033 %.
+    # residue: 0.1 %. Measured on this tracking run (levers 20/25/30 mm x 3 modes, default
+    # 1e-4 s step) 0.0011-0.0023 %. Issue 16's round four had raised this bound to 0.2 % for
+    # a residue of 0.056-0.131 %: the hinge work booked at the step's mean rate instead of as
+    # the hinge spring's energy change (docs/MODEL.md, "Integrator and step size");
+    # tests/plant_validation.rs asserts 0.02 % on the same runs.
     e = b.energy
     booked = sum(v for k, v in e.items() if k != "electrical_j")
-    assert booked == pytest.approx(e["electrical_j"], rel=2e-3)
+    assert booked == pytest.approx(e["electrical_j"], rel=1e-3)
     assert len(meha.simulate(max_points=100).trace["t_s"]) <= 101
 
 

@@ -282,7 +282,12 @@ pub fn advance<R: Real>(p: &Plant<R>, s: &mut State<R>, theta_cmd: R) -> (StepOu
                 friction_output: -t_fr_out * rate_avg / n_act,
                 throttling,
                 refeed: (loss_a + loss_b) / dt,
-                mechanical: ld.hinge_slope * half * (delta_old + s.delta) * rate_avg / n_act,
+                // The hinge moment is a linear spring (eq. 2-7's slope): its work is the
+                // change of ½ k δ², k δ_mid Δδ/dt with Δδ = dt δ̇₁ (the step's own
+                // displacement, symplectic). At the mean rate (δ̇₀ + δ̇₁)/2 instead it was
+                // over-booked by ½ k dt ∫δ̇² dt, 0.057–0.133 % of the input of a ±20° / 3 Hz
+                // run at 1e-4 s (docs/MODEL.md, "Integrator and step size").
+                mechanical: ld.hinge_slope * half * (delta_old + s.delta) * rate1 / n_act,
             },
         },
         Checks {
