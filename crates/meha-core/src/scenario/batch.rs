@@ -283,6 +283,9 @@ fn lockstep<K: Pack>(k: K, sims: Vec<Sim<'_>>) -> Vec<Result<(Metrics, State), S
         } else {
             (&plant, rot_c, rot_s)
         };
+        // One pointer for the step's plant: without the barrier the optimiser selects every
+        // field's address between the two plants (lea, lea, cmov per use, ≈ 10 % of a step).
+        let p = std::hint::black_box(p);
         let t0 = s.t;
         let (out, checks) = advance(p, &mut s, theta_cmd);
         let failed = checks.failed() & alive;
