@@ -369,3 +369,48 @@ fn failed_designs_steer_the_search_to_feasibility() {
     assert!(!p.rows.is_empty());
     assert!(p.rows.iter().all(|r| r[p.col("status")] == "ok"));
 }
+
+/// `Evaluator::evaluate_on` (the search's split: designs prepared in parallel, the batch's
+/// simulations cut into pieces of whole lane groups) gives the rows of `evaluate_batch` (one
+/// batch, one thread) bit for bit, in order, for any thread count: a mixed batch of 37
+/// designs — infeasible ones (a shaft too big for its piston), rejected ones (over the
+/// current limit) and `ok` ones, so that the pieces cut through designs and the last one
+/// is partial.
+#[test]
+fn the_balanced_split_gives_the_rows_of_one_batch_bitwise() {
+    let s = schema(
+        "[search]\nmethod = \"nsga2\"\n[design]\nlead_mm = { min = 0.5, max = 3.0 }\n\
+         shaft_mm = { min = 2.0, max = 7.0 }\n\
+         [[constraint]]\noutput = \"peak_current_a\"\nmax = 3.0\n",
+    );
+    let ev = Evaluator::new(&s);
+    let designs: Vec<Candidate> = (0..37u32)
+        .map(|i| Candidate {
+            index: u64::from(i),
+            values: vec![
+                0.5 + 2.5 * f64::from(i % 7) / 6.0,
+                2.0 + 5.0 * f64::from(i % 5) / 4.0,
+            ],
+        })
+        .collect();
+    let one = ev.evaluate_batch(designs.clone());
+    let statuses: std::collections::BTreeSet<Status> = one.iter().map(|r| r.status).collect();
+    assert!(
+        statuses.contains(&Status::Ok) && statuses.contains(&Status::Infeasible),
+        "{statuses:?}"
+    );
+    for threads in [1, 3] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let split = ev.evaluate_on(&pool, designs.clone());
+        // Row equality with the floats compared by their bits (Debug prints the shortest
+        // round-trip form, distinct for distinct bits).
+        assert_eq!(
+            format!("{split:?}"),
+            format!("{one:?}"),
+            "{threads} threads"
+        );
+    }
+}

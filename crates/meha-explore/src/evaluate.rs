@@ -42,6 +42,9 @@ use meha_core::scenario::{Metrics, tracking};
 use meha_core::sizing::{Bound, Sizing, size_unchecked};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
+mod parallel;
+pub use parallel::PIECE_RUNS;
+
 /// The closed-loop run of one design in one mode (default [`tracking`]).
 pub type Simulator = fn(&meha_core::Spec, &Sizing, Mode) -> Result<Metrics, meha_core::SimError>;
 

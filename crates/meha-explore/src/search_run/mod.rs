@@ -37,10 +37,6 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use violation::Measure;
 
-/// The smallest piece of a generation evaluated as one batch on one thread: enough designs
-/// to fill the simulation lanes (eight designs a register, two modes each).
-pub const MIN_PIECE: usize = 16;
-
 /// One generation evaluated.
 #[derive(Debug, Clone)]
 pub struct Generation {
@@ -189,36 +185,17 @@ impl<'s> SearchRun<'s> {
         }))
     }
 
-    /// Rows and outcomes of `designs`, in order: pieces of at least [`MIN_PIECE`] designs,
-    /// about two per thread, each one batch through the evaluator.
+    /// Rows and outcomes of `designs`, in order, through
+    /// [`Evaluator::evaluate_on`] (the batch's simulations cut into equal pieces over the
+    /// pool's threads).
     fn evaluate(
         &self,
         pool: &rayon::ThreadPool,
         designs: Vec<Candidate>,
     ) -> (Vec<Row>, Vec<Outcome>) {
-        let threads = pool.current_num_threads().max(1);
-        let piece = designs.len().div_ceil(2 * threads).max(MIN_PIECE);
-        let mut designs = designs.into_iter().peekable();
-        let mut pieces: Vec<Vec<Candidate>> = Vec::new();
-        while designs.peek().is_some() {
-            pieces.push(designs.by_ref().take(piece).collect());
-        }
-        let parts: Vec<Vec<(Row, Outcome)>> = pool.install(|| {
-            pieces
-                .into_par_iter()
-                .map(|p| {
-                    self.evaluator
-                        .evaluate_batch(p)
-                        .into_iter()
-                        .map(|row| {
-                            let o = self.measure.outcome(&row);
-                            (row, o)
-                        })
-                        .collect()
-                })
-                .collect()
-        });
-        parts.into_iter().flatten().unzip()
+        let rows = self.evaluator.evaluate_on(pool, designs);
+        let outcomes = pool.install(|| rows.par_iter().map(|r| self.measure.outcome(r)).collect());
+        (rows, outcomes)
     }
 
     /// The `search` object of `summary.json` so far.
