@@ -85,6 +85,10 @@ fn constr_front_is_feasible_and_on_the_true_front() {
     // The true front's hypervolume from a dense sampling (10⁵ points); measured 99.3 %
     // (seed 3). 98 % is the bar for a converged, spread front of 100 points.
     let ratio = constr_convention().of(&pts).expect("finite") / dense_constr_hypervolume(100_000);
+    eprintln!(
+        "CONSTR: final front at {:.2} % of the true hypervolume",
+        ratio * 100.0
+    );
     assert!(
         ratio >= 0.98,
         "CONSTR front at {ratio} of the true hypervolume"
@@ -128,6 +132,7 @@ fn failed_designs_steer_the_search_into_a_small_feasible_region() {
     }
     // Only the violation guides the search until it finds the corner; it must, within
     // 20 generations (400 designs), and end with a wholly feasible population.
+    eprintln!("corner: first feasible design at generation {first_feasible:?}");
     assert!(first_feasible.is_some_and(|g| g < 20), "{first_feasible:?}");
     assert!(s.population().iter().all(|m| m.outcome().is_feasible()));
 }

@@ -86,5 +86,5 @@ pub use hypervolume::{Hypervolume, hypervolume};
 pub use nsga2::{Batch, Member, Nsga2, Progress};
 pub use outcome::Outcome;
 pub use sampling::Initial;
-pub use settings::{Budget, Settings};
+pub use settings::{Budget, Settings, Tournament};
 pub use variable::{Problem, Variable};

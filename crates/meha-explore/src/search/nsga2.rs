@@ -4,10 +4,12 @@
 //!
 //! A generation, given the population `P` (size `N`) ranked by constraint domination and
 //! crowding ([`ranking`]):
-//! 1. **Selection**: binary tournaments with the crowded comparison (lower rank wins, then
-//!    larger crowding distance, then a fair coin). The contestants are consecutive pairs of
-//!    random permutations of `P` (as in Deb's code), so every member enters two tournaments
-//!    per permutation pair.
+//! 1. **Selection**: binary tournaments as in Deb's reference code (constraint domination
+//!    between the two contestants, then the larger crowding distance, then a fair coin;
+//!    [`Tournament::Dominance`]), or by the crowded comparison of the paper's text (lower
+//!    rank wins, then larger crowding distance, then a coin; [`Tournament::Rank`]). The
+//!    contestants are consecutive pairs of random permutations of `P` (as in Deb's code),
+//!    so every member enters two tournaments per permutation pair.
 //! 2. **Variation**: each pair of winners is crossed by SBX with probability
 //!    `crossover_probability`, else copied; each child is mutated polynomially, gene by gene
 //!    with probability `mutation_probability` ([`operators`]).
@@ -43,7 +45,7 @@ use super::outcome::Outcome;
 use super::random::{Purpose, Stream};
 use super::ranking::{self, Score, Standing};
 use super::sampling;
-use super::settings::{Budget, Settings};
+use super::settings::{Budget, Settings, Tournament};
 use super::variable::Problem;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use std::cmp::Ordering;
@@ -424,7 +426,15 @@ impl Nsga2 {
             .chunks_exact(2)
             .map(|c| {
                 let (a, b) = (c[0], c[1]);
-                match ranking::crowded_cmp(&pop[a].standing(), &pop[b].standing()) {
+                let order = match s.tournament {
+                    Tournament::Dominance => {
+                        tournament(&pop[a], &pop[b], self.state.problem.maximize())
+                    }
+                    Tournament::Rank => {
+                        ranking::crowded_cmp(&pop[a].standing(), &pop[b].standing())
+                    }
+                };
+                match order {
                     Ordering::Less => a,
                     Ordering::Greater => b,
                     Ordering::Equal => {
@@ -473,6 +483,25 @@ impl Nsga2 {
         }
         seen.insert(key(genes));
     }
+}
+
+/// Deb's binary tournament (the NSGA-II reference code's `tournament`, also pymoo's
+/// `comp_by_dom_and_crowding`): `Less` when `a` wins. Constraint domination between the
+/// two — feasible beats infeasible, the smaller violation wins between infeasible ones,
+/// Pareto dominance between feasible ones — then the larger crowding distance; `Equal`
+/// (a coin) when neither decides.
+fn tournament(a: &Member, b: &Member, maximize: &[bool]) -> Ordering {
+    let by_domination = match (a.outcome.objectives(), b.outcome.objectives()) {
+        (Some(x), Some(y)) if a.outcome.is_feasible() && b.outcome.is_feasible() => {
+            ranking::dominance(x, y, maximize)
+        }
+        _ => match (a.outcome.is_feasible(), b.outcome.is_feasible()) {
+            (true, false) => Ordering::Less,
+            (false, true) => Ordering::Greater,
+            _ => a.outcome.violation().total_cmp(&b.outcome.violation()),
+        },
+    };
+    by_domination.then_with(|| b.crowding.total_cmp(&a.crowding))
 }
 
 /// Bitwise identity of a design (−0.0 folded into 0.0).
@@ -602,6 +631,68 @@ mod tests {
             let e = Nsga2::new(problem(), settings).expect_err("refused");
             assert!(e.to_string().contains(text), "{e} (expected {text})");
         }
+    }
+
+    fn member(outcome: Outcome, rank: u32, crowding: f64) -> Member {
+        Member {
+            evaluation: 0,
+            generation: 0,
+            genes: vec![0.5, 0.5],
+            values: vec![0.5, 0.5],
+            outcome,
+            rank,
+            crowding,
+        }
+    }
+
+    #[test]
+    fn tournament_is_constraint_domination_then_crowding() {
+        let max = [false, true]; // minimise f1, maximise f2
+        let f =
+            |a: f64, b: f64, rank, crowding| member(Outcome::feasible(vec![a, b]), rank, crowding);
+        // Neither dominates (a better in f1, b in f2): the larger crowding wins, whatever
+        // the ranks (the crowded comparison would take the lower rank).
+        let a = f(1.0, 1.0, 3, 2.0);
+        let b = f(2.0, 2.0, 0, 0.5);
+        assert_eq!(tournament(&a, &b, &max), Ordering::Less);
+        assert_eq!(
+            ranking::crowded_cmp(&a.standing(), &b.standing()),
+            Ordering::Greater
+        );
+        // Dominance decides before crowding, in the problem's directions.
+        let c = f(1.0, 2.0, 0, 0.0);
+        assert_eq!(tournament(&c, &b, &max), Ordering::Less);
+        assert_eq!(tournament(&b, &c, &max), Ordering::Greater);
+        // Equal objectives and crowding: a coin (Equal).
+        assert_eq!(tournament(&b, &b.clone(), &max), Ordering::Equal);
+        // Feasible beats infeasible, however good the infeasible one's objectives; the
+        // smaller violation wins between infeasible ones, with or without objectives.
+        let bad = member(
+            Outcome::Evaluated {
+                objectives: vec![0.0, 9.0],
+                violation: 0.5,
+            },
+            9,
+            f64::INFINITY,
+        );
+        let failed = member(Outcome::Failed { violation: 0.2 }, 8, 0.0);
+        assert_eq!(tournament(&b, &bad, &max), Ordering::Less);
+        assert_eq!(tournament(&failed, &bad, &max), Ordering::Less);
+        assert_eq!(tournament(&bad, &failed, &max), Ordering::Greater);
+        assert_eq!(tournament(&failed, &failed.clone(), &max), Ordering::Equal);
+    }
+
+    #[test]
+    fn a_checkpoint_from_before_the_tournament_setting_resumes_with_the_rank_tournament() {
+        let s = Nsga2::new(problem(), Settings::new(6, Budget::Generations(3), 4)).expect("ok");
+        assert_eq!(s.settings().tournament, Tournament::Dominance);
+        let mut json: serde_json::Value = serde_json::to_value(&s).expect("serialise");
+        let removed = json["settings"]
+            .as_object_mut()
+            .and_then(|o| o.remove("tournament"));
+        assert_eq!(removed, Some(serde_json::json!("dominance")));
+        let old: Nsga2 = serde_json::from_value(json).expect("deserialise");
+        assert_eq!(old.settings().tournament, Tournament::Rank);
     }
 
     #[test]

@@ -139,6 +139,23 @@ fn crowding(front: &[usize], scores: &[Score<'_>], m: usize) -> Vec<f64> {
     d
 }
 
+/// Pareto dominance of feasible objective vectors in the problem's directions: `Less` when
+/// `a` dominates `b` (no worse in every objective, better in one), `Greater` when `b`
+/// dominates `a`, `Equal` otherwise (equal, or each better somewhere).
+pub(crate) fn dominance(a: &[f64], b: &[f64], maximize: &[bool]) -> Ordering {
+    let (mut a_better, mut b_better) = (false, false);
+    for ((&x, &y), &max) in a.iter().zip(b).zip(maximize) {
+        let (x, y) = if max { (-x, -y) } else { (x, y) };
+        a_better |= x < y;
+        b_better |= y < x;
+    }
+    match (a_better, b_better) {
+        (true, false) => Ordering::Less,
+        (false, true) => Ordering::Greater,
+        _ => Ordering::Equal,
+    }
+}
+
 /// The crowded comparison `≺n`: lower rank wins, then larger crowding; `Equal` when both tie.
 pub(crate) fn crowded_cmp(a: &Standing, b: &Standing) -> Ordering {
     a.rank

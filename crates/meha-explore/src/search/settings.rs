@@ -18,6 +18,28 @@ pub enum Budget {
     Evaluations(u64),
 }
 
+/// How a binary tournament picks the better of two members.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Tournament {
+    /// Deb's NSGA-II reference code (`tournament` in its `tourselect.c`; pymoo's
+    /// `comp_by_dom_and_crowding`): constraint domination between the two — feasible beats
+    /// infeasible, the smaller violation wins between infeasible ones, Pareto dominance
+    /// between feasible ones — then the larger crowding distance, then a coin. Two feasible
+    /// members that do not dominate each other compare by crowding whatever their ranks.
+    Dominance,
+    /// The crowded comparison of Deb et al. (2002)'s text (`≺n`): the lower rank, then the
+    /// larger crowding distance, then a coin.
+    Rank,
+}
+
+impl Tournament {
+    /// What a checkpoint written before this setting existed used.
+    fn before_setting() -> Tournament {
+        Tournament::Rank
+    }
+}
+
 /// The settings of a search. [`Settings::new`] gives Deb et al. (2002)'s operator values.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Settings {
@@ -29,6 +51,11 @@ pub struct Settings {
     pub seed: u64,
     /// How the first population is drawn (default: Latin hypercube).
     pub initial: Initial,
+    /// How the binary tournaments of the selection compare (default:
+    /// [`Tournament::Dominance`], Deb's reference code; a checkpoint without the field is
+    /// of a search that used [`Tournament::Rank`]).
+    #[serde(default = "Tournament::before_setting")]
+    pub tournament: Tournament,
     /// Probability that a pair of parents is crossed (else copied), in `[0, 1]`
     /// (default 0.9, Deb et al. 2002).
     #[serde(with = "bits::scalar")]
@@ -48,14 +75,15 @@ pub struct Settings {
 }
 
 impl Settings {
-    /// `population`, `budget` and `seed` with the default operators and a Latin hypercube
-    /// start.
+    /// `population`, `budget` and `seed` with the default operators, a Latin hypercube
+    /// start and Deb's reference-code tournament.
     pub fn new(population: usize, budget: Budget, seed: u64) -> Settings {
         Settings {
             population,
             budget,
             seed,
             initial: Initial::LatinHypercube,
+            tournament: Tournament::Dominance,
             crossover_probability: 0.9,
             crossover_eta: 20.0,
             mutation_eta: 20.0,
