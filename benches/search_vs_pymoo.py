@@ -19,7 +19,11 @@ back from meha's own summary so both optimisers see the same ones).
   (the explorer's run; the GIL is released) on a two-thread pool
   (``StarmapParallelization(ThreadPool(2).starmap)``); constraint violations are the relative
   excesses over each bound. The hypervolume of the front of all its evaluations and of its
-  final population (``res.F``), and its wall time.
+  final population (``res.F``), and its wall time. **The same budget**: pymoo's
+  ``("n_eval", E)`` stops only after a whole generation (16,000 evaluations for 15,800 at a
+  population of 400, the first runs of this script gave it that), so a callback cuts its
+  last generation's offspring to what is left, as meha's last batch is; the script checks
+  that pymoo made exactly the budget.
 
 **Bandwidth outputs.** Neither the objectives nor the constraints use the two nonlinear
 bandwidths (``bandwidth_small_signal_hz``, ``bandwidth_large_signal_hz``: sine-run searches
@@ -227,6 +231,7 @@ def check_evaluator(ev: Evaluator, summary_rows: dict[str, np.ndarray]) -> int:
 def pymoo_run(seed: int, ev: Evaluator, budget: int, population: int,
               norm: Normalisation) -> dict[str, Any]:
     from pymoo.algorithms.moo.nsga2 import NSGA2
+    from pymoo.core.callback import Callback
     from pymoo.core.problem import ElementwiseProblem
     from pymoo.optimize import minimize
     from pymoo.parallelization.starmap import StarmapParallelization
@@ -251,17 +256,28 @@ def pymoo_run(seed: int, ev: Evaluator, budget: int, population: int,
                         seen.append((pd, rms))
             out["G"] = [viol if viol > 0 else -1.0]
 
+    class SameBudget(Callback):
+        """The last generation cut to what is left of the budget, as meha's is: pymoo's
+        ``("n_eval", E)`` only stops after a whole generation (16,000 evaluations for
+        15,800 at a population of 400), so its offspring count is lowered before it."""
+
+        def notify(self, algorithm: Any) -> None:
+            left = budget - algorithm.evaluator.n_eval
+            algorithm.n_offsprings = max(1, min(population, left))
+
     with ThreadPool(2) as pool:
         problem = Problem(elementwise_runner=StarmapParallelization(pool.starmap))
         t0, c0 = time.perf_counter(), time.process_time()
         res = minimize(problem, NSGA2(pop_size=population), ("n_eval", budget), seed=seed,
-                       verbose=False)
+                       verbose=False, callback=SameBudget())
         wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     pop = np.zeros((0, 2))
     if res.F is not None and res.G is not None:
         feas = np.asarray(res.G).reshape(len(res.F), -1).max(axis=1) <= 0
         pop = np.column_stack([-np.asarray(res.F)[feas, 0], np.asarray(res.F)[feas, 1]])
     allf = front_of(np.array(seen).reshape(-1, 2))
+    if res.algorithm.evaluator.n_eval != budget:
+        sys.exit(f"pymoo made {res.algorithm.evaluator.n_eval} evaluations, not the budget {budget}")
     return {
         "seed": seed,
         "wall_s": wall,
