@@ -1,7 +1,6 @@
 //! `optimize_run`: a search of a file's variables (NSGA-II, the explorer's
 //! [`SearchRun`]) in memory — what `meha.optimize` returns as an `Optimization`.
 
-use crate::convert::json_to_py;
 use crate::errors::{Error, detach};
 use crate::explore::{column_array, source_text};
 use meha_explore::output::Column;
@@ -148,13 +147,17 @@ pub fn optimize_run<'py>(
             ),
         ),
     )?;
-    let json: serde_json::Value = serde_json::from_str(&summary.to_json())
-        .map_err(|e| Error::Panic(format!("summary JSON: {e}")))?;
+    // Parsed by Python's `json` (correctly rounded, as when summary.json is read back), not
+    // serde_json's default parser, which may land one ulp off (the hypervolume's ideal of a
+    // front at 2.1579020317357682 came back as 2.157902031735768).
+    let summary_py = py
+        .import("json")?
+        .call_method1("loads", (summary.to_json(),))?;
     Ok((
         designs,
         simulated,
         pareto.into_pyarray(py).into_any(),
-        json_to_py(py, &json)?,
+        summary_py,
         h,
     ))
 }
