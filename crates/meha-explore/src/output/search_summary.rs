@@ -60,6 +60,10 @@ pub struct GenerationInfo {
     pub hypervolume: Option<f64>,
 }
 
+fn rank_tournament() -> crate::search::Tournament {
+    crate::search::Tournament::Rank
+}
+
 /// The `search` object of `summary.json`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SearchInfo {
@@ -73,6 +77,10 @@ pub struct SearchInfo {
     pub seed: u64,
     /// The first population: `latin_hypercube` or `random`.
     pub initial: crate::search::Initial,
+    /// How a binary tournament compares: `dominance` (Deb's reference code, the default) or
+    /// `rank` (the crowded comparison; what a summary without the field used).
+    #[serde(default = "rank_tournament")]
+    pub tournament: crate::search::Tournament,
     /// Crossover probability per pair (SBX).
     pub crossover_probability: f64,
     /// SBX distribution index.

@@ -42,7 +42,7 @@ pub use judging::{
 };
 pub use search::{
     Budget, DEFAULT_GENERATIONS, DEFAULT_POPULATION, MAX_ETA, MAX_EVALUATIONS, MAX_GENERATIONS,
-    MAX_POPULATION, MIN_POPULATION, Method, Operators, Search,
+    MAX_POPULATION, MIN_POPULATION, Method, Operators, Search, Tournament,
 };
 pub use settings::{GridSection, OutputConfig};
 pub use source::suggest;

@@ -3,11 +3,12 @@
 //! (Deb et al. 2002) with `population`, a budget of `generations` or `evaluations`, a
 //! `seed`, and optionally the operators' parameters (`crossover_probability`,
 //! `crossover_eta`, `mutation_probability`, `mutation_eta`; Deb et al. 2002's values when
-//! not given).
+//! not given) and the tournament (`tournament = "dominance"`, Deb's reference code, the
+//! default; `"rank"`, the crowded comparison every search used before 20 Dec 2026).
 
 use super::source::{Source, hint};
 use crate::error::ConfigError;
-pub use crate::search::Budget;
+pub use crate::search::{Budget, Tournament};
 use toml::de::DeTable;
 
 /// Default population of a search.
@@ -61,6 +62,8 @@ pub struct Operators {
     pub mutation_probability: Option<f64>,
     /// Polynomial-mutation distribution index `η_m`, in `[0, MAX_ETA]`.
     pub mutation_eta: Option<f64>,
+    /// How a binary tournament compares (`"dominance"` or `"rank"`).
+    pub tournament: Option<Tournament>,
 }
 
 /// The `[search]` section.
@@ -97,7 +100,7 @@ impl Default for Search {
 
 /// `[search]`.
 pub(crate) fn search(src: &Source<'_>, table: &DeTable<'_>) -> Result<Search, ConfigError> {
-    const KEYS: [&str; 9] = [
+    const KEYS: [&str; 10] = [
         "method",
         "population",
         "generations",
@@ -107,6 +110,7 @@ pub(crate) fn search(src: &Source<'_>, table: &DeTable<'_>) -> Result<Search, Co
         "crossover_eta",
         "mutation_probability",
         "mutation_eta",
+        "tournament",
     ];
     let t = src.table("[search]", table, &KEYS)?;
     let mut s = Search::default();
@@ -174,12 +178,27 @@ pub(crate) fn search(src: &Source<'_>, table: &DeTable<'_>) -> Result<Search, Co
             None => Ok(None),
         }
     };
+    let tournament = match t.string("tournament")?.as_deref() {
+        None => None,
+        Some("dominance") => Some(Tournament::Dominance),
+        Some("rank") => Some(Tournament::Rank),
+        Some(other) => {
+            return Err(t.err(
+                "tournament",
+                format!(
+                    "unknown tournament{} (tournaments: \"dominance\", \"rank\")",
+                    hint(other, ["dominance", "rank"])
+                ),
+            ));
+        }
+    };
     let eta_range = format!("[0, {MAX_ETA:e}]");
     s.operators = Operators {
         crossover_probability: within("crossover_probability", 1.0, "[0, 1]")?,
         crossover_eta: within("crossover_eta", MAX_ETA, &eta_range)?,
         mutation_probability: within("mutation_probability", 1.0, "[0, 1]")?,
         mutation_eta: within("mutation_eta", MAX_ETA, &eta_range)?,
+        tournament,
     };
     Ok(s)
 }

@@ -329,7 +329,7 @@ fn search_section() {
     let s = parse(
         "[design]\nlead_mm = { min = 0.5, max = 3 }\n[search]\nmethod = \"nsga2\"\n\
          crossover_eta = 15\ncrossover_probability = 1\nmutation_probability = 0.25\n\
-         mutation_eta = 0\n",
+         mutation_eta = 0\ntournament = \"rank\"\n",
     )
     .unwrap();
     assert_eq!(
@@ -339,6 +339,7 @@ fn search_section() {
             crossover_eta: Some(15.0),
             mutation_probability: Some(0.25),
             mutation_eta: Some(0.0),
+            tournament: Some(Tournament::Rank),
         }
     );
     let s = parse("[design]\nlead_mm = [1, 2]\n[search]\nmethod = \"nsga2\"\ngenerations = 3\n")
@@ -408,6 +409,14 @@ fn search_section() {
         (
             &with("mutation_probability = nan\n"),
             &["[search] mutation_probability", "finite"],
+        ),
+        (
+            &with("tournament = \"ranks\"\n"),
+            &[
+                "g.toml:5: [search] tournament = \"ranks\"",
+                "did you mean `rank`",
+                "\"dominance\", \"rank\"",
+            ],
         ),
         (
             &with("crossover_eta = \"x\"\n"),

@@ -209,6 +209,7 @@ impl<'s> SearchRun<'s> {
             budget: s.budget,
             seed: s.seed,
             initial: s.initial,
+            tournament: s.tournament,
             crossover_probability: s.crossover_probability,
             crossover_eta: s.crossover_eta,
             mutation_eta: s.mutation_eta,

@@ -116,6 +116,7 @@ pub fn settings(schema: &Schema, overrides: Overrides) -> Result<Settings, Explo
     settings.crossover_eta = o.crossover_eta.unwrap_or(settings.crossover_eta);
     settings.mutation_probability = o.mutation_probability.or(settings.mutation_probability);
     settings.mutation_eta = o.mutation_eta.unwrap_or(settings.mutation_eta);
+    settings.tournament = o.tournament.unwrap_or(settings.tournament);
     Ok(settings)
 }
 
@@ -268,8 +269,16 @@ mod tests {
         let want = Settings {
             crossover_probability: 0.5,
             mutation_eta: 5.0,
-            ..d
+            ..d.clone()
         };
         assert_eq!(st, want);
+        let st = settings(&file("tournament = \"rank\"\n"), Overrides::default()).unwrap();
+        assert_eq!(
+            st,
+            Settings {
+                tournament: crate::search::Tournament::Rank,
+                ..d
+            }
+        );
     }
 }
