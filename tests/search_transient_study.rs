@@ -831,3 +831,119 @@ fn quick_small_signal_step_study() {
         assert!(adopted_max < 5e-3, "{adopted_max}");
     }
 }
+
+/// Issue 16's count of where the searches' runs go (docs/MODEL.md, "How the search steps"):
+/// the production searches (`bandwidths_many`, the tracking run as the ±20° search's first
+/// point) of every `QUICK_EVERY`-th (default 37) feasible design of `examples/quick.toml`'s
+/// grid with a lead ≥ `LEAD_MIN` mm (default 1, every lead) in the two modes, or of the
+/// bench's spread with `SPREAD=1`: per amplitude the histogram of sine runs per search,
+/// runs and plant steps per search, and with `DUMP=<file>` one line per (design, mode) —
+/// the ±4° bandwidth, lo, hi, runs, then the same at ±20° — to compare two versions of the
+/// search. Asserts every closed bracket hi/lo ≤ 1.01 with its bandwidth inside.
+/// `cargo test --release --test search_transient_study search_runs_study -- --ignored
+/// --nocapture` (≈ 1 min in release on 2 cores).
+#[test]
+#[ignore = "a study (≈ 1 min in release): run with --ignored --nocapture"]
+fn search_runs_study() {
+    let env = |k: &str, d: f64| {
+        std::env::var(k)
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(d)
+    };
+    let designs = if std::env::var_os("SPREAD").is_some() {
+        sized_spread(1)
+    } else {
+        quick_designs(env("QUICK_EVERY", 37.0) as usize, env("LEAD_MIN", 1.0))
+    };
+    let jobs = in_spread_modes(&designs);
+    let tracked = tracking_many(&jobs);
+    let mut gains = Vec::new();
+    for &(s, z, m) in &jobs {
+        gains.push(resolve_gains(s, z, m, None).ok());
+    }
+    let bj: Vec<BandwidthJob<'_>> = jobs
+        .iter()
+        .zip(&gains)
+        .zip(&tracked)
+        .filter_map(|((&(spec, sizing, mode), g), t)| {
+            Some(BandwidthJob {
+                spec,
+                sizing,
+                mode,
+                gains: (*g)?,
+                tracking: Some(t.as_ref().ok()?),
+                nonlinear: true,
+            })
+        })
+        .collect();
+    let t0 = std::time::Instant::now();
+    let found = response::bandwidths_many(&bj);
+    eprintln!(
+        "{} (design, mode) searched in {:.1} s",
+        bj.len(),
+        t0.elapsed().as_secs_f64()
+    );
+    let mut dump = String::new();
+    let mut hist = [[0usize; 16]; 2];
+    let (mut runs, mut steps, mut n) = ([0usize; 2], [0usize; 2], 0usize);
+    for (j, b) in bj.iter().zip(&found) {
+        let Ok(b) = b else { continue };
+        let (Some(s), Some(l)) = (b.small_signal, b.large_signal) else {
+            continue;
+        };
+        n += 1;
+        let w = &j.spec.design;
+        write!(
+            dump,
+            "{} {} {} {} {} {} {:?}",
+            w.lead_mm,
+            w.gear_ratio,
+            w.input_piston_mm,
+            w.output_piston_mm,
+            w.shaft_mm,
+            w.lever_mm,
+            j.mode
+        )
+        .unwrap();
+        for (k, r) in [s, l].iter().enumerate() {
+            hist[k][r.runs.min(15)] += 1;
+            runs[k] += r.runs;
+            steps[k] += r.steps;
+            if r.lo_hz > 0.0 && r.hi_hz < response::CEILING_HZ {
+                assert!(
+                    r.hi_hz / r.lo_hz <= response::BRACKET * (1.0 + 1e-12),
+                    "{r:?}"
+                );
+                assert!(
+                    r.bandwidth_hz >= r.lo_hz && r.bandwidth_hz <= r.hi_hz,
+                    "{r:?}"
+                );
+            }
+            write!(
+                dump,
+                " {} {} {} {}",
+                r.bandwidth_hz, r.lo_hz, r.hi_hz, r.runs
+            )
+            .unwrap();
+        }
+        dump.push('\n');
+    }
+    for (k, name) in ["±4°", "±20°"].iter().enumerate() {
+        let h: Vec<String> = hist[k]
+            .iter()
+            .enumerate()
+            .filter(|x| *x.1 > 0)
+            .map(|(r, c)| format!("{r}: {:.1} %", 100.0 * *c as f64 / n as f64))
+            .collect();
+        eprintln!(
+            "{name}: {:.2} runs, {:.0} plant steps per search; runs {}",
+            runs[k] as f64 / n as f64,
+            steps[k] as f64 / n as f64,
+            h.join(", ")
+        );
+    }
+    if let Some(path) = std::env::var_os("DUMP") {
+        std::fs::write(path, dump).expect("dump written");
+    }
+}
