@@ -255,16 +255,7 @@ impl<'s> Evaluator<'s> {
         if !self.batched {
             return self.one_by_one(stages);
         }
-        let modes = layout.modes();
-        let jobs: Vec<(&meha_core::Spec, &Sizing, Mode)> = stages
-            .iter()
-            .filter_map(|st| match st {
-                Stage::Simulate { runs, .. } => Some(runs),
-                Stage::Done(_) => None,
-            })
-            .flatten()
-            .flat_map(|(spec, sizing)| modes.iter().map(move |&m| (spec, sizing, m)))
-            .collect();
+        let jobs = simulation_jobs(&stages, layout.modes());
         let nonlinear = self.schema.base().simulation.bandwidth;
         let results = catch_unwind(AssertUnwindSafe(|| {
             // tracking_many + add_bandwidths, the linear bandwidth from the gain rule's own
@@ -630,6 +621,23 @@ impl Stage {
             Stage::Done(row) | Stage::Simulate { row, .. } => row,
         }
     }
+}
+
+/// The simulations of a batch in order: every design that gets that far, each of its runs
+/// (conditions), each mode (what `evaluate_batch` and `evaluate_on` hand the lanes).
+fn simulation_jobs<'a>(
+    stages: &'a [Stage],
+    modes: &'a [Mode],
+) -> Vec<(&'a meha_core::Spec, &'a Sizing, Mode)> {
+    stages
+        .iter()
+        .filter_map(|st| match st {
+            Stage::Simulate { runs, .. } => Some(runs),
+            Stage::Done(_) => None,
+        })
+        .flatten()
+        .flat_map(|(spec, sizing)| modes.iter().map(move |&m| (spec, sizing, m)))
+        .collect()
 }
 
 /// Run `f` for the design at `index`, turning a panic into an `error` row and any NaN/inf

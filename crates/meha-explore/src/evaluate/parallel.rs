@@ -1,11 +1,9 @@
 //! [`Evaluator::evaluate_on`]: one batch on a rayon pool, split by simulations rather than
 //! by designs, so the threads finish together (what a search's generation goes through).
 
-use super::{Candidate, Evaluator, Row, Stage, guarded};
+use super::{Candidate, Evaluator, Row, Stage, guarded, simulation_jobs};
 use crate::rest_start::rest_peak_pressure;
-use meha_core::params::Mode;
 use meha_core::scenario::response::tracking_with_bandwidths;
-use meha_core::sizing::Sizing;
 use rayon::prelude::*;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
@@ -46,16 +44,7 @@ impl Evaluator<'_> {
         if !self.batched {
             return by_design(stages);
         }
-        let modes = layout.modes();
-        let jobs: Vec<(&meha_core::Spec, &Sizing, Mode)> = stages
-            .iter()
-            .filter_map(|st| match st {
-                Stage::Simulate { runs, .. } => Some(runs),
-                Stage::Done(_) => None,
-            })
-            .flatten()
-            .flat_map(|(spec, sizing)| modes.iter().map(move |&m| (spec, sizing, m)))
-            .collect();
+        let jobs = simulation_jobs(&stages, layout.modes());
         let nonlinear = self.schema.base().simulation.bandwidth;
         let rest_on = layout.rest();
         let parts: Vec<Option<_>> = pool.install(|| {
