@@ -33,21 +33,30 @@ fn estrin<R: Real, const M: usize>(c: &[R; M], u: R, u2: R, u4: R, u8: R) -> R {
     // Missing coefficients (j ≥ M) are left out rather than multiplied as zeros: a + 0·x is
     // a for every finite x (but the sign of an exact −0), and M is a constant, so the terms
     // vanish at compile time (−4 multiply–adds per step for the derivatives' polynomials).
-    let at = |j: usize| (j < M).then(|| c[j]);
-    let lin = |a: Option<R>, b: Option<R>, x: R| match (a, b) {
-        (Some(a), Some(b)) => Some(a + b * x),
-        (Some(a), None) => Some(a),
-        (None, Some(b)) => Some(u.lit(0.0) + b * x),
-        (None, None) => None,
-    };
-    let a01 = lin(at(0), at(1), u);
-    let a23 = lin(at(2), at(3), u);
-    let a45 = lin(at(4), at(5), u);
-    let a67 = lin(at(6), at(7), u);
-    let a89 = lin(at(8), at(9), u);
+    // Inner functions rather than closures, so that they can be `inline(always)`: inside a
+    // wide lane type a closure may be left out of line, compiled without the kernel's
+    // instruction set.
+    #[inline(always)]
+    fn at<R: Real, const M: usize>(c: &[R; M], j: usize) -> Option<R> {
+        (j < M).then(|| c[j])
+    }
+    #[inline(always)]
+    fn lin<R: Real>(a: Option<R>, b: Option<R>, x: R) -> Option<R> {
+        match (a, b) {
+            (Some(a), Some(b)) => Some(a + b * x),
+            (Some(a), None) => Some(a),
+            (None, Some(b)) => Some(x.lit(0.0) + b * x),
+            (None, None) => None,
+        }
+    }
+    let a01 = lin(at(c, 0), at(c, 1), u);
+    let a23 = lin(at(c, 2), at(c, 3), u);
+    let a45 = lin(at(c, 4), at(c, 5), u);
+    let a67 = lin(at(c, 6), at(c, 7), u);
+    let a89 = lin(at(c, 8), at(c, 9), u);
     let b03 = lin(a01, a23, u2);
     let b47 = lin(a45, a67, u2);
-    let b8 = lin(a89, at(10), u2);
+    let b8 = lin(a89, at(c, 10), u2);
     lin(lin(b03, b47, u4), b8, u8).unwrap_or(u.lit(0.0))
 }
 
