@@ -37,13 +37,26 @@ fn in_spread_modes(spread: &[(Spec, Sizing)]) -> Vec<(&Spec, &Sizing, Mode)> {
         .collect()
 }
 
+/// The study's setting `k` from the environment, else `d`.
+fn env_or<T: std::str::FromStr>(k: &str, d: T) -> T {
+    std::env::var(k)
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(d)
+}
+
+/// The study's list `k` ("a,b,c") from the environment, else `d`.
+fn env_list(k: &str, d: &[f64]) -> Vec<f64> {
+    std::env::var(k)
+        .ok()
+        .map(|s| s.split(',').map(|x| x.parse().unwrap()).collect())
+        .unwrap_or(d.to_vec())
+}
+
 #[test]
 #[ignore = "a study (≈ 20 s in release): run with --ignored --nocapture"]
 fn warm_study() {
-    let n: usize = std::env::var("N")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(24);
+    let n: usize = env_or("N", 24);
     let spread = sized_spread(80 / n);
     let jobs = in_spread_modes(&spread);
     let tracked = tracking_many(&jobs);
@@ -199,10 +212,7 @@ fn warm_study() {
 #[test]
 #[ignore = "a study (≈ 10 s in release): run with --ignored --nocapture"]
 fn periods_study() {
-    let n: usize = std::env::var("N")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(16);
+    let n: usize = env_or("N", 16);
     let spread = sized_spread(80 / n);
     let jobs = in_spread_modes(&spread);
     let tracked = tracking_many(&jobs);
@@ -403,21 +413,9 @@ fn step_study() {
     let adopted = response::bandwidths_many(&jobs);
     assert!(compare("search_steps (the default)", &adopted) < 5e-3);
     let mut variants = vec![Variant::Adopted, Variant::At(None)];
-    let w_list: Vec<f64> = std::env::var("WIN")
-        .ok()
-        .map(|s| s.split(',').map(|x| x.parse().unwrap()).collect())
-        .unwrap_or(vec![6.67e-5, 1e-4, 1.33e-4]);
-    let t_list: Vec<f64> = std::env::var("TR")
-        .ok()
-        .map(|s| s.split(',').map(|x| x.parse().unwrap()).collect())
-        .unwrap_or(vec![1e-4, 1.5e-4, 2e-4]);
-    let env = |k: &str, d: f64| {
-        std::env::var(k)
-            .ok()
-            .and_then(|s| s.parse().ok())
-            .unwrap_or(d)
-    };
-    let (safety_w, safety_t) = (env("SAFETY_W", 0.1), env("SAFETY_T", 0.15));
+    let w_list = env_list("WIN", &[6.67e-5, 1e-4, 1.33e-4]);
+    let t_list = env_list("TR", &[1e-4, 1.5e-4, 2e-4]);
+    let (safety_w, safety_t) = (env_or("SAFETY_W", 0.1), env_or("SAFETY_T", 0.15));
     for &w in &w_list {
         for &t in &t_list {
             variants.push(Variant::At(Some(SineSteps {
@@ -492,7 +490,7 @@ fn step_study() {
             })
         })
         .collect();
-    let every: usize = env("SPREAD_EVERY", 0.0) as usize;
+    let every: usize = env_or("SPREAD_EVERY", 0.0) as usize;
     if every > 0 {
         let sub: Vec<BandwidthJob<'_>> = sjobs.iter().step_by(every).copied().collect();
         let fine: Vec<_> = sub
@@ -646,12 +644,6 @@ fn quick_designs(every: usize, lead_min: f64) -> Vec<(Spec, Sizing)> {
 #[ignore = "a study (≈ 2 min in release): run with --ignored --nocapture"]
 fn quick_small_signal_step_study() {
     use response::{SMALL_SIGNAL_AMPLITUDE_DEG, SearchJob};
-    let env = |k: &str, d: f64| {
-        std::env::var(k)
-            .ok()
-            .and_then(|s| s.parse().ok())
-            .unwrap_or(d)
-    };
     // `DESIGNS`: explicit designs instead, "lead,gear,input,output,shaft,lever;…" (e.g. the
     // ones a candidate moved most in a full run of the grid).
     let designs = match std::env::var("DESIGNS") {
@@ -677,7 +669,10 @@ fn quick_small_signal_step_study() {
                 Some((s, z))
             })
             .collect(),
-        Err(_) => quick_designs(env("QUICK_EVERY", 23.0) as usize, env("LEAD_MIN", 2.0)),
+        Err(_) => quick_designs(
+            env_or("QUICK_EVERY", 23.0) as usize,
+            env_or("LEAD_MIN", 2.0),
+        ),
     };
     let jobs = in_spread_modes(&designs);
     // The ±4° search job as `bandwidths_many` builds it (guess: the smaller of 0.95 × the
@@ -730,14 +725,8 @@ fn quick_small_signal_step_study() {
     let reference = at(Some(tenth));
     eprintln!("reference at 1e-5 s: {:.1} s", t0.elapsed().as_secs_f64());
     let mut candidates = vec![response::SMALL_SIGNAL_STEPS];
-    let list = |k: &str, d: &[f64]| -> Vec<f64> {
-        std::env::var(k)
-            .ok()
-            .map(|s| s.split(',').map(|x| x.parse().unwrap()).collect())
-            .unwrap_or(d.to_vec())
-    };
-    for w in list("WIN", &[6.67e-5, 1e-4, 1.33e-4]) {
-        for t in list("TR", &[1e-4, 1.5e-4, 2e-4]) {
+    for w in env_list("WIN", &[6.67e-5, 1e-4, 1.33e-4]) {
+        for t in env_list("TR", &[1e-4, 1.5e-4, 2e-4]) {
             candidates.push(SineSteps {
                 window_s: w,
                 window_safety: 0.1,
@@ -845,16 +834,13 @@ fn quick_small_signal_step_study() {
 #[test]
 #[ignore = "a study (≈ 1 min in release): run with --ignored --nocapture"]
 fn search_runs_study() {
-    let env = |k: &str, d: f64| {
-        std::env::var(k)
-            .ok()
-            .and_then(|s| s.parse().ok())
-            .unwrap_or(d)
-    };
     let designs = if std::env::var_os("SPREAD").is_some() {
         sized_spread(1)
     } else {
-        quick_designs(env("QUICK_EVERY", 37.0) as usize, env("LEAD_MIN", 1.0))
+        quick_designs(
+            env_or("QUICK_EVERY", 37.0) as usize,
+            env_or("LEAD_MIN", 1.0),
+        )
     };
     let jobs = in_spread_modes(&designs);
     let tracked = tracking_many(&jobs);
