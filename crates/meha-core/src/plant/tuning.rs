@@ -6,7 +6,11 @@
 
 use super::linear::{DeflectionLoop, Linear, Transfer};
 use super::{Gains, Partner, Plant};
+pub(crate) use grid::{DECIDE_MARGIN_DEG, approx_arg_deg};
+use grid::{crossing, grid};
 use nalgebra::Complex;
+
+mod grid;
 
 /// Phase margin the position gain keeps (deg).
 pub const PHASE_MARGIN_DEG: f64 = 45.0;
@@ -133,78 +137,6 @@ pub struct Margins {
     pub phase_crossover_hz: f64,
 }
 
-/// The open loop L (θ/e) and the output δ/e on the search grid, per unit position gain.
-#[derive(Debug, Clone, Copy)]
-struct Sample {
-    w: f64,
-    g: Complex<f64>,
-    gd: Complex<f64>,
-    /// ∠G unwrapped from the lowest frequency (deg).
-    phase: f64,
-}
-
-/// `t` at ω with the phase of its first output unwrapped next to `near` (deg).
-fn sample(t: &Transfer<2>, w: f64, near: f64) -> Sample {
-    let [g, gd] = t.eval(w);
-    let mut phase = g.arg().to_degrees();
-    phase += 360.0 * ((near - phase) / 360.0).round();
-    Sample { w, g, gd, phase }
-}
-
-/// The grid of [`GRID_RANGE`]: the lowest point's phase is taken as it is (there the
-/// position loop is an integrator, ∠ ≈ −90°), the others unwrapped along the grid.
-fn grid(t: &Transfer<2>) -> [Sample; GRID_POINTS] {
-    let (lo, hi) = GRID_RANGE;
-    let ratio = (hi / lo).powf(1.0 / (GRID_POINTS - 1) as f64);
-    let mut near = t.eval(lo)[0].arg().to_degrees();
-    std::array::from_fn(|i| {
-        let s = sample(t, lo * ratio.powi(i as i32), near);
-        near = s.phase;
-        s
-    })
-}
-
-/// Where `f` (continuous along the grid) crosses 0 between `a` and `b`: regula falsi in
-/// log ω with the Illinois modification (an end kept twice has its value halved), to 1e-9
-/// relative in ω or |f| < 1e-12; the sample there.
-fn crossing(t: &Transfer<2>, a: Sample, b: Sample, f: impl Fn(&Sample) -> f64) -> Sample {
-    let (mut lo, mut hi) = (a, b);
-    let (mut flo, mut fhi) = (f(&a), f(&b));
-    let mut side = 0_i8;
-    for _ in 0..60 {
-        let (x0, x1) = (lo.w.ln(), hi.w.ln());
-        if x1 - x0 < 1e-9 {
-            break;
-        }
-        let x = if (flo - fhi).abs() > 0.0 {
-            (x0 - flo * (x1 - x0) / (fhi - flo)).clamp(x0, x1)
-        } else {
-            0.5 * (x0 + x1)
-        };
-        let m = sample(t, x.exp(), lo.phase);
-        let fm = f(&m);
-        if fm.abs() < 1e-12 {
-            return m;
-        }
-        if fm * flo > 0.0 {
-            lo = m;
-            flo = fm;
-            if side == 1 {
-                fhi *= 0.5;
-            }
-            side = 1;
-        } else {
-            hi = m;
-            fhi = fm;
-            if side == -1 {
-                flo *= 0.5;
-            }
-            side = -1;
-        }
-    }
-    sample(t, (lo.w * hi.w).sqrt(), lo.phase)
-}
-
 /// The largest position gain K_p,pos (1/s) such that every gain up to it keeps, for
 /// L = K_p,pos G (`t` = the open loop at K_p,pos = 1, no position integrator):
 /// * the phase margin ≥ [`PHASE_MARGIN_DEG`] and the gain margin ≥ [`GAIN_MARGIN_DB`]:
@@ -231,12 +163,12 @@ pub fn largest_position_gain(
     let (mut max_pm, mut max_gm) = (0.0_f64, 0.0_f64);
     for (a, b) in pts.iter().zip(&pts[1..]) {
         for (level, max) in [(pm_level, &mut max_pm), (-180.0, &mut max_gm)] {
-            if (a.phase <= level) != (b.phase <= level) {
-                let c = crossing(t, *a, *b, |s| s.phase - level);
-                *max = max.max(c.g.norm());
+            if a.phase_le(level) != b.phase_le(level) {
+                let c = crossing(t, a.sample(), b.sample(), |s| s.phase - level);
+                raise_to_norm(max, c.g);
             }
-            if b.phase <= level {
-                *max = max.max(b.g.norm());
+            if b.phase_le(level) {
+                raise_to_norm(max, b.g);
             }
         }
     }
@@ -288,6 +220,15 @@ pub fn largest_position_gain(
         kp = kp.min(best.0.min(k));
     }
     kp
+}
+
+/// `max` ← max(`max`, |z|), |z| by `hypot` only where it may be the larger: a |z|² below
+/// (1 − 1e-10) max² leaves `max` as it is (hypot is accurate to an ulp, 1e-16), so the result
+/// is bitwise max(max, hypot) — a NaN ignored as `f64::max` ignores it.
+fn raise_to_norm(max: &mut f64, z: Complex<f64>) {
+    if z.norm_sqr() >= *max * *max * (1.0 - 1e-10) {
+        *max = max.max(z.norm());
+    }
 }
 
 /// Where the output-peak refinement stops (in ln ω): the gain at a minimum is flat to second
@@ -406,16 +347,16 @@ pub fn margins(t: &Transfer<2>) -> Margins {
         .zip(&pts[1..])
         .find(|(a, b)| (a.g.norm() >= 1.0) != (b.g.norm() >= 1.0))
     {
-        let c = crossing(t, *a, *b, |s| s.g.norm().ln());
+        let c = crossing(t, a.sample(), b.sample(), |s| s.g.norm().ln());
         m.phase_margin_deg = 180.0 + c.phase;
         m.crossover_hz = c.w / two_pi;
     }
     if let Some((a, b)) = pts
         .iter()
         .zip(&pts[1..])
-        .find(|(a, b)| (a.phase <= -180.0) != (b.phase <= -180.0))
+        .find(|(a, b)| a.phase_le(-180.0) != b.phase_le(-180.0))
     {
-        let c = crossing(t, *a, *b, |s| s.phase + 180.0);
+        let c = crossing(t, a.sample(), b.sample(), |s| s.phase + 180.0);
         m.gain_margin_db = -20.0 * c.g.norm().log10();
         m.phase_crossover_hz = c.w / two_pi;
     }

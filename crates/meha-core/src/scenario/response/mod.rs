@@ -22,6 +22,8 @@ use nalgebra::Complex;
 use serde::Serialize;
 use std::f64::consts::{FRAC_1_SQRT_2, PI};
 
+mod linear;
+pub use linear::linear_bandwidth;
 mod search;
 mod sine;
 
@@ -201,82 +203,6 @@ pub fn linear_response<T: Deflection + ?Sized>(
 /// bracket (issue 16: the returned midpoint of a stalled bracket moved the bandwidth by up to
 /// 4e-5 under 1e-14 changes of the transfer).
 pub const LINEAR_ROOT_TOLERANCE: f64 = 1e-12;
-
-/// The linear bandwidth of the deflection transfer `t` (sec. 2.2's criterion): a scan of
-/// 10 points per decade from [`LINEAR_START_HZ`] (lag unwrapped along it) to the first
-/// failure of each condition, refined by regula falsi (Illinois) in log f to 1e-9 relative
-/// or a condition value within [`LINEAR_ROOT_TOLERANCE`] of 0.
-/// A condition that fails at the start reports 0; one that never fails up to
-/// [`LINEAR_END_HZ`] reports that frequency.
-pub fn linear_bandwidth<T: Deflection + ?Sized>(t: &T) -> LinearBandwidth {
-    let ratio = 10f64.powf(1.0 / 10.0);
-    let first = linear_point(t, LINEAR_START_HZ, 0.0);
-    let gain = |p: &ResponsePoint| (p.amplitude_ratio / GAIN_LIMIT).ln();
-    let phase = |p: &ResponsePoint| (LAG_LIMIT_DEG - p.phase_lag_deg) / LAG_LIMIT_DEG;
-    let refine = |lo: ResponsePoint, hi: ResponsePoint, g: &dyn Fn(&ResponsePoint) -> f64| {
-        let (mut lo, mut hi) = (lo, hi);
-        let (mut glo, mut ghi) = (g(&lo), g(&hi));
-        let mut side = 0_i8;
-        for _ in 0..60 {
-            let (x0, x1) = (lo.frequency_hz.ln(), hi.frequency_hz.ln());
-            if x1 - x0 < 1e-9 {
-                break;
-            }
-            let x = if glo > ghi {
-                (x0 + glo * (x1 - x0) / (glo - ghi)).clamp(x0, x1)
-            } else {
-                0.5 * (x0 + x1)
-            };
-            let m = linear_point(t, x.exp(), lo.phase_lag_deg);
-            let gm = g(&m);
-            if gm.abs() < LINEAR_ROOT_TOLERANCE {
-                // At the root to round-off: the bracket may no longer shrink (the next
-                // step lands on this end again), so its midpoint would not be the root.
-                return m.frequency_hz;
-            }
-            if gm >= 0.0 {
-                lo = m;
-                glo = gm;
-                if side == 1 {
-                    ghi *= 0.5;
-                }
-                side = 1;
-            } else {
-                hi = m;
-                ghi = gm;
-                if side == -1 {
-                    glo *= 0.5;
-                }
-                side = -1;
-            }
-        }
-        (lo.frequency_hz * hi.frequency_hz).sqrt()
-    };
-    let mut gain_hz = (gain(&first) < 0.0).then_some(0.0);
-    let mut phase_hz = (phase(&first) < 0.0).then_some(0.0);
-    let mut prev = first;
-    while gain_hz.is_none() || phase_hz.is_none() {
-        let f = prev.frequency_hz * ratio;
-        if f > LINEAR_END_HZ {
-            break;
-        }
-        let p = linear_point(t, f, prev.phase_lag_deg);
-        if gain_hz.is_none() && gain(&p) < 0.0 {
-            gain_hz = Some(refine(prev, p, &gain));
-        }
-        if phase_hz.is_none() && phase(&p) < 0.0 {
-            phase_hz = Some(refine(prev, p, &phase));
-        }
-        prev = p;
-    }
-    let gain_hz = gain_hz.unwrap_or(LINEAR_END_HZ);
-    let phase_hz = phase_hz.unwrap_or(LINEAR_END_HZ);
-    LinearBandwidth {
-        bandwidth_hz: gain_hz.min(phase_hz),
-        gain_hz,
-        phase_hz,
-    }
-}
 
 /// Step factor of the bracketing after a first guess from [`saturation_hz`] (–): the guesses
 /// of the examples' designs are within 15 % of the bandwidth.
