@@ -229,8 +229,8 @@ fn saturation_separates_large_from_small_signal() {
 #[test]
 fn searches_bracket_the_bandwidth_to_one_percent() {
     // The spread's lever-18 mm design with lead 1.5 mm, gear 2 and 5 mm output pistons (its
-    // ±20° lag at the bandwidth: 45.1° in the first period, 51.7° in the next, 64.4° after
-    // seven; active-damped 45.5 → 51.5 → 67.6°).
+    // ±20° lag at the bandwidth: 45.05° in the first period, 51.14° in the next; active-damped
+    // 45.11° → 51.19°; at earlier steps 64.4° / 67.6° after seven periods).
     let mut spec = Spec::prototype();
     spec.design.lead_mm = 1.5;
     spec.design.gear_ratio = 2.0;
@@ -471,14 +471,16 @@ fn warm_and_short_sine_jobs_in_lanes_equal_scalar() {
 /// start"): a warm start continues the orbit — from its own end at the same frequency, with
 /// no transient, the ±4° run of the prototype at 12 Hz (periodic there) reproduces the
 /// cold run with one period more of transient within 0.2 % and 0.1° (the extra period runs
-/// at the window's step there, at the transient's in the cold run; measured 0.135 % /
-/// 0.004° at the default 6.67e-5 s step with its 1e-4 s transient, 0.025 % / 0.006° at the
-/// earlier 5e-5 / 2e-4 s, for which the bound was 0.1 %; at ±4° stick–slip moves single
-/// points by 0.1–0.6° from period to period) — but at ±20° the
-/// response at the large-signal bandwidth need not be periodic after the 0.2 s transient: on
-/// a lever-18 mm design of the spread one period more adds more than 2° of lag (measured
-/// 6.0–6.7°; on the spread's designs +0.1…+7.5°, settling over 3–7 periods, the prototype
-/// +0.4°), so no warm start or shorter transient reproduces the definition's value there.
+/// at the window's step there, at the transient's in the cold run; measured 20 Dec 2026 at
+/// the tracking run's default steps (`steps: None`, 1e-4 s window, 8e-5 s transient): 0.026 %
+/// / 0.009°; 0.135 % / 0.004° at the earlier 6.67e-5 s window, 0.025 % / 0.006° at 5e-5 /
+/// 2e-4 s; at ±4° stick–slip moves single points by 0.1–0.6° from period to period) — but at
+/// ±20° the response at the large-signal bandwidth need not be periodic after the 0.2 s
+/// transient: on a lever-18 mm design of the spread one period more adds more than 2° of lag
+/// (measured 20 Dec 2026: 45.05° → 51.14° active-active, 45.11° → 51.19° active-damped; on
+/// the spread's designs +0.1…+7.5°, settling over 3–7 periods, the prototype +0.4°, measured
+/// at earlier steps), so no warm start or shorter transient reproduces the definition's value
+/// there.
 #[test]
 fn warm_start_continues_the_orbit_but_the_large_signal_point_is_not_periodic() {
     use meha_core::scenario::run::TRANSIENT_S;
@@ -521,8 +523,8 @@ fn warm_start_continues_the_orbit_but_the_large_signal_point_is_not_periodic() {
     );
 
     // The spread's lever-18 mm design with lead 1.5 mm, gear 2 and 5 mm output pistons (its
-    // ±20° lag at the bandwidth: 45.1° in the first period, 51.7° in the next, 64.4° after
-    // seven; active-damped 45.5 → 51.5 → 67.6°).
+    // ±20° lag at the bandwidth: 45.05° in the first period, 51.14° in the next; active-damped
+    // 45.11° → 51.19°; at earlier steps 64.4° / 67.6° after seven periods).
     let mut spec = Spec::prototype();
     spec.design.lead_mm = 1.5;
     spec.design.gear_ratio = 2.0;
