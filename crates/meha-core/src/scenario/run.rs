@@ -427,6 +427,49 @@ pub fn simulate_fixed_step(spec: &Spec, sizing: &Sizing, run: &Run) -> Result<Me
 }
 
 /// One run in progress: the prepared plant, state, command and metric accumulators.
+/// A run's probe plant (its constants at [`DT_MAX`] for the command's lever range) and
+/// the plant's stability limit ([`stability::step_limit`], s, and its eigenvalue, 1/s): what
+/// [`Sim::with_gains`] derives from the design, the gains, the partner and the range before
+/// it chooses the step (≈ 30 k instructions: the plant and its eigenvalues). A bandwidth
+/// search's sine runs differ only in their frequency, so a search builds it once and its
+/// other runs reuse it ([`Sim::with_probe`]; issue 16).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Probe {
+    plant: Plant,
+    gains: Gains,
+    partner: Partner,
+    range: f64,
+    limit: f64,
+    lambda: f64,
+}
+
+/// `a` and `b` the same bits (`==` would take −0 for +0).
+fn same_bits(a: &Gains, b: &Gains) -> bool {
+    let bits = |g: &Gains| [g.kp_position, g.ki_position, g.kp_speed, g.ki_speed].map(f64::to_bits);
+    bits(a) == bits(b)
+}
+
+impl Probe {
+    fn new(
+        spec: &Spec,
+        sizing: &Sizing,
+        gains: Gains,
+        range: f64,
+        partner: Partner,
+    ) -> Result<Self, SimError> {
+        let plant = Plant::new(spec, sizing, gains, DT_MAX, range)?;
+        let (limit, lambda) = stability::step_limit(&plant, partner);
+        Ok(Self {
+            plant,
+            gains,
+            partner,
+            range,
+            limit,
+            lambda,
+        })
+    }
+}
+
 /// [`simulate`] is `new` → `advance` until `done` → `finish`.
 #[derive(Debug, Clone)]
 pub(super) struct Sim<'r> {
@@ -490,6 +533,22 @@ impl<'r> Sim<'r> {
         coarse_transient: bool,
         gains: Gains,
     ) -> Result<Self, SimError> {
+        Self::with_probe(spec, sizing, run, coarse_transient, gains, None).map(|(sim, _)| sim)
+    }
+
+    /// [`Sim::with_gains`] reusing `probe` — the probe plant and stability limit of an
+    /// earlier run of the same design with the same gains, mode and command range — when it
+    /// matches this run (same gains, partner and range bits, no fault; else it is built
+    /// anew, as without one). Returns the run and the probe it used. The bits are those of
+    /// building the probe here: the probe is a pure function of what is compared.
+    pub(super) fn with_probe(
+        spec: &Spec,
+        sizing: &Sizing,
+        run: &'r Run,
+        coarse_transient: bool,
+        gains: Gains,
+        probe: Option<&Probe>,
+    ) -> Result<(Self, Probe), SimError> {
         let partner = Partner::of(run.mode);
         if run.fault_at_s.is_some() && run.mode != Mode::ActiveActive {
             return Err(SimError::Param(ParamError::Inconsistent {
@@ -579,10 +638,25 @@ impl<'r> Sim<'r> {
         let range = (1.5 * span + 0.1).min(1.4);
 
         // Step size: stability limit from the linearised plant.
-        let probe = Plant::new(spec, sizing, gains, DT_MAX, range)?;
-        let (limit, lambda) = stability::step_limit(&probe, partner);
+        let probe = match probe {
+            Some(p)
+                if run.fault_at_s.is_none()
+                    && same_bits(&p.gains, &gains)
+                    && p.partner == partner
+                    && p.range.to_bits() == range.to_bits() =>
+            {
+                *p
+            }
+            _ => Probe::new(spec, sizing, gains, range, partner)?,
+        };
+        let Probe {
+            plant: probe_plant,
+            limit,
+            lambda,
+            ..
+        } = probe;
         let lambda_fault = if run.fault_at_s.is_some() {
-            stability::step_limit(&probe, Partner::Damped).1
+            stability::step_limit(&probe_plant, Partner::Damped).1
         } else {
             0.0
         };
@@ -610,7 +684,7 @@ impl<'r> Sim<'r> {
         if period > 0.0 {
             dt = period / (period / dt).ceil();
         }
-        let plant = probe.with_step(spec, dt);
+        let plant = probe_plant.with_step(spec, dt);
         if !(dt.is_finite() && dt > 0.0 && t_end / dt <= MAX_STEPS) {
             return Err(bad(
                 "dt_s",
@@ -749,7 +823,7 @@ impl<'r> Sim<'r> {
         };
         sim.a_cmd = sim.command(0, sim.ec, sim.es);
         sim.theta_cmd = theta_of(&sim.plant, unit, inc, sim.a_cmd);
-        Ok(sim)
+        Ok((sim, probe))
     }
 
     /// This crest-started sine with another start (bandwidth searches, docs/MODEL.md

@@ -2,12 +2,12 @@
 //! stepped out from a first guess and narrowed to [`BRACKET`], every round of all searches
 //! one batch of lockstep lanes (docs/MODEL.md, "How the search steps").
 
-use super::sine::{SineJob, SineSteps, point_of, sine_jobs_counted};
+use super::sine::{SineJob, SineSteps, point_of, sine_jobs_probed};
 use super::{BRACKET, CEILING_HZ, FLOOR_FRACTION, ResponsePoint};
 use crate::error::SimError;
 use crate::params::{Mode, Spec};
 use crate::plant::Gains;
-use crate::scenario::run::TRANSIENT_S;
+use crate::scenario::run::{Probe, TRANSIENT_S};
 use crate::sizing::Sizing;
 use serde::Serialize;
 
@@ -367,6 +367,9 @@ pub fn search_many(jobs: &[SearchJob<'_>]) -> Vec<Result<SearchResult, SimError>
             }
         }
     }
+    // Each search's probe plant and step limit, built by its first run and reused by the
+    // others (they differ only in frequency: `Sim::with_probe`, the same bits).
+    let mut probes: Vec<Option<Probe>> = vec![None; jobs.len()];
     let mut next = Vec::new();
     for _round in 0..MAX_ROUNDS {
         for (i, s) in searches.iter_mut().enumerate() {
@@ -394,7 +397,12 @@ pub fn search_many(jobs: &[SearchJob<'_>]) -> Vec<Result<SearchResult, SimError>
                 steps: jobs[i].steps,
             })
             .collect();
-        let (results, counts) = sine_jobs_counted(&batch);
+        let mut batch_probes: Vec<Option<Probe>> =
+            pending.iter().map(|&(i, _)| probes[i]).collect();
+        let (results, counts) = sine_jobs_probed(&batch, &mut batch_probes);
+        for (&(i, _), p) in pending.iter().zip(batch_probes) {
+            probes[i] = probes[i].or(p);
+        }
         for ((&(i, f), r), n) in pending.iter().zip(results).zip(counts) {
             let s = &mut searches[i];
             if s.done.is_some() {

@@ -10,7 +10,7 @@ use crate::params::{Mode, Spec};
 use crate::plant::{Gains, Partner, Plant};
 use crate::scenario::command::{CommandUnit, Scenario, SineStart};
 use crate::scenario::metrics::Metrics;
-use crate::scenario::run::{GainsChoice, Run};
+use crate::scenario::run::{GainsChoice, Probe, Run, Sim, resolve_gains};
 use crate::sizing::Sizing;
 use std::f64::consts::PI;
 
@@ -152,13 +152,29 @@ pub struct SineJob<'a> {
 }
 
 impl SineJob<'_> {
-    fn prepare<'r>(&self, run: &'r Run) -> Result<crate::scenario::run::Sim<'r>, SimError> {
-        let sim = crate::scenario::run::Sim::new(self.spec, self.sizing, run, true)?.with_start(
+    fn prepare<'r>(&self, run: &'r Run) -> Result<Sim<'r>, SimError> {
+        self.prepare_with(run, None).map(|(sim, _)| sim)
+    }
+
+    /// [`SineJob::prepare`] reusing `probe` where it matches ([`Sim::with_probe`]); also the
+    /// probe the run used.
+    fn prepare_with<'r>(
+        &self,
+        run: &'r Run,
+        probe: Option<&Probe>,
+    ) -> Result<(Sim<'r>, Probe), SimError> {
+        let gains = resolve_gains(self.spec, self.sizing, run.mode, run.gains.as_ref())?;
+        let (sim, probe) = Sim::with_probe(self.spec, self.sizing, run, true, gains, probe)?;
+        let sim = sim.with_start(
             self.spec,
             self.transient_s,
             self.start.map(|e| (e.state, e.phase)),
         );
-        Ok(match self.steps {
+        Ok((self.with_own_steps(sim), probe))
+    }
+
+    fn with_own_steps<'r>(&self, sim: Sim<'r>) -> Sim<'r> {
+        match self.steps {
             Some(st) => sim.with_steps(
                 self.spec,
                 st.window_s,
@@ -167,7 +183,7 @@ impl SineJob<'_> {
                 st.transient_safety,
             ),
             None => sim,
-        })
+        }
     }
 
     fn run(&self) -> Run {
@@ -193,8 +209,29 @@ type SineResult = Result<(Metrics, EndState), SimError>;
 /// [`sine_jobs`] and the plant steps each job's run takes (0 for a run that could not be
 /// prepared).
 pub(super) fn sine_jobs_counted(jobs: &[SineJob<'_>]) -> (Vec<SineResult>, Vec<usize>) {
+    sine_jobs_probed(jobs, &mut vec![None; jobs.len()])
+}
+
+/// [`sine_jobs_counted`] with each job's probe ([`Sim::with_probe`]): `probes[i]`, if any,
+/// is reused where it matches job `i`'s run; on return `probes[i]` holds the probe job `i`
+/// used (unchanged where its run could not be prepared). The same bits as without.
+pub(super) fn sine_jobs_probed(
+    jobs: &[SineJob<'_>],
+    probes: &mut [Option<Probe>],
+) -> (Vec<SineResult>, Vec<usize>) {
+    assert_eq!(jobs.len(), probes.len(), "one probe slot per job");
     let runs: Vec<Run> = jobs.iter().map(SineJob::run).collect();
-    let sims: Vec<_> = jobs.iter().zip(&runs).map(|(j, r)| j.prepare(r)).collect();
+    let sims: Vec<_> = jobs
+        .iter()
+        .zip(&runs)
+        .zip(probes.iter_mut())
+        .map(|((j, r), p)| {
+            j.prepare_with(r, p.as_ref()).map(|(sim, probe)| {
+                *p = Some(probe);
+                sim
+            })
+        })
+        .collect();
     let steps: Vec<usize> = sims
         .iter()
         .map(|s| s.as_ref().map_or(0, |s| s.n_steps))
@@ -298,4 +335,73 @@ pub fn saturation_hz(
         }
     }
     Ok(lo / (2.0 * PI))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::run::TRANSIENT_S;
+
+    /// The probe a search's first run builds, reused by its runs at other frequencies, gives
+    /// the bits of each run building its own (issue 16); a probe that does not match a run
+    /// (a ±20° run's range for a ±4° run, other gains) is not used: that run's bits are
+    /// its own too. Bitwise: the probe is a pure function of what `Sim::with_probe`
+    /// compares, so any difference is a wrong reuse.
+    #[test]
+    fn a_reused_probe_gives_the_runs_own_bits_and_a_foreign_one_is_not_used() {
+        let spec = Spec::prototype();
+        let sizing = crate::size(&spec).unwrap();
+        let mode = Mode::ActiveActive;
+        let gains = resolve_gains(&spec, &sizing, mode, None).unwrap();
+        let job = |amplitude_deg: f64, frequency_hz: f64, gains: Gains| SineJob {
+            spec: &spec,
+            sizing: &sizing,
+            mode,
+            gains,
+            amplitude_deg,
+            frequency_hz,
+            transient_s: TRANSIENT_S,
+            start: None,
+            steps: search_steps(amplitude_deg),
+        };
+        let bits = |r: &SineResult| {
+            let (m, e) = r.as_ref().unwrap();
+            (
+                m.amplitude_ratio.map(f64::to_bits),
+                m.phase_lag_deg.map(f64::to_bits),
+                m.rms_error_deg.to_bits(),
+                e.state.theta.to_bits(),
+                e.state.p_a.to_bits(),
+            )
+        };
+        let mut first = [None];
+        let (_, n) = sine_jobs_probed(&[job(4.0, 10.0, gains)], &mut first);
+        assert!(n[0] > 0 && first[0].is_some());
+        let mut large = [None];
+        sine_jobs_probed(&[job(20.0, 5.0, gains)], &mut large);
+        let other = Gains {
+            kp_position: 0.9 * gains.kp_position,
+            ..gains
+        };
+        let cases = [
+            (job(4.0, 12.0, gains), first[0]),
+            (job(4.0, 7.5, gains), first[0]),
+            (job(4.0, 12.0, gains), large[0]),
+            (job(20.0, 4.0, gains), first[0]),
+            (job(4.0, 12.0, other), first[0]),
+        ];
+        for (j, p) in cases {
+            let mut slot = [p];
+            let (reused, _) = sine_jobs_probed(&[j], &mut slot);
+            let (own, _) = sine_jobs_counted(&[j]);
+            assert_eq!(
+                bits(&reused[0]),
+                bits(&own[0]),
+                "{} Hz ±{}°",
+                j.frequency_hz,
+                j.amplitude_deg
+            );
+            assert_eq!(bits(&own[0]), bits(&Ok(sine_job_scalar(&j).unwrap())));
+        }
+    }
 }
