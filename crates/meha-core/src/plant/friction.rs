@@ -127,6 +127,11 @@ pub fn karnopp_at<R: Real>(
     } else {
         (zero, v.lit_mask(false), zero)
     };
+    if !R::any(stuck) {
+        // Every lane sliding (most steps): the selects below give the sliding values; without
+        // them the new velocity leaves one select earlier on the step's chain.
+        return (v_slide, stop, fr_slide);
+    }
     (
         R::select(stuck, v_stuck, v_slide),
         (stuck & hold) | (sliding & stop),

@@ -48,10 +48,16 @@ impl<R: Real> Accumulator<R> {
     #[inline(always)]
     pub fn check_valve(p: &mut R, p_acc: R, v: R, b: R) -> (R, R) {
         let open = p.lt(p_acc);
+        let zero = p_acc.lit(0.0);
+        if !R::any(open) {
+            // Closed in every lane (most steps): the values below without their division,
+            // which sat on the step's loop-carried chain (pressure → refeed → accumulator →
+            // leakage → pressure) and queued behind the chambers' division in the divider.
+            return (zero, zero);
+        }
         let gap = p_acc - *p;
         let dv = gap * v / b;
         *p = R::select(open, p_acc, *p);
-        let zero = p_acc.lit(0.0);
         (
             R::select(open, dv, zero),
             R::select(open, p_acc.lit(0.5) * dv * gap, zero),

@@ -15,6 +15,7 @@ use super::Plant;
 use super::chambers::channel_drop;
 use super::friction::{Stribeck, karnopp, karnopp_at};
 use super::refeed::Accumulator;
+use super::seals::SealFriction;
 use super::state::{Power, State, StepOut};
 use crate::error::SimError;
 use crate::lanes::Real;
@@ -91,6 +92,24 @@ impl Checks<f64> {
     }
 }
 
+/// The motor's Stribeck curve at side pressures `sides` = |p₁| + |p₂| (Pa): bitwise
+/// `p.friction_motor.at(sides, 0)`, without its across term. The motor's seals hold the
+/// sides only (`seals::motor` sets `per_pa_across` = +0), so that term is `+0 × 0` = +0, and
+/// x + (+0) = x for every x but −0 (`per_pa_sides × sides` ≥ +0 for the non-negative slope;
+/// even a −0 there gives the same `fs`, `fc` unless the base friction is −0). The multiply
+/// and add it saves sat on the step's loop-carried chain (pressures → motor friction →
+/// mid-step speed → current → speed → volumes → pressures, docs/MODEL.md "Integrator and
+/// step size").
+#[inline(always)]
+fn motor_friction<R: Real>(f: &SealFriction<R>, sides: R) -> Stribeck<R> {
+    let dp = f.per_pa_sides * sides;
+    Stribeck {
+        fs: f.base.fs + dp,
+        fc: f.base.fc + dp,
+        inv_vs: f.base.inv_vs,
+    }
+}
+
 /// Advance `s` by one step `plant.dt` towards motor-angle command `theta_cmd` (rad).
 // Measured (issue 6): inlined into the run loop, 0.43 ms per prototype `tracking` against
 // 0.50–0.53 ms as a call (unused energy-budget terms are dropped, the loop is scheduled whole).
@@ -127,9 +146,7 @@ pub fn advance<R: Real>(p: &Plant<R>, s: &mut State<R>, theta_cmd: R) -> (StepOu
     let drop_c = channel_drop(c.channel_r, c.channel_k, q_in);
     let f_nut = c.area_input * (s.p_a - s.p_b + two * drop_c); // eq. 3-50 + channel drops
     // Input seals hold their own chambers' pressures (node ± channel drop), docs/MODEL.md.
-    let fr_motor = p
-        .friction_motor
-        .at((s.p_a + drop_c).abs() + (s.p_b - drop_c).abs(), zero);
+    let fr_motor = motor_friction(&p.friction_motor, (s.p_a + drop_c).abs() + (s.p_b - drop_c).abs());
     let fr_sliding = fr_motor.magnitude_where(s.omega, !s.motor_stuck); // eq. 3-51
 
     // The motor speed predicted at mid-step, what the held voltage acts on (issue 16,
@@ -303,4 +320,31 @@ pub fn advance<R: Real>(p: &Plant<R>, s: &mut State<R>, theta_cmd: R) -> (StepOu
             speed: bad_speed,
         },
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::Design;
+
+    #[test]
+    fn motor_friction_is_the_seal_law_without_its_zero_across_term() {
+        // Bitwise `at(sides, 0)` for both friction models of the prototype and pressures from
+        // 0 to 40 MPa (and a NaN, which must stay NaN): the property the step relies on.
+        for model in [0.0, 1.0] {
+            // friction_model: 0 fixed, 1 seals
+            let d = Design {
+                friction_model: model,
+                ..Design::prototype()
+            };
+            let f = super::super::seals::motor(&d, 1e-3 / std::f64::consts::TAU, 2.0);
+            assert_eq!(f.per_pa_across.to_bits(), 0.0_f64.to_bits());
+            for sides in [0.0, 1.0, 2e5, 3.3e6, 4e7, f64::NAN] {
+                let (a, b) = (motor_friction(&f, sides), f.at(sides, 0.0));
+                assert_eq!(a.fs.to_bits(), b.fs.to_bits(), "{sides}");
+                assert_eq!(a.fc.to_bits(), b.fc.to_bits(), "{sides}");
+                assert_eq!(a.inv_vs.to_bits(), b.inv_vs.to_bits());
+            }
+        }
+    }
 }
