@@ -39,6 +39,13 @@ impl<R: Real> Stribeck<R> {
     pub fn magnitude_where(&self, v: R, need: R::Mask) -> R {
         let r = v.abs() * self.inv_vs;
         let band = !r.gt(r.lit(STRIBECK_BAND));
+        if !R::any(band) {
+            // Every lane beyond the band (most steps): the select below gives F_c. Returned
+            // at once, F_s − F_c, its product and sum leave the step's loop-carried chain
+            // (the pressures set F_s and F_c through the seals; docs/MODEL.md "Integrator and
+            // step size").
+            return self.fc;
+        }
         let e = R::exp_where(band & need, -r);
         R::select(band, self.fc + (self.fs - self.fc) * e, self.fc)
     }
