@@ -146,7 +146,10 @@ pub fn advance<R: Real>(p: &Plant<R>, s: &mut State<R>, theta_cmd: R) -> (StepOu
     let drop_c = channel_drop(c.channel_r, c.channel_k, q_in);
     let f_nut = c.area_input * (s.p_a - s.p_b + two * drop_c); // eq. 3-50 + channel drops
     // Input seals hold their own chambers' pressures (node ± channel drop), docs/MODEL.md.
-    let fr_motor = motor_friction(&p.friction_motor, (s.p_a + drop_c).abs() + (s.p_b - drop_c).abs());
+    let fr_motor = motor_friction(
+        &p.friction_motor,
+        (s.p_a + drop_c).abs() + (s.p_b - drop_c).abs(),
+    );
     let fr_sliding = fr_motor.magnitude_where(s.omega, !s.motor_stuck); // eq. 3-51
 
     // The motor speed predicted at mid-step, what the held voltage acts on (issue 16,
