@@ -39,6 +39,13 @@ impl<R: Real> Stribeck<R> {
     pub fn magnitude_where(&self, v: R, need: R::Mask) -> R {
         let r = v.abs() * self.inv_vs;
         let band = !r.gt(r.lit(STRIBECK_BAND));
+        if !R::any(band) {
+            // Every lane beyond the band (most steps): the select below gives F_c. Returned
+            // at once, F_s − F_c, its product and sum leave the step's loop-carried chain
+            // (the pressures set F_s and F_c through the seals; docs/MODEL.md "Integrator and
+            // step size").
+            return self.fc;
+        }
         let e = R::exp_where(band & need, -r);
         R::select(band, self.fc + (self.fs - self.fc) * e, self.fc)
     }
@@ -127,6 +134,11 @@ pub fn karnopp_at<R: Real>(
     } else {
         (zero, v.lit_mask(false), zero)
     };
+    if !R::any(stuck) {
+        // Every lane sliding (most steps): the selects below give the sliding values; without
+        // them the new velocity leaves one select earlier on the step's chain.
+        return (v_slide, stop, fr_slide);
+    }
     (
         R::select(stuck, v_stuck, v_slide),
         (stuck & hold) | (sliding & stop),
