@@ -6,7 +6,7 @@
 //!
 //! Small populations (8–12) and few generations: each run is a few hundred simulations.
 
-use meha_explore::evaluate::{Candidate, Evaluator, Simulator, Status};
+use meha_explore::evaluate::{Candidate, Evaluator, Row, Simulator, Status};
 use meha_explore::pareto;
 use meha_explore::run::RunOptions;
 use meha_explore::schema::Schema;
@@ -411,6 +411,16 @@ fn the_balanced_split_gives_the_rows_of_one_batch_bitwise() {
             format!("{split:?}"),
             format!("{one:?}"),
             "{threads} threads"
+        );
+        // Inside the caller's install, each row handed on in the last pass: the same rows,
+        // in order.
+        let here = pool.install(|| ev.evaluate_here(designs.clone(), |r| (r.index, r)));
+        assert!(here.iter().map(|(i, _)| *i).eq(0..37), "{threads} threads");
+        let here: Vec<Row> = here.into_iter().map(|(_, r)| r).collect();
+        assert_eq!(
+            format!("{here:?}"),
+            format!("{one:?}"),
+            "evaluate_here, {threads} threads"
         );
     }
 }

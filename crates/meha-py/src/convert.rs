@@ -39,6 +39,18 @@ pub fn json_to_py<'py>(py: Python<'py>, v: &Value) -> PyResult<Bound<'py, PyAny>
     })
 }
 
+/// A `summary.json` as the Python object `json.loads` would give (its objects' keys sorted):
+/// the one conversion of `meha.Grid.summary` and `meha.optimize`. The workspace's
+/// serde_json parses with `float_roundtrip`, so every number is the one written.
+pub fn summary_to_py<'py>(
+    py: Python<'py>,
+    summary: &meha_explore::output::Summary,
+) -> Result<Bound<'py, PyAny>, Error> {
+    let json: Value = serde_json::from_str(&summary.to_json())
+        .map_err(|e| Error::Panic(format!("summary JSON: {e}")))?;
+    Ok(json_to_py(py, &json)?)
+}
+
 /// Python type name of `obj`, for messages.
 pub fn type_name(obj: &Bound<'_, PyAny>) -> String {
     obj.get_type()

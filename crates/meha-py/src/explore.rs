@@ -2,7 +2,7 @@
 //! it, as numpy columns with the CSV's names. `meha.explore` and `meha.distributed` build on
 //! it (the Pareto front and the summary are assembled in Python from these columns).
 
-use crate::convert::{grid_dict_to_toml, json_to_py, type_name};
+use crate::convert::{grid_dict_to_toml, json_to_py, summary_to_py, type_name};
 use crate::errors::{Error, detach};
 use meha_explore::output::{Column, Summary, columns, header};
 use meha_explore::{Grid, evaluate_range};
@@ -204,10 +204,7 @@ impl PyGrid {
     /// The skeleton of `summary.json` for a whole run of this grid (counts, front size and
     /// timing still zero).
     fn summary<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyAny>, Error> {
-        let s = Summary::new(&self.grid, None, (0, self.grid.len()));
-        let json: serde_json::Value = serde_json::from_str(&s.to_json())
-            .map_err(|e| Error::Panic(format!("summary JSON: {e}")))?;
-        Ok(json_to_py(py, &json)?)
+        summary_to_py(py, &Summary::new(&self.grid, None, (0, self.grid.len())))
     }
 
     /// Evaluate designs `start..stop` (default: all): sizing, feasibility, simulation in

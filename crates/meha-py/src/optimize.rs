@@ -1,6 +1,7 @@
 //! `optimize_run`: a search of a file's variables (NSGA-II, the explorer's
 //! [`SearchRun`]) in memory — what `meha.optimize` returns as an `Optimization`.
 
+use crate::convert::summary_to_py;
 use crate::errors::{Error, detach};
 use crate::explore::{column_array, source_text};
 use meha_explore::output::Column;
@@ -118,7 +119,13 @@ pub fn optimize_run<'py>(
         .into_iter()
         .map(|i| i as i64)
         .collect();
-    let cols = detach(py, || csv::columns(&schema, &rows, &generation_of))?;
+    let cols = detach(py, || {
+        let cols = pool.install(|| csv::columns(&schema, &rows, &generation_of));
+        // Freeing every row's vectors costs a few milliseconds: on the pool, while the
+        // columns become numpy arrays (the pool outlives a spawned job).
+        pool.spawn(move || drop(rows));
+        cols
+    })?;
     let designs = PyDict::new(py);
     for (name, col) in cols {
         designs.set_item(name, column_array(py, col))?;
@@ -147,12 +154,7 @@ pub fn optimize_run<'py>(
             ),
         ),
     )?;
-    // Parsed by Python's `json` (correctly rounded, as when summary.json is read back), not
-    // serde_json's default parser, which may land one ulp off (the hypervolume's ideal of a
-    // front at 2.1579020317357682 came back as 2.157902031735768).
-    let summary_py = py
-        .import("json")?
-        .call_method1("loads", (summary.to_json(),))?;
+    let summary_py = summary_to_py(py, &summary)?;
     Ok((
         designs,
         simulated,

@@ -1,5 +1,7 @@
 //! [`Evaluator::evaluate_on`]: one batch on a rayon pool, split by simulations rather than
-//! by designs, so the threads finish together (what a search's generation goes through).
+//! by designs, so the threads finish together (what a search's generation goes through);
+//! [`Evaluator::evaluate_here`] the same inside the caller's `pool.install`, each row handed
+//! to a function in the last parallel pass.
 
 use super::{Candidate, Evaluator, Row, Stage, guarded, simulation_jobs};
 use crate::rest_start::rest_peak_pressure;
@@ -26,20 +28,31 @@ impl Evaluator<'_> {
     /// what its design gives alone, and `tracking_many` is bitwise the scalar path for any
     /// grouping of its jobs), so the thread count changes nothing.
     pub fn evaluate_on(&self, pool: &rayon::ThreadPool, designs: Vec<Candidate>) -> Vec<Row> {
+        pool.install(|| self.evaluate_here(designs, |row| row))
+    }
+
+    /// [`Evaluator::evaluate_on`] on the current rayon pool (call it inside
+    /// `pool.install`), each row handed to `finish` in the last parallel pass: the three
+    /// passes (prepare, simulate, complete) run on the pool's threads without returning to
+    /// the caller's thread in between, and what the caller does with every row (a search's
+    /// outcome and CSV line) costs no pass of its own. Results in the order given;
+    /// `finish` sees each row exactly as [`Evaluator::evaluate_on`] returns it.
+    pub fn evaluate_here<T: Send>(
+        &self,
+        designs: Vec<Candidate>,
+        finish: impl Fn(Row) -> T + Sync,
+    ) -> Vec<T> {
         let layout = self.layout();
-        let stages: Vec<Stage> = pool.install(|| {
-            designs
+        let stages: Vec<Stage> = designs
+            .into_par_iter()
+            .map(|c| guarded(c.index, &c.values, layout, || self.prepare(&c, None)))
+            .collect();
+        let by_design = |stages: Vec<Stage>| -> Vec<T> {
+            stages
                 .into_par_iter()
-                .map(|c| guarded(c.index, &c.values, layout, || self.prepare(&c, None)))
+                .flat_map_iter(|st| self.one_by_one(vec![st]))
+                .map(&finish)
                 .collect()
-        });
-        let by_design = |stages: Vec<Stage>| -> Vec<Row> {
-            pool.install(|| {
-                stages
-                    .into_par_iter()
-                    .flat_map_iter(|st| self.one_by_one(vec![st]))
-                    .collect()
-            })
         };
         if !self.batched {
             return by_design(stages);
@@ -47,25 +60,24 @@ impl Evaluator<'_> {
         let jobs = simulation_jobs(&stages, layout.modes());
         let nonlinear = self.schema.base().simulation.bandwidth;
         let rest_on = layout.rest();
-        let parts: Vec<Option<_>> = pool.install(|| {
-            jobs.par_chunks(PIECE_RUNS)
-                .map(|chunk| {
-                    catch_unwind(AssertUnwindSafe(|| {
-                        let tracked = tracking_with_bandwidths(chunk, nonlinear);
-                        let rest: Vec<_> = if rest_on {
-                            chunk
-                                .iter()
-                                .map(|&(spec, sizing, m)| rest_peak_pressure(spec, sizing, m))
-                                .collect()
-                        } else {
-                            Vec::new()
-                        };
-                        (tracked, rest)
-                    }))
-                    .ok()
-                })
-                .collect()
-        });
+        let parts: Vec<Option<_>> = jobs
+            .par_chunks(PIECE_RUNS)
+            .map(|chunk| {
+                catch_unwind(AssertUnwindSafe(|| {
+                    let tracked = tracking_with_bandwidths(chunk, nonlinear);
+                    let rest: Vec<_> = if rest_on {
+                        chunk
+                            .iter()
+                            .map(|&(spec, sizing, m)| rest_peak_pressure(spec, sizing, m))
+                            .collect()
+                    } else {
+                        Vec::new()
+                    };
+                    (tracked, rest)
+                }))
+                .ok()
+            })
+            .collect();
         drop(jobs);
         let Some(parts) = parts.into_iter().collect::<Option<Vec<_>>>() else {
             // Re-run one design at a time to find the one that panics.
@@ -86,11 +98,11 @@ impl Evaluator<'_> {
                 at
             })
             .collect();
-        pool.install(|| {
-            stages
-                .into_par_iter()
-                .zip(starts)
-                .map(|(st, at)| match st {
+        stages
+            .into_par_iter()
+            .zip(starts)
+            .map(|(st, at)| {
+                finish(match st {
                     Stage::Done(row) => row,
                     Stage::Simulate { row, .. } => {
                         let (index, values) = (row.index, row.values.clone());
@@ -104,7 +116,7 @@ impl Evaluator<'_> {
                         .into_row()
                     }
                 })
-                .collect()
-        })
+            })
+            .collect()
     }
 }

@@ -11,6 +11,7 @@
 //! a value that does not exist (not simulated, not applicable, not finite) is an empty cell.
 
 use crate::evaluate::Row;
+use crate::outputs::OutputRef;
 use crate::schema::Schema;
 use std::io::Write;
 
@@ -78,33 +79,57 @@ pub enum Column {
 /// The CSV's columns for `rows`, by name and in the CSV's order: what the Python layer turns
 /// into numpy arrays / a DataFrame with exactly the CSV's column names.
 pub fn columns(schema: &Schema, rows: &[Row]) -> Vec<(String, Column)> {
-    let names = header(schema);
-    let mut cols: Vec<Column> = Vec::with_capacity(names.len());
-    cols.push(Column::Index(rows.iter().map(|r| r.index).collect()));
-    for a in 0..schema.variables().len() {
-        cols.push(Column::Float(
+    let specs = specs(schema);
+    let cols: Vec<Column> = specs.iter().map(|&c| column(c, rows)).collect();
+    header(schema).into_iter().zip(cols).collect()
+}
+
+/// [`columns`], the columns made in parallel on the current rayon pool (inside
+/// `pool.install`; each column is the same whatever thread makes it).
+pub fn columns_parallel(schema: &Schema, rows: &[Row]) -> Vec<(String, Column)> {
+    use rayon::prelude::*;
+    let specs = specs(schema);
+    let cols: Vec<Column> = specs.par_iter().map(|&c| column(c, rows)).collect();
+    header(schema).into_iter().zip(cols).collect()
+}
+
+/// What one column of [`columns`] holds.
+#[derive(Debug, Clone, Copy)]
+enum Spec {
+    Index,
+    Value(usize),
+    Status,
+    Reasons,
+    Output(OutputRef),
+}
+
+/// The columns' contents in the order of [`header`].
+fn specs(schema: &Schema) -> Vec<Spec> {
+    let mut specs = vec![Spec::Index];
+    specs.extend((0..schema.variables().len()).map(Spec::Value));
+    specs.push(Spec::Status);
+    specs.push(Spec::Reasons);
+    specs.extend(schema.layout().refs().iter().map(|&o| Spec::Output(o)));
+    specs
+}
+
+/// The column `spec` of `rows`.
+fn column(spec: Spec, rows: &[Row]) -> Column {
+    match spec {
+        Spec::Index => Column::Index(rows.iter().map(|r| r.index).collect()),
+        Spec::Value(a) => Column::Float(
             rows.iter()
                 .map(|r| r.values.get(a).copied().unwrap_or(f64::NAN))
                 .collect(),
-        ));
-    }
-    cols.push(Column::Text(
-        rows.iter().map(|r| r.status.name().to_owned()).collect(),
-    ));
-    cols.push(Column::Text(
-        rows.iter().map(|r| r.reasons.join("; ")).collect(),
-    ));
-    let float = |f: &dyn Fn(&Row) -> Option<f64>| {
-        Column::Float(
+        ),
+        Spec::Status => Column::Text(rows.iter().map(|r| r.status.name().to_owned()).collect()),
+        Spec::Reasons => Column::Text(rows.iter().map(|r| r.reasons.join("; ")).collect()),
+        Spec::Output(o) => Column::Float(
             rows.iter()
-                .map(|r| f(r).filter(|v| v.is_finite()).unwrap_or(f64::NAN))
+                .map(|r| r.output(o).filter(|v| v.is_finite()).unwrap_or(f64::NAN))
                 .collect(),
-        )
-    };
-    for &o in schema.layout().refs() {
-        cols.push(float(&|r| r.output(o)));
+        ),
     }
-    names.into_iter().zip(cols).collect()
 }
 
 #[cfg(test)]
@@ -123,6 +148,15 @@ mod tests {
         let rows = crate::run::evaluate_range(&g, 0..g.len(), 1).unwrap();
         let s = g.schema();
         let cols = columns(s, &rows);
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        assert_eq!(
+            format!("{:?}", pool.install(|| columns_parallel(s, &rows))),
+            format!("{cols:?}"),
+            "the parallel columns are the columns, bit for bit (Debug: shortest round trip)"
+        );
         let names: Vec<String> = cols.iter().map(|(n, _)| n.clone()).collect();
         assert_eq!(names, header(s));
         let mut text = header_line(s);

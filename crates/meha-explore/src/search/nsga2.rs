@@ -319,9 +319,10 @@ impl Nsga2 {
         self.state.pending.as_ref()
     }
 
-    /// The outcomes of the pending batch, one per design in the batch's order. On an error
-    /// nothing changes (the batch stays pending).
-    pub fn tell(&mut self, outcomes: &[Outcome]) -> Result<Progress, SearchError> {
+    /// Whether [`Nsga2::tell`] takes `outcomes` (the error it would give, without changing
+    /// anything): a batch is pending, one outcome per design, each with the problem's
+    /// number of finite objectives and a finite, non-negative violation.
+    pub fn check(&self, outcomes: &[Outcome]) -> Result<(), SearchError> {
         let batch = self
             .state
             .pending
@@ -337,6 +338,13 @@ impl Nsga2 {
         for (i, o) in outcomes.iter().enumerate() {
             o.check(i, m)?;
         }
+        Ok(())
+    }
+
+    /// The outcomes of the pending batch, one per design in the batch's order. On an error
+    /// nothing changes (the batch stays pending).
+    pub fn tell(&mut self, outcomes: &[Outcome]) -> Result<Progress, SearchError> {
+        self.check(outcomes)?;
         let Some(batch) = self.state.pending.take() else {
             return Err(SearchError::NoPendingBatch);
         };
@@ -714,6 +722,36 @@ mod tests {
         let b = s.ask().cloned().expect("batch");
         assert_eq!((b.generation(), b.first_evaluation()), (1, 6));
         assert_ne!(a, b);
+    }
+
+    /// `check` gives the error `tell` gives, and neither changes the search: the batch
+    /// stays pending (what lets a search run absorb a generation while it is told).
+    #[test]
+    fn check_refuses_what_tell_refuses_and_changes_nothing() {
+        let mut s = Nsga2::new(problem(), Settings::new(4, Budget::Generations(2), 3)).expect("ok");
+        assert!(matches!(s.check(&[]), Err(SearchError::NoPendingBatch)));
+        let a = s.ask().cloned().expect("batch");
+        let good: Vec<Outcome> = a
+            .designs()
+            .iter()
+            .map(|d| Outcome::feasible(vec![d[0], 1.0 - d[0]]))
+            .collect();
+        let mut nan = good.clone();
+        nan[2] = Outcome::feasible(vec![f64::NAN, 0.0]);
+        let before = serde_json::to_string(&s).expect("state");
+        for bad in [&good[..3], &nan[..]] {
+            let checked = s.check(bad).expect_err("refused");
+            let told = s.tell(bad).expect_err("refused");
+            assert_eq!(checked.to_string(), told.to_string());
+            assert_eq!(serde_json::to_string(&s).expect("state"), before);
+        }
+        assert!(matches!(
+            s.check(&nan),
+            Err(SearchError::NonFiniteObjective { design: 2, .. })
+        ));
+        s.check(&good).expect("accepted");
+        assert_eq!(serde_json::to_string(&s).expect("state"), before);
+        s.tell(&good).expect("told");
     }
 
     #[test]

@@ -40,9 +40,10 @@ pub fn write_row(schema: &Schema, generation: u64, row: &Row, out: &mut Vec<u8>)
 }
 
 /// The columns of `rows` (design `i` of generation `generations[i]`) by name and in the
-/// CSV's order, as [`crate::output::columns`] gives a grid's.
+/// CSV's order, as [`crate::output::columns`] gives a grid's; made in parallel on the current
+/// rayon pool ([`grid_csv::columns_parallel`]).
 pub fn columns(schema: &Schema, rows: &[Row], generations: &[u64]) -> Vec<(String, Column)> {
-    let mut cols = grid_csv::columns(schema, rows);
+    let mut cols = grid_csv::columns_parallel(schema, rows);
     cols.insert(
         1,
         (GENERATION.to_owned(), Column::Index(generations.to_vec())),

@@ -100,14 +100,10 @@ impl Tracker {
     }
 
     /// Take in one generation's rows (their indices are evaluation numbers) and, when the
-    /// run writes files, each row's `pareto.csv` line (`lines[i]` for `rows[i]`).
-    pub fn absorb(
-        &mut self,
-        generation: u64,
-        feasible_in_population: u64,
-        rows: &[Row],
-        lines: Option<&[Vec<u8>]>,
-    ) {
+    /// run writes files, each row's `pareto.csv` line (`lines[i]` for `rows[i]`). The
+    /// generation's record is complete once [`Tracker::survived`] has given it the count of
+    /// feasible survivors (the search's, found while this runs).
+    pub fn absorb(&mut self, generation: u64, rows: &[Row], lines: Option<&[Vec<u8>]>) {
         let mut candidates = std::mem::take(&mut self.front);
         let mut ok = 0;
         for (i, row) in rows.iter().enumerate() {
@@ -144,9 +140,17 @@ impl Tracker {
             evaluations: self.counts.total(),
             ok,
             front_size: self.front.len() as u64,
-            feasible_in_population,
+            feasible_in_population: 0,
             entered: self.entered.len() as u64,
         });
+    }
+
+    /// The feasible members of the population after the survival of the generation last
+    /// absorbed, for its record.
+    pub fn survived(&mut self, feasible_in_population: u64) {
+        if let Some(r) = self.records.last_mut() {
+            r.feasible_in_population = feasible_in_population;
+        }
     }
 
     /// The front of all evaluations so far, in index order.

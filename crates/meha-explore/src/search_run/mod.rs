@@ -33,7 +33,6 @@ use crate::schema::Schema;
 use crate::search::{Nsga2, Outcome, Variable};
 use history::{Tracker, TrackerState};
 use problem::Overrides;
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use violation::Measure;
 
@@ -143,7 +142,21 @@ impl<'s> SearchRun<'s> {
 
     /// Evaluate the next generation on `pool` and tell it to the search (`None` when the
     /// budget is spent).
+    ///
+    /// The whole generation runs inside one `pool.install`, so the pool's threads never wait
+    /// on the calling thread between its passes: the batch is asked for, evaluated through
+    /// [`Evaluator::evaluate_here`] (each row's outcome and CSV line made in the evaluation's
+    /// last parallel pass, not in passes of their own, nor the lines one by one on one
+    /// thread), and then the search's survival and the tracker's front run side by side
+    /// ([`rayon::join`]; neither reads what the other writes). Every output is what the
+    /// steps give one after another: each row and line is a function of its design alone,
+    /// and the rows are told and absorbed in the batch's order.
     pub fn step(&mut self, pool: &rayon::ThreadPool) -> Result<Option<Generation>, ExploreError> {
+        pool.install(|| self.step_here())
+    }
+
+    /// [`SearchRun::step`] on the current rayon pool.
+    fn step_here(&mut self) -> Result<Option<Generation>, ExploreError> {
         let Some(batch) = self.nsga2.ask() else {
             return Ok(None);
         };
@@ -158,44 +171,42 @@ impl<'s> SearchRun<'s> {
                 values: values.clone(),
             })
             .collect();
-        let (rows, outcomes) = self.evaluate(pool, designs);
-        let progress = self
-            .nsga2
-            .tell(&outcomes)
-            .map_err(|e| ExploreError::Refused(format!("the search refused a generation: {e}")))?;
-        let lines = self.lines.then(|| {
-            rows.iter()
-                .map(|r| {
+        let (schema, measure, lines) = (self.schema, &self.measure, self.lines);
+        let done: Vec<(Row, Outcome, Option<Vec<u8>>)> =
+            self.evaluator.evaluate_here(designs, |row| {
+                let outcome = measure.outcome(&row);
+                let line = lines.then(|| {
                     let mut line = Vec::with_capacity(1200);
-                    csv::write_row(self.schema, generation, r, &mut line);
+                    csv::write_row(schema, generation, &row, &mut line);
                     line
-                })
-                .collect::<Vec<_>>()
-        });
-        self.tracker.absorb(
-            generation,
-            progress.feasible as u64,
-            &rows,
-            lines.as_deref(),
+                });
+                (row, outcome, line)
+            });
+        let mut rows = Vec::with_capacity(done.len());
+        let mut outcomes = Vec::with_capacity(done.len());
+        let mut kept = Vec::with_capacity(if lines { done.len() } else { 0 });
+        for (row, outcome, line) in done {
+            rows.push(row);
+            outcomes.push(outcome);
+            kept.extend(line);
+        }
+        let lines = lines.then_some(kept);
+        let refused = |e| ExploreError::Refused(format!("the search refused a generation: {e}"));
+        // Checked first, so that a refused generation changes neither the search nor the
+        // tracker.
+        self.nsga2.check(&outcomes).map_err(refused)?;
+        let (nsga2, tracker) = (&mut self.nsga2, &mut self.tracker);
+        let (progress, ()) = rayon::join(
+            || nsga2.tell(&outcomes),
+            || tracker.absorb(generation, &rows, lines.as_deref()),
         );
+        let progress = progress.map_err(refused)?;
+        self.tracker.survived(progress.feasible as u64);
         Ok(Some(Generation {
             generation,
             rows,
             lines,
         }))
-    }
-
-    /// Rows and outcomes of `designs`, in order, through
-    /// [`Evaluator::evaluate_on`] (the batch's simulations cut into equal pieces over the
-    /// pool's threads).
-    fn evaluate(
-        &self,
-        pool: &rayon::ThreadPool,
-        designs: Vec<Candidate>,
-    ) -> (Vec<Row>, Vec<Outcome>) {
-        let rows = self.evaluator.evaluate_on(pool, designs);
-        let outcomes = pool.install(|| rows.par_iter().map(|r| self.measure.outcome(r)).collect());
-        (rows, outcomes)
     }
 
     /// The `search` object of `summary.json` so far.
