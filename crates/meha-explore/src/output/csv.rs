@@ -84,13 +84,55 @@ pub fn columns(schema: &Schema, rows: &[Row]) -> Vec<(String, Column)> {
     header(schema).into_iter().zip(cols).collect()
 }
 
-/// [`columns`], the columns made in parallel on the current rayon pool (inside
-/// `pool.install`; each column is the same whatever thread makes it).
+/// Rows per piece of [`columns_parallel`]: a piece's rows stay in the cache while each of
+/// its columns is read out of them.
+const COLUMN_PIECE: usize = 512;
+
+/// [`columns`], made in parallel on the current rayon pool (inside `pool.install`): the rows
+/// cut into pieces of [`COLUMN_PIECE`], each piece's columns made on one thread, then each
+/// column joined from its pieces in order (the same values wherever they were made).
 pub fn columns_parallel(schema: &Schema, rows: &[Row]) -> Vec<(String, Column)> {
+    columns_in_pieces(schema, rows, COLUMN_PIECE)
+}
+
+/// [`columns_parallel`] with pieces of `piece` rows.
+fn columns_in_pieces(schema: &Schema, rows: &[Row], piece: usize) -> Vec<(String, Column)> {
     use rayon::prelude::*;
     let specs = specs(schema);
-    let cols: Vec<Column> = specs.par_iter().map(|&c| column(c, rows)).collect();
+    let parts: Vec<Vec<Column>> = rows
+        .par_chunks(piece.max(1))
+        .map(|piece| specs.iter().map(|&c| column(c, piece)).collect())
+        .collect();
+    let mut by_column: Vec<Vec<Column>> = specs.iter().map(|_| Vec::new()).collect();
+    for part in parts {
+        for (pieces, piece) in by_column.iter_mut().zip(part) {
+            pieces.push(piece);
+        }
+    }
+    let cols: Vec<Column> = specs
+        .par_iter()
+        .zip(by_column)
+        .map(|(&spec, pieces)| join(spec, rows.len(), pieces))
+        .collect();
     header(schema).into_iter().zip(cols).collect()
+}
+
+/// The pieces of one column (of kind `spec`, `len` rows in all) joined in order.
+fn join(spec: Spec, len: usize, pieces: Vec<Column>) -> Column {
+    let mut out = match spec {
+        Spec::Index => Column::Index(Vec::with_capacity(len)),
+        Spec::Status | Spec::Reasons => Column::Text(Vec::with_capacity(len)),
+        Spec::Value(_) | Spec::Output(_) => Column::Float(Vec::with_capacity(len)),
+    };
+    for piece in pieces {
+        match (&mut out, piece) {
+            (Column::Index(o), Column::Index(p)) => o.extend_from_slice(&p),
+            (Column::Float(o), Column::Float(p)) => o.extend_from_slice(&p),
+            (Column::Text(o), Column::Text(p)) => o.extend(p),
+            _ => unreachable!("every piece of a column has the column's kind"),
+        }
+    }
+    out
 }
 
 /// What one column of [`columns`] holds.
@@ -152,11 +194,14 @@ mod tests {
             .num_threads(2)
             .build()
             .unwrap();
-        assert_eq!(
-            format!("{:?}", pool.install(|| columns_parallel(s, &rows))),
-            format!("{cols:?}"),
-            "the parallel columns are the columns, bit for bit (Debug: shortest round trip)"
-        );
+        // Pieces of 1 and 3 rows (the last one partial), and one piece of all.
+        for piece in [1, 3, COLUMN_PIECE] {
+            assert_eq!(
+                format!("{:?}", pool.install(|| columns_in_pieces(s, &rows, piece))),
+                format!("{cols:?}"),
+                "pieces of {piece}: the columns bit for bit (Debug: shortest round trip)"
+            );
+        }
         let names: Vec<String> = cols.iter().map(|(n, _)| n.clone()).collect();
         assert_eq!(names, header(s));
         let mut text = header_line(s);
