@@ -86,7 +86,7 @@ pub fn columns(schema: &Schema, rows: &[Row]) -> Vec<(String, Column)> {
 
 /// Rows per piece of [`columns_parallel`]: a piece's rows stay in the cache while each of
 /// its columns is read out of them.
-const COLUMN_PIECE: usize = 512;
+pub const COLUMN_PIECE: usize = 512;
 
 /// [`columns`], made in parallel on the current rayon pool (inside `pool.install`): the rows
 /// cut into pieces of [`COLUMN_PIECE`], each piece's columns made on one thread, then each
