@@ -11,6 +11,7 @@
 //! a value that does not exist (not simulated, not applicable, not finite) is an empty cell.
 
 use crate::evaluate::Row;
+use crate::outputs::OutputRef;
 use crate::schema::Schema;
 use std::io::Write;
 
@@ -78,33 +79,99 @@ pub enum Column {
 /// The CSV's columns for `rows`, by name and in the CSV's order: what the Python layer turns
 /// into numpy arrays / a DataFrame with exactly the CSV's column names.
 pub fn columns(schema: &Schema, rows: &[Row]) -> Vec<(String, Column)> {
-    let names = header(schema);
-    let mut cols: Vec<Column> = Vec::with_capacity(names.len());
-    cols.push(Column::Index(rows.iter().map(|r| r.index).collect()));
-    for a in 0..schema.variables().len() {
-        cols.push(Column::Float(
+    let specs = specs(schema);
+    let cols: Vec<Column> = specs.iter().map(|&c| column(c, rows)).collect();
+    header(schema).into_iter().zip(cols).collect()
+}
+
+/// Rows per piece of [`columns_parallel`]: a piece's rows stay in the cache while each of
+/// its columns is read out of them.
+pub const COLUMN_PIECE: usize = 512;
+
+/// [`columns`], made in parallel on the current rayon pool (inside `pool.install`): the rows
+/// cut into pieces of [`COLUMN_PIECE`], each piece's columns made on one thread, then each
+/// column joined from its pieces in order (the same values wherever they were made).
+pub fn columns_parallel(schema: &Schema, rows: &[Row]) -> Vec<(String, Column)> {
+    columns_in_pieces(schema, rows, COLUMN_PIECE)
+}
+
+/// [`columns_parallel`] with pieces of `piece` rows.
+fn columns_in_pieces(schema: &Schema, rows: &[Row], piece: usize) -> Vec<(String, Column)> {
+    use rayon::prelude::*;
+    let specs = specs(schema);
+    let parts: Vec<Vec<Column>> = rows
+        .par_chunks(piece.max(1))
+        .map(|piece| specs.iter().map(|&c| column(c, piece)).collect())
+        .collect();
+    let mut by_column: Vec<Vec<Column>> = specs.iter().map(|_| Vec::new()).collect();
+    for part in parts {
+        for (pieces, piece) in by_column.iter_mut().zip(part) {
+            pieces.push(piece);
+        }
+    }
+    let cols: Vec<Column> = specs
+        .par_iter()
+        .zip(by_column)
+        .map(|(&spec, pieces)| join(spec, rows.len(), pieces))
+        .collect();
+    header(schema).into_iter().zip(cols).collect()
+}
+
+/// The pieces of one column (of kind `spec`, `len` rows in all) joined in order.
+fn join(spec: Spec, len: usize, pieces: Vec<Column>) -> Column {
+    let mut out = match spec {
+        Spec::Index => Column::Index(Vec::with_capacity(len)),
+        Spec::Status | Spec::Reasons => Column::Text(Vec::with_capacity(len)),
+        Spec::Value(_) | Spec::Output(_) => Column::Float(Vec::with_capacity(len)),
+    };
+    for piece in pieces {
+        match (&mut out, piece) {
+            (Column::Index(o), Column::Index(p)) => o.extend_from_slice(&p),
+            (Column::Float(o), Column::Float(p)) => o.extend_from_slice(&p),
+            (Column::Text(o), Column::Text(p)) => o.extend(p),
+            _ => unreachable!("every piece of a column has the column's kind"),
+        }
+    }
+    out
+}
+
+/// What one column of [`columns`] holds.
+#[derive(Debug, Clone, Copy)]
+enum Spec {
+    Index,
+    Value(usize),
+    Status,
+    Reasons,
+    Output(OutputRef),
+}
+
+/// The columns' contents in the order of [`header`].
+fn specs(schema: &Schema) -> Vec<Spec> {
+    let mut specs = vec![Spec::Index];
+    specs.extend((0..schema.variables().len()).map(Spec::Value));
+    specs.push(Spec::Status);
+    specs.push(Spec::Reasons);
+    specs.extend(schema.layout().refs().iter().map(|&o| Spec::Output(o)));
+    specs
+}
+
+/// The column `spec` of `rows`.
+fn column(spec: Spec, rows: &[Row]) -> Column {
+    match spec {
+        Spec::Index => Column::Index(rows.iter().map(|r| r.index).collect()),
+        Spec::Value(a) => Column::Float(
             rows.iter()
                 .map(|r| r.values.get(a).copied().unwrap_or(f64::NAN))
                 .collect(),
-        ));
-    }
-    cols.push(Column::Text(
-        rows.iter().map(|r| r.status.name().to_owned()).collect(),
-    ));
-    cols.push(Column::Text(
-        rows.iter().map(|r| r.reasons.join("; ")).collect(),
-    ));
-    let float = |f: &dyn Fn(&Row) -> Option<f64>| {
-        Column::Float(
+        ),
+        Spec::Status => Column::Text(rows.iter().map(|r| r.status.name().to_owned()).collect()),
+        Spec::Reasons => Column::Text(rows.iter().map(|r| r.reasons.join("; ")).collect()),
+        Spec::Output(o) => Column::Float(
             rows.iter()
-                .map(|r| f(r).filter(|v| v.is_finite()).unwrap_or(f64::NAN))
+                .map(|r| r.output(o).filter(|v| v.is_finite()).unwrap_or(f64::NAN))
                 .collect(),
-        )
-    };
-    for &o in schema.layout().refs() {
-        cols.push(float(&|r| r.output(o)));
+        ),
     }
-    names.into_iter().zip(cols).collect()
 }
 
 #[cfg(test)]
@@ -123,6 +190,18 @@ mod tests {
         let rows = crate::run::evaluate_range(&g, 0..g.len(), 1).unwrap();
         let s = g.schema();
         let cols = columns(s, &rows);
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        // Pieces of 1 and 3 rows (the last one partial), and one piece of all.
+        for piece in [1, 3, COLUMN_PIECE] {
+            assert_eq!(
+                format!("{:?}", pool.install(|| columns_in_pieces(s, &rows, piece))),
+                format!("{cols:?}"),
+                "pieces of {piece}: the columns bit for bit (Debug: shortest round trip)"
+            );
+        }
         let names: Vec<String> = cols.iter().map(|(n, _)| n.clone()).collect();
         assert_eq!(names, header(s));
         let mut text = header_line(s);
