@@ -6,11 +6,14 @@
 //! * [`tracking`] — the explorer's standard run; [`tracking_many`] — the same for many jobs,
 //!   in lockstep lanes, and [`simulate_many`] for any runs ([`batch`]).
 
+mod accumulate;
 pub mod batch;
 pub mod command;
+pub mod gains;
 pub mod metrics;
 pub mod response;
 pub mod run;
+pub mod steps;
 pub mod trace;
 
 pub use batch::{LaneKernel, simulate_many, simulate_many_with, tracking_many, tracking_many_with};

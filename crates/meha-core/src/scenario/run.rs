@@ -6,65 +6,26 @@ use super::command::{CommandUnit, Scenario, SineStart, interpolate};
 use super::metrics::Metrics;
 use super::trace::{Energy, Trace};
 use crate::error::{ParamError, SimError};
-use crate::lanes::{Pack, Real};
-use crate::params::{GainRule, Mode, Spec};
-use crate::plant::linear::DeflectionLoop;
-use crate::plant::{
-    self, Gains, INCREMENTS_PER_REV, Partner, Plant, State, StepOut, Stored, stability,
-};
+use crate::params::{Mode, Spec};
+use crate::plant::{self, Gains, INCREMENTS_PER_REV, Partner, Plant, State, Stored, stability};
 use crate::sizing::Sizing;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-/// Largest default step (s): the convergence study of docs/MODEL.md. Issue 16, round four
-/// (the speed PI and back-EMF at the motor speed predicted at mid-step, `plant::step`):
-/// every metric of the prototype and the extreme designs within 0.45 % of the dt → 0 limit,
-/// 0.33 % on halving, with the transient at [`TRANSIENT_DT_FACTOR`] × it (8e-5 s). Fixed
-/// steps are not smooth in dt (stick–slip events): 9e-5 s gives 0.51 %, 1.2e-4 s 0.62 %
-/// (minimum pressure of the lever-35/piston-5 design, active-damped). 6.67e-5 s before
-/// (round three), 5e-5 s in round one, 4e-5 s before issue 16.
-pub const DT_MAX: f64 = 1e-4;
-/// Default step as a fraction of the stability limit 2/|λ|max (–): |λ| dt ≤ 0.2.
-pub const DT_SAFETY: f64 = 0.1;
-/// Transient before the scored window of a crest-started sine (s): with 0.1 s the peak
-/// pressure is still 1.3–3.5 % below its value one period later (check-valve pump-up in the
-/// second period); with 0.2 s every metric is within 0.1 % of a 0.3 s transient (prototype
-/// and feasible extremes, docs/MODEL.md).
-pub const TRANSIENT_S: f64 = 0.2;
-/// Step of a crest-started sine's transient as a multiple of the window's step (–), when the
-/// step is the default (an explicit `dt_s` is used throughout). The transient only has to
-/// bring the plant onto its periodic orbit (check-valve pump-up, integrators); its states are
-/// handed to the window's step. The check valves' pump-up in the transient sets the mean
-/// pressure of the window, and it grows with the transient's step: with the 1e-4 s window,
-/// a transient at 1e-4 / 1.2e-4 s moves the minimum pressure of the lever-35/piston-5 design
-/// (active-damped) by 0.58 / 0.63 % from the dt → 0 limit, at 8e-5 s 0.43 %. So since round
-/// four the transient is *finer* than the window: 0.8 × 1e-4 s = 8e-5 s (2 500 + 3 334 steps
-/// at 3 Hz instead of 2 000 + 4 998). Was 1.5 × 6.67e-5 s = 1e-4 s (round three), 4 × 5e-5 s
-/// before. Convergence and transient studies: docs/MODEL.md.
-pub const TRANSIENT_DT_FACTOR: f64 = 0.8;
-/// Transient before the scored window of a rest-started sine (s): the start-up and the
-/// check-valve pump-up take about one period more.
-pub const TRANSIENT_REST_PERIODS: f64 = 2.0;
-/// Most steps one run may take (–): guards against a vanishing stability limit.
-pub const MAX_STEPS: f64 = 1e9;
-/// Default simulated time after a step (s).
-pub const STEP_TAIL_S: f64 = 0.5;
+pub(super) use super::accumulate::{Acc, StepAcc};
+pub(crate) use super::gains::AUTO_LEVER_RANGE;
+pub use super::gains::{GainsChoice, auto_gains, resolve_gains, resolve_gains_sharing};
+pub use super::steps::{
+    DT_MAX, DT_SAFETY, MAX_STEPS, STEP_TAIL_S, TRANSIENT_DT_FACTOR, TRANSIENT_REST_PERIODS,
+    TRANSIENT_S,
+};
+
 /// Settling band of a step: |error| ≤ this fraction of the step (–), docs/MODEL.md.
 pub const SETTLING_BAND: f64 = 0.02;
 /// A step has settled when, besides the band, the motor is at rest: |ω| ≤ this (rad/s,
 /// ≈ 10 rpm). Table 6-7's 140 ms reads as "until the motor comes to rest" (SEED-NOTES: its
 /// 2 % band alone is entered before the overshoot peak).
 pub const SETTLING_SPEED: f64 = 1.0;
-
-/// How the gains are chosen for a run.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum GainsChoice {
-    /// The `auto` rule ([`auto_gains`]).
-    Auto,
-    /// Explicit gains.
-    Explicit(Gains),
-}
 
 /// One simulation request (the API the CLI and Python wrap).
 ///
@@ -112,261 +73,6 @@ fn bad(key: &'static str, value: f64, range: &str) -> SimError {
         value,
         range: range.into(),
     })
-}
-
-/// The gains of a run: explicit choice, else the spec's `[controller]` (explicit keys, or
-/// `auto`). Explicit gains must be finite and non-negative.
-pub fn resolve_gains(
-    spec: &Spec,
-    sizing: &Sizing,
-    mode: Mode,
-    choice: Option<&GainsChoice>,
-) -> Result<Gains, SimError> {
-    resolve_gains_sharing(spec, sizing, mode, choice).map(|(g, _)| g)
-}
-
-/// [`resolve_gains`], and when the `auto` rule chose them on this very plant (no operating
-/// temperature) the closed-loop deflection response it leaves behind, bitwise
-/// [`plant::linear::DeflectionLoop::new`] of the design's plant with those gains: the linear
-/// bandwidth then needs no second plant and no second decomposition.
-pub fn resolve_gains_sharing(
-    spec: &Spec,
-    sizing: &Sizing,
-    mode: Mode,
-    choice: Option<&GainsChoice>,
-) -> Result<(Gains, Option<DeflectionLoop>), SimError> {
-    let c = &spec.controller;
-    let mut shared = None;
-    let mut auto = || {
-        auto_rule(spec, sizing, mode).map(|(g, l)| {
-            shared = l;
-            g
-        })
-    };
-    let g = match choice {
-        Some(GainsChoice::Auto) => auto()?,
-        Some(GainsChoice::Explicit(g)) => *g,
-        None => {
-            let any = c.kp_position_per_s.is_some()
-                || c.kp_speed_v_s_per_rad.is_some()
-                || c.ki_speed_v_per_rad.is_some();
-            match c.gains {
-                Some(GainRule::Explicit) | None if any || c.gains.is_some() => {
-                    let need = |v: Option<f64>, key: &'static str| {
-                        v.ok_or(SimError::Param(ParamError::Inconsistent {
-                            section: "controller",
-                            key,
-                            value: f64::NAN,
-                            reason: "explicit gains need kp_position_per_s, kp_speed_v_s_per_rad and ki_speed_v_per_rad".into(),
-                        }))
-                    };
-                    Gains {
-                        kp_position: need(c.kp_position_per_s, "kp_position_per_s")?,
-                        ki_position: c.ki_position_per_s2.unwrap_or(0.0),
-                        kp_speed: need(c.kp_speed_v_s_per_rad, "kp_speed_v_s_per_rad")?,
-                        ki_speed: need(c.ki_speed_v_per_rad, "ki_speed_v_per_rad")?,
-                    }
-                }
-                _ => auto()?,
-            }
-        }
-    };
-    for (key, v) in [
-        ("kp_position_per_s", g.kp_position),
-        ("ki_position_per_s2", g.ki_position),
-        ("kp_speed_v_s_per_rad", g.kp_speed),
-        ("ki_speed_v_per_rad", g.ki_speed),
-    ] {
-        if !(v.is_finite() && (0.0..=1e6).contains(&v)) {
-            return Err(SimError::Param(ParamError::OutOfRange {
-                section: "controller",
-                key,
-                value: v,
-                range: "[0, 1e6]".into(),
-            }));
-        }
-    }
-    Ok((g, shared))
-}
-
-/// The `auto` gain rule ([`plant::tuning::auto_gains`], docs/MODEL.md) for the design
-/// (`spec`, `sizing`) in `mode`: the speed PI from the design's two-inertia model, the
-/// largest position gain with phase margin ≥ 45°, gain margin ≥ 6 dB and closed-loop output
-/// peak ≤ 1.3 of the linearised loop. Errors: the plant cannot be built (lever geometry).
-///
-/// The gains belong to the design, not to its operating condition: a design judged at an
-/// operating temperature (`[fluid] temperature_c`) keeps the gains tuned at its nominal
-/// fluid state (the `[fluid]` values without a temperature), as a controller tuned once
-/// would; the supply voltage does not enter the linear model.
-pub fn auto_gains(spec: &Spec, sizing: &Sizing, mode: Mode) -> Result<Gains, SimError> {
-    auto_rule(spec, sizing, mode).map(|(g, _)| g)
-}
-
-/// [`auto_gains`] and, without an operating temperature (then the rule's plant is the
-/// design's), the rule's closed-loop deflection response at those gains
-/// ([`plant::tuning::auto_rule`]).
-fn auto_rule(
-    spec: &Spec,
-    sizing: &Sizing,
-    mode: Mode,
-) -> Result<(Gains, Option<DeflectionLoop>), SimError> {
-    if spec.fluid.temperature_c.is_some() {
-        let mut nominal = spec.clone();
-        nominal.fluid.temperature_c = None;
-        let at_nominal = crate::sizing::size_unchecked(&nominal);
-        let plant = Plant::new(
-            &nominal,
-            &at_nominal,
-            Gains::default(),
-            DT_MAX,
-            AUTO_LEVER_RANGE,
-        )?;
-        return Ok((plant::tuning::auto_gains(&plant, Partner::of(mode)), None));
-    }
-    let plant = Plant::new(spec, sizing, Gains::default(), DT_MAX, AUTO_LEVER_RANGE)?;
-    let (g, l) = plant::tuning::auto_rule(&plant, Partner::of(mode));
-    Ok((g, Some(l)))
-}
-
-/// Lever range of the plant the `auto` rule linearises (rad): the rule reads the fitted
-/// lever only at neutral (exact to < 1e-5, docs/MODEL.md); one fixed range makes the gains
-/// independent of the scenario. The linear bandwidth's plant
-/// ([`super::response::linear_loop`]) uses the same range, so the two share the rule's
-/// decomposition.
-pub(crate) const AUTO_LEVER_RANGE: f64 = 0.5;
-
-/// Online metric accumulators of the scored window, for one run (`f64`) or for lanes of
-/// runs (`scenario::batch`): both add their samples with [`Acc::sample`].
-#[derive(Debug, Clone, Copy)]
-pub(super) struct Acc<R: Real = f64> {
-    pub(super) n: usize,
-    pub(super) sum_e2: R,
-    pub(super) max_e: R,
-    pub(super) peak_i: R,
-    pub(super) peak_v: R,
-    /// Steps at the voltage or current limit (–, a whole number).
-    pub(super) sat: R,
-    pub(super) p_max: R,
-    pub(super) p_min: R,
-    pub(super) p_in_max: R,
-    pub(super) p_in_min: R,
-    pub(super) energy: R,
-    // Phasors Σ y e^{−iωt} of output and command.
-    pub(super) yr: R,
-    pub(super) yi: R,
-    pub(super) cr: R,
-    pub(super) ci: R,
-    pub(super) fault_dev: R,
-}
-
-impl<R: Real> Acc<R> {
-    /// Empty accumulators (of the lane kind of `like`).
-    pub(super) fn new(like: R) -> Self {
-        let zero = like.lit(0.0);
-        Self {
-            n: 0,
-            sum_e2: zero,
-            max_e: zero,
-            peak_i: zero,
-            peak_v: zero,
-            sat: zero,
-            p_max: like.lit(f64::NEG_INFINITY),
-            p_min: like.lit(f64::INFINITY),
-            p_in_max: like.lit(f64::NEG_INFINITY),
-            p_in_min: like.lit(f64::INFINITY),
-            energy: zero,
-            yr: zero,
-            yi: zero,
-            cr: zero,
-            ci: zero,
-            fault_dev: zero,
-        }
-    }
-
-    /// Add one step of the scored window: measured `y` and commanded `y_cmd` signal (deg),
-    /// the command's phasor (`c1`, `s1`) at the end of the step, the state after it, what the
-    /// step reported and its length `dt` (s).
-    #[allow(clippy::inline_always, clippy::too_many_arguments)]
-    #[inline(always)]
-    pub(super) fn sample(
-        &mut self,
-        y: R,
-        y_cmd: R,
-        c1: R,
-        s1: R,
-        s: &State<R>,
-        out: &StepOut<R>,
-        dt: R,
-    ) {
-        let e = y_cmd - y;
-        self.n += 1;
-        self.sum_e2 = self.sum_e2 + e * e;
-        self.max_e = self.max_e.max(e.abs());
-        self.peak_i = self.peak_i.max(s.current.abs());
-        self.peak_v = self.peak_v.max(out.voltage.abs());
-        self.sat = self.sat + R::ones(out.saturated);
-        self.p_max = self.p_max.max(
-            s.p_a
-                .max(s.p_b)
-                .max(out.partner_p_high)
-                .max(out.input_p_high),
-        );
-        self.p_min = self
-            .p_min
-            .min(s.p_a.min(s.p_b).min(out.partner_p_low).min(out.input_p_low));
-        self.energy = self.energy + out.power.electrical * dt;
-        self.yr = self.yr + y * c1;
-        self.yi = self.yi - y * s1;
-        self.cr = self.cr + y_cmd * c1;
-        self.ci = self.ci - y_cmd * s1;
-    }
-
-    /// Add one step of the whole run (transient included) to the input-chamber extremes: the
-    /// first motion from rest, with the low side still at the accumulator pressure, is where
-    /// the input chambers are drawn lowest (docs/MODEL.md).
-    #[allow(clippy::inline_always)]
-    #[inline(always)]
-    pub(super) fn sample_input(&mut self, out: &StepOut<R>) {
-        self.p_in_max = self.p_in_max.max(out.input_p_high);
-        self.p_in_min = self.p_in_min.min(out.input_p_low.min(out.input_p_relaxed));
-    }
-
-    /// Lane `i` of lane accumulators of kind `K`.
-    pub(super) fn lane<K: Pack<L = R>>(&self, i: usize) -> Acc {
-        let f = |x: R| K::lane(x, i);
-        Acc {
-            n: self.n,
-            sum_e2: f(self.sum_e2),
-            max_e: f(self.max_e),
-            peak_i: f(self.peak_i),
-            peak_v: f(self.peak_v),
-            sat: f(self.sat),
-            p_max: f(self.p_max),
-            p_min: f(self.p_min),
-            p_in_max: f(self.p_in_max),
-            p_in_min: f(self.p_in_min),
-            energy: f(self.energy),
-            yr: f(self.yr),
-            yi: f(self.yi),
-            cr: f(self.cr),
-            ci: f(self.ci),
-            fault_dev: f(self.fault_dev),
-        }
-    }
-}
-
-/// Step-response bookkeeping (on the commanded signal y).
-#[derive(Debug, Clone, Copy)]
-pub(super) struct StepAcc {
-    target: f64,
-    y_prev: f64,
-    t_prev: f64,
-    t10: Option<f64>,
-    t90: Option<f64>,
-    peak: f64,
-    theta_peak: f64,
-    last_out: f64,
-    ever_in: bool,
 }
 
 /// Simulate `run` for the design (`spec`, `sizing`), recording into `trace` when given.
