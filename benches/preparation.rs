@@ -1,12 +1,12 @@
 //! The preparation of every simulation, for instruction counts (issue 16): for each of the
-//! bench's 80-design spread (`meha_tests::spread`) × 2 modes, the `auto` gain rule with its
+//! benches' 80-design spread ([`meha_tests::spread`]) × 2 modes, the `auto` gain rule with its
 //! shared deflection loop (`resolve_gains_sharing`), the step limit as a ±20° tracking run
 //! prepares it (`Plant::new` + `stability::step_limit`) and the linear bandwidth from the
 //! rule's loop — each part in an `#[inline(never)]` function, so that callgrind's inclusive
 //! counts ÷ 160 give the instructions per design and mode:
 //!
 //! ```text
-//! CARGO_PROFILE_RELEASE_DEBUG=1 cargo build --release -p meha-core --example preparation
+//! CARGO_PROFILE_RELEASE_DEBUG=1 cargo build --release -p meha-tests --example preparation
 //! valgrind --tool=callgrind --callgrind-out-file=cg target/release/examples/preparation
 //! callgrind_annotate --tree=calling --inclusive=yes cg | grep -E '> .*prep_(gains|limit|bw)'
 //! ```
@@ -20,26 +20,8 @@ use meha_core::plant::linear::DeflectionLoop;
 use meha_core::plant::{Gains, Partner, Plant, stability};
 use meha_core::scenario::{self, response};
 use meha_core::{Sizing, Spec};
+use meha_tests::spread;
 use std::hint::black_box;
-
-/// The spread of `meha_tests::spread` (lead, gear ratio, output piston and shaft, lever).
-fn spread(n: usize) -> Vec<Spec> {
-    let leads = [0.5, 1.0, 1.5, 2.0];
-    let ratios = [1.0, 1.5, 2.0, 2.5, 3.0];
-    let pistons = [5.0, 6.0, 7.0, 8.0];
-    let levers = [18.0, 23.33, 28.0, 35.0];
-    (0..n)
-        .map(|i| {
-            let mut s = Spec::prototype();
-            s.design.lead_mm = leads[i % leads.len()];
-            s.design.gear_ratio = ratios[(i / 4) % ratios.len()];
-            s.design.output_piston_mm = pistons[(i / 20) % pistons.len()];
-            s.design.shaft_mm = s.design.output_piston_mm / 2.0;
-            s.design.lever_mm = levers[(i / 80) % levers.len()];
-            s
-        })
-        .collect()
-}
 
 type Job<'a> = (&'a Spec, &'a Sizing, Mode);
 
