@@ -639,3 +639,257 @@ fn search_steps_are_within_the_bound_of_the_dt_limit() {
         }
     }
 }
+
+/// Every `every`-th design of `examples/quick.toml`'s grid (the prototype with its six design
+/// axes; `shaft`/`levers`: only those values, as the tuning cut of docs/MODEL.md "How the
+/// search steps") that sizes and is feasible (the explorer's `ok` rows are simulated).
+fn quick_cut(every: usize, shaft: Option<f64>, levers: &[f64]) -> Vec<(Spec, Sizing)> {
+    let axis = |start: f64, stop: f64, step: f64| -> Vec<f64> {
+        let n = ((stop - start) / step).round() as usize;
+        (0..=n).map(|i| start + step * i as f64).collect()
+    };
+    let mut out = Vec::new();
+    let mut k = 0usize;
+    for lead in axis(1.0, 3.0, 0.25) {
+        for gear in axis(1.25, 3.5, 0.25) {
+            for input in axis(5.0, 7.0, 0.5) {
+                for output in axis(5.0, 8.0, 0.5) {
+                    for sh in axis(2.5, 3.5, 0.25) {
+                        for lever in [20.0, 21.5, 23.33, 25.0, 27.5, 30.0] {
+                            if shaft.is_some_and(|s| (s - sh).abs() > 1e-9)
+                                || !(levers.is_empty() || levers.contains(&lever))
+                            {
+                                continue;
+                            }
+                            k += 1;
+                            if !k.is_multiple_of(every) {
+                                continue;
+                            }
+                            let mut s = Spec::prototype();
+                            for (key, v) in [
+                                ("lead_mm", lead),
+                                ("gear_ratio", gear),
+                                ("input_piston_mm", input),
+                                ("output_piston_mm", output),
+                                ("shaft_mm", sh),
+                                ("lever_mm", lever),
+                            ] {
+                                assert!(s.set("design", key, v), "no key {key}");
+                            }
+                            let Ok(z) = meha_core::size(&s) else { continue };
+                            if z.feasible() {
+                                out.push((s, z));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The study's setting `k` from the environment, else `d`.
+fn env_or(k: &str, d: f64) -> f64 {
+    std::env::var(k)
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(d)
+}
+
+/// Issue 16's study of the searches' scouts (docs/MODEL.md, "How the search steps"): the
+/// production searches (`bandwidths_many`'s jobs, the tracking run as the ±20° search's
+/// first point) of a cut of `examples/quick.toml` — by default the tuning cut (shaft 3 mm,
+/// levers 21.5/25/30 mm, every `QUICK_EVERY`-th, default 1), with `SPREAD=1` the bench's
+/// spread — unscouted and scouted (`TR4`, `COARSE4`, `BRACKET4` and `TR20`, `COARSE20`,
+/// `BRACKET20`: the [`response::Scouts`] at ±4° and ±20°, default the adopted ones): runs
+/// and plant steps per search, the searches' change of bandwidth (median, p99, max), and
+/// that every final bracket is within 1 % with its bandwidth inside (asserted).
+/// `cargo test --release --test frequency_response scouts_study -- --ignored --nocapture`.
+#[test]
+#[ignore = "a study (≈ 1 min in release): run with --ignored --nocapture"]
+fn scouts_study() {
+    let designs = if std::env::var_os("SPREAD").is_some() {
+        meha_tests::spread(80)
+            .into_iter()
+            .filter_map(|s| {
+                let z = meha_core::size(&s).ok()?;
+                Some((s, z))
+            })
+            .collect()
+    } else {
+        quick_cut(
+            env_or("QUICK_EVERY", 1.0) as usize,
+            Some(3.0),
+            &[21.5, 25.0, 30.0],
+        )
+    };
+    let modes = [Mode::ActiveActive, Mode::ActiveDamped];
+    let jobs: Vec<(&Spec, &Sizing, Mode)> = designs
+        .iter()
+        .flat_map(|(s, z)| modes.map(|m| (s, z, m)))
+        .collect();
+    let tracked = meha_core::scenario::tracking_many(&jobs);
+    let bj: Vec<BandwidthJob<'_>> = jobs
+        .iter()
+        .zip(&tracked)
+        .filter_map(|(&(spec, sizing, mode), t)| {
+            Some(BandwidthJob {
+                spec,
+                sizing,
+                mode,
+                gains: resolve_gains(spec, sizing, mode, None).ok()?,
+                tracking: Some(t.as_ref().ok()?),
+                nonlinear: true,
+            })
+        })
+        .collect();
+    let (s4, s20) = (response::SMALL_SIGNAL_SCOUTS, response::LARGE_SIGNAL_SCOUTS);
+    let small = response::Scouts {
+        transient_s: env_or("TR4", s4.transient_s),
+        coarsen: env_or("COARSE4", s4.coarsen),
+        safety: env_or("SAFETY4", s4.safety),
+        bracket: env_or("BRACKET4", s4.bracket),
+    };
+    let large = response::Scouts {
+        transient_s: env_or("TR20", s20.transient_s),
+        coarsen: env_or("COARSE20", s20.coarsen),
+        safety: env_or("SAFETY20", s20.safety),
+        bracket: env_or("BRACKET20", s20.bracket),
+    };
+    let scouts = |a: f64| {
+        if (a - 20.0).abs() < 1e-9 {
+            Some(large).filter(|s| s.transient_s > 0.0)
+        } else {
+            Some(small).filter(|s| s.transient_s > 0.0)
+        }
+    };
+    if std::env::var_os("BIAS").is_some() {
+        // The ±4° searches alone, traced: where the scouts put the crossing (the centre of
+        // the first two definition runs) against the search's bandwidth.
+        let sj: Vec<response::SearchJob<'_>> = bj
+            .iter()
+            .map(|j| {
+                let lin = linear_bandwidth(
+                    &response::linear_loop(j.spec, j.sizing, j.mode, j.gains).unwrap(),
+                );
+                let sat =
+                    response::saturation_hz(j.spec, j.sizing, j.mode, SMALL_SIGNAL_AMPLITUDE_DEG)
+                        .unwrap();
+                let l = response::LINEAR_GUESS * lin.bandwidth_hz;
+                response::SearchJob {
+                    spec: j.spec,
+                    sizing: j.sizing,
+                    mode: j.mode,
+                    gains: j.gains,
+                    amplitude_deg: SMALL_SIGNAL_AMPLITUDE_DEG,
+                    guess_hz: if sat > 0.0 {
+                        l.min(response::SMALL_GUESS * sat)
+                    } else {
+                        l
+                    },
+                    step: response::GUESS_STEP,
+                    known: None,
+                    slope: None,
+                    steps: response::search_steps(SMALL_SIGNAL_AMPLITUDE_DEG),
+                }
+            })
+            .collect();
+        let mut e: Vec<f64> = response::search_many_traced(&sj, |_| Some(small))
+            .iter()
+            .filter_map(|(r, t)| {
+                let r = r.as_ref().ok()?;
+                let d: Vec<f64> = t
+                    .iter()
+                    .filter(|x| !x.scout)
+                    .map(|x| x.frequency_hz)
+                    .collect();
+                (d.len() >= 2 && r.bandwidth_hz > 0.0)
+                    .then(|| 100.0 * (r.bandwidth_hz / (d[0] * d[1]).sqrt()).ln())
+            })
+            .collect();
+        e.sort_by(f64::total_cmp);
+        let q = |p: f64| e[((e.len() - 1) as f64 * p).round() as usize];
+        eprintln!(
+            "±4° bandwidth / scouts' crossing − 1 (%): p1 {:.3}, p10 {:.3}, p25 {:.3}, median {:.3}, p75 {:.3}, p90 {:.3}, p99 {:.3}",
+            q(0.01),
+            q(0.1),
+            q(0.25),
+            q(0.5),
+            q(0.75),
+            q(0.9),
+            q(0.99)
+        );
+    }
+    let base = response::bandwidths_many_scouted(&bj, response::search_steps, |_| None);
+    let new = response::bandwidths_many_scouted(&bj, response::search_steps, scouts);
+    eprintln!(
+        "{} (design, mode); scouts ±4° {small:?}, ±20° {large:?}",
+        bj.len()
+    );
+    for (k, name) in ["±4°", "±20°"].iter().enumerate() {
+        let (mut runs, mut steps, mut n) = ([0usize; 2], [0usize; 2], 0usize);
+        let (mut scouts, mut hist) = (0usize, [0usize; 12]);
+        let mut d = Vec::new();
+        let mut status = 0;
+        for (b, s) in base.iter().zip(&new) {
+            let (Ok(b), Ok(s)) = (b, s) else {
+                assert_eq!(b.is_ok(), s.is_ok());
+                continue;
+            };
+            let pick = |x: &Bandwidths| {
+                if k == 0 {
+                    x.small_signal
+                } else {
+                    x.large_signal
+                }
+            };
+            let (Some(b), Some(s)) = (pick(b), pick(s)) else {
+                continue;
+            };
+            n += 1;
+            scouts += s.scouts;
+            hist[(s.runs - s.scouts).min(11)] += 1;
+            for (i, r) in [b, s].iter().enumerate() {
+                runs[i] += r.runs;
+                steps[i] += r.steps;
+                if r.lo_hz > 0.0 && r.hi_hz < response::CEILING_HZ {
+                    assert!(r.hi_hz / r.lo_hz <= BRACKET, "{r:?}");
+                    assert!(r.lo_hz <= r.bandwidth_hz && r.bandwidth_hz <= r.hi_hz);
+                }
+            }
+            if (b.bandwidth_hz > 0.0) != (s.bandwidth_hz > 0.0)
+                || (b.bandwidth_hz >= response::CEILING_HZ)
+                    != (s.bandwidth_hz >= response::CEILING_HZ)
+            {
+                status += 1;
+            }
+            if b.bandwidth_hz > 0.0 {
+                d.push((s.bandwidth_hz / b.bandwidth_hz - 1.0).abs());
+            }
+        }
+        d.sort_by(f64::total_cmp);
+        let q = |p: f64| 100.0 * d[((d.len() - 1) as f64 * p).round() as usize];
+        let per = |x: usize| x as f64 / n.max(1) as f64;
+        eprintln!(
+            "{name}: {n} searches; runs {:.2} → {:.2}, plant steps {:.0} → {:.0} ({:+.1} %); \
+             bandwidth change median {:.3} %, p99 {:.3} %, max {:.3} %; {status} changed floor/ceiling; \
+             {:.2} scouts per search, definition runs {}",
+            per(runs[0]),
+            per(runs[1]),
+            per(steps[0]),
+            per(steps[1]),
+            100.0 * (steps[1] as f64 / steps[0] as f64 - 1.0),
+            q(0.5),
+            q(0.99),
+            q(1.0),
+            per(scouts),
+            hist.iter()
+                .enumerate()
+                .filter(|x| *x.1 > 0)
+                .map(|(r, c)| format!("{r}: {:.1} %", 100.0 * *c as f64 / n as f64))
+                .collect::<Vec<_>>()
+                .join(", "),
+        );
+    }
+}

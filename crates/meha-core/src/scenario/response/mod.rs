@@ -28,7 +28,9 @@ mod search;
 mod sine;
 
 pub use search::{
-    LARGE_SIGNAL_SLOPE, MAX_ROUNDS, MAX_STEP_UP, PAIR_BRACKET, SearchJob, SearchResult, search_many,
+    LARGE_SIGNAL_SCOUTS, LARGE_SIGNAL_SLOPE, MAX_ROUNDS, MAX_STEP_UP, PAIR_BRACKET,
+    SMALL_SIGNAL_SCOUTS, Scouts, SearchJob, SearchResult, SearchRun, search_many,
+    search_many_scouted, search_many_traced, search_scouts,
 };
 pub use sine::{
     EndState, LARGE_SIGNAL_STEPS, SMALL_SIGNAL_STEPS, SineJob, SineSteps, point_of, saturation_hz,
@@ -276,13 +278,23 @@ pub fn bandwidths_many(jobs: &[BandwidthJob<'_>]) -> Vec<Result<Bandwidths, SimE
 }
 
 /// [`bandwidths_many`] with the sine runs of a search at ±A at `steps(A)` (`None`: the
-/// tracking run's default step); [`bandwidths_many`] uses [`search_steps`]. The step
-/// study's entry (docs/MODEL.md, "Step of the search runs").
+/// tracking run's default step), scouted by [`search_scouts`]; [`bandwidths_many`] uses
+/// [`search_steps`]. The step study's entry (docs/MODEL.md, "Step of the search runs").
 pub fn bandwidths_many_at(
     jobs: &[BandwidthJob<'_>],
     steps: impl Fn(f64) -> Option<SineSteps>,
 ) -> Vec<Result<Bandwidths, SimError>> {
-    bandwidths_many_known(jobs, &[], steps)
+    bandwidths_many_known(jobs, &[], steps, search_scouts)
+}
+
+/// [`bandwidths_many_at`] with the searches at ±A scouted by `scouts(A)` (`None`: every run
+/// the definition's). The scouts study's entry (docs/MODEL.md, "How the search steps").
+pub fn bandwidths_many_scouted(
+    jobs: &[BandwidthJob<'_>],
+    steps: impl Fn(f64) -> Option<SineSteps>,
+    scouts: impl Fn(f64) -> Option<Scouts>,
+) -> Vec<Result<Bandwidths, SimError>> {
+    bandwidths_many_known(jobs, &[], steps, scouts)
 }
 
 /// [`bandwidths_many_at`], with `known[i]` job i's linear bandwidth where it was already
@@ -292,6 +304,7 @@ fn bandwidths_many_known(
     jobs: &[BandwidthJob<'_>],
     known: &[Option<LinearBandwidth>],
     steps: impl Fn(f64) -> Option<SineSteps>,
+    scouts: impl Fn(f64) -> Option<Scouts>,
 ) -> Vec<Result<Bandwidths, SimError>> {
     let mut out: Vec<Result<Bandwidths, SimError>> = Vec::with_capacity(jobs.len());
     let mut searches: Vec<SearchJob<'_>> = Vec::new();
@@ -358,7 +371,7 @@ fn bandwidths_many_known(
     }
     // The small-signal searches first: their bandwidths bound the large-signal guesses.
     let small: Vec<SearchJob<'_>> = searches.iter().step_by(2).copied().collect();
-    let found_small = search_many(&small);
+    let found_small = search_many_scouted(&small, &scouts);
     let large: Vec<SearchJob<'_>> = searches
         .iter()
         .skip(1)
@@ -375,7 +388,7 @@ fn bandwidths_many_known(
             _ => *j,
         })
         .collect();
-    let found_large = search_many(&large);
+    let found_large = search_many_scouted(&large, &scouts);
     for (o, s) in out.iter_mut().zip(slot) {
         let (Ok(b), Some(i)) = (o.as_mut(), s) else {
             continue;
@@ -474,7 +487,7 @@ fn add_bandwidths_known(
             }
         })
         .collect();
-    let found = bandwidths_many_known(&bj, &known, search_steps);
+    let found = bandwidths_many_known(&bj, &known, search_steps, search_scouts);
     for (&i, b) in ok.iter().zip(found) {
         match b {
             Ok(b) => {

@@ -56,6 +56,8 @@ pub struct SearchResult {
     pub runs: usize,
     /// Plant steps of those runs (–): the search's cost.
     pub steps: usize,
+    /// Of those runs, the scouts (–; [`Scouts`]).
+    pub scouts: usize,
 }
 
 /// Largest upward step of the bracketing from a point that meets the criterion (–): the
@@ -98,6 +100,7 @@ struct Search {
     slope: Option<f64>,
     runs: usize,
     steps: usize,
+    scouts: usize,
     done: Option<Result<SearchResult, SimError>>,
 }
 
@@ -154,16 +157,8 @@ impl Search {
         if let Some(slope) = self.slope {
             let m = p.margin().clamp(-10.0, 10.0).abs();
             d = (m / slope + beyond).clamp(beyond, hi_step);
-        } else if let Some(q) = self.prev {
-            let (a, b) = (q.frequency_hz.ln(), p.frequency_hz.ln());
-            let (ma, mb) = (q.margin().clamp(-10.0, 10.0), p.margin().clamp(-10.0, 10.0));
-            if (ma - mb).abs() > 1e-12 && (a - b).abs() > 1e-12 {
-                let x = b - mb * (b - a) / (mb - ma);
-                let dx = if up { x - b } else { b - x };
-                if dx.is_finite() && dx > 0.0 {
-                    d = (dx + beyond).clamp(beyond, hi_step);
-                }
-            }
+        } else if let Some(dx) = self.prev.and_then(|q| secant_beyond(q, p, up)) {
+            d = (dx + beyond).clamp(beyond, hi_step);
         }
         p.frequency_hz * if up { d.exp() } else { (-d).exp() }
     }
@@ -242,6 +237,7 @@ impl Search {
             hi_hz: self.hi.map_or(self.ceiling, |p| p.frequency_hz),
             runs: self.runs,
             steps: self.steps,
+            scouts: self.scouts,
         }));
     }
 
@@ -316,6 +312,258 @@ impl Search {
     }
 }
 
+/// How far beyond `p` (in ln f, > 0; towards higher frequency when `up`) the secant of the
+/// margin through `q` and `p` crosses zero, if it crosses on that side.
+fn secant_beyond(q: ResponsePoint, p: ResponsePoint, up: bool) -> Option<f64> {
+    let (a, b) = (q.frequency_hz.ln(), p.frequency_hz.ln());
+    let (ma, mb) = (q.margin().clamp(-10.0, 10.0), p.margin().clamp(-10.0, 10.0));
+    if (ma - mb).abs() > 1e-12 && (a - b).abs() > 1e-12 {
+        let x = b - mb * (b - a) / (mb - ma);
+        let dx = if up { x - b } else { b - x };
+        if dx.is_finite() && dx > 0.0 {
+            return Some(dx);
+        }
+    }
+    None
+}
+
+/// Scout runs of a search (issue 16; docs/MODEL.md, "How the search steps"): cheap sine
+/// runs — a shorter cold transient and coarser steps than the definition's run — that
+/// locate the crossing before any definition run is spent. A scouted search brackets the
+/// crossing with scouts (the rules of [`search_many`]) until their bracket is within
+/// [`Scouts::bracket`], then places two definition runs straddling the scouts' predicted
+/// crossing at ±0.45 % of the final bracket's width; from there on only definition runs
+/// count: a scout is never an end of the final bracket and never enters its interpolation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Scouts {
+    /// Cold transient of a scout run before its scored period (s).
+    pub transient_s: f64,
+    /// Factor on the largest window and transient steps of the search's runs (–, ≥ 1).
+    pub coarsen: f64,
+    /// Factor on their stability fractions (–, ≥ 1; 1: where the stability limit binds the
+    /// scout's step is the definition's).
+    pub safety: f64,
+    /// The scouting ends once its bracket is within this (hi/lo, –, ≥ [`BRACKET`]).
+    pub bracket: f64,
+}
+
+impl Scouts {
+    /// The steps of a scout of a search whose runs are at `steps`.
+    fn steps(self, steps: SineSteps) -> SineSteps {
+        SineSteps {
+            window_s: steps.window_s * self.coarsen,
+            window_safety: steps.window_safety * self.safety,
+            transient_s: steps.transient_s * self.coarsen,
+            transient_safety: steps.transient_safety * self.safety,
+        }
+    }
+}
+
+/// The scouts of the small-signal (±4°) searches (docs/MODEL.md, "How the search steps").
+pub const SMALL_SIGNAL_SCOUTS: Scouts = Scouts {
+    transient_s: 0.2,
+    coarsen: 5.0,
+    safety: 3.0,
+    bracket: 1.03,
+};
+
+/// The scouts of the large-signal (±20°) searches (docs/MODEL.md, "How the search steps").
+pub const LARGE_SIGNAL_SCOUTS: Scouts = Scouts {
+    transient_s: 0.2,
+    coarsen: 8.0,
+    safety: 3.0,
+    bracket: 1.06,
+};
+
+/// The scouts of a bandwidth search at ±`amplitude_deg`: [`LARGE_SIGNAL_SCOUTS`] at ±20°,
+/// [`SMALL_SIGNAL_SCOUTS`] at ±4°, none at any other amplitude (its runs are at the
+/// tracking run's step, [`super::search_steps`]).
+pub fn search_scouts(amplitude_deg: f64) -> Option<Scouts> {
+    if (amplitude_deg - 20.0).abs() < 1e-9 {
+        Some(LARGE_SIGNAL_SCOUTS)
+    } else if (amplitude_deg - super::SMALL_SIGNAL_AMPLITUDE_DEG).abs() < 1e-9 {
+        Some(SMALL_SIGNAL_SCOUTS)
+    } else {
+        None
+    }
+}
+
+/// One sine run of a search, in the order simulated ([`search_many_traced`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SearchRun {
+    /// Frequency (Hz).
+    pub frequency_hz: f64,
+    /// A scout run (false: a definition run, crest start, 0.2 s cold transient).
+    pub scout: bool,
+    /// Its plant steps (–).
+    pub steps: usize,
+    /// Its point (a diverged run fails the criterion: zero gain, 180° lag); `None` when it
+    /// ended the search with an error.
+    pub point: Option<ResponsePoint>,
+}
+
+/// Where a scouted search stands.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Phase {
+    /// Bracketing with scouts.
+    Scouting,
+    /// The two definition runs straddling the scouts' crossing are simulated.
+    Pair,
+    /// Definition runs only (the rules of an unscouted search).
+    Definition,
+}
+
+/// One search of [`search_many_traced`]: the definition runs' search, the scouts' while
+/// scouting.
+struct Entry {
+    def: Search,
+    scout: Option<Search>,
+    phase: Phase,
+    /// ln of [`Scouts::bracket`].
+    scout_bracket: f64,
+    /// The definition runs of the pair (phase [`Phase::Pair`]).
+    pair: Vec<ResponsePoint>,
+    /// The scouts' slope of the margin against ln f across their last bracket (negative;
+    /// `None` without one).
+    scout_slope: Option<f64>,
+    trace: Vec<SearchRun>,
+}
+
+impl Entry {
+    /// The runs to simulate next (frequency, scout?); none when the search is done.
+    fn propose(&mut self, tmp: &mut Vec<f64>, out: &mut Vec<(f64, bool)>) {
+        if self.def.done.is_some() {
+            return;
+        }
+        let (floor, ceiling) = (self.def.floor, self.def.ceiling);
+        match self.phase {
+            Phase::Scouting => {
+                let sc = self
+                    .scout
+                    .as_mut()
+                    .expect("a scouting search has its scouts");
+                let near = match (sc.lo, sc.hi) {
+                    (Some(lo), Some(hi))
+                        if (hi.frequency_hz / lo.frequency_hz).ln() <= self.scout_bracket =>
+                    {
+                        Some(sc.predict(lo, hi).0)
+                    }
+                    _ => None,
+                };
+                if let (Some(lo), Some(hi)) = (sc.lo, sc.hi) {
+                    let (a, b) = (lo.frequency_hz.ln(), hi.frequency_hz.ln());
+                    let (ma, mb) = (
+                        lo.margin().clamp(-10.0, 10.0),
+                        hi.margin().clamp(-10.0, 10.0),
+                    );
+                    let slope = (mb - ma) / (b - a);
+                    self.scout_slope = (slope.is_finite() && slope < 0.0).then_some(slope);
+                }
+                let near = match near {
+                    Some(x) => Ok(x),
+                    None => {
+                        tmp.clear();
+                        sc.propose(tmp);
+                        match sc.done.take() {
+                            None => {
+                                out.extend(tmp.iter().map(|&f| (f, true)));
+                                return;
+                            }
+                            // The scouts meet the criterion at the ceiling or fail it at the
+                            // floor: one definition run there decides.
+                            Some(Ok(r)) if r.bandwidth_hz >= ceiling => Err(ceiling),
+                            Some(Ok(r)) if r.bandwidth_hz <= 0.0 => Err(floor),
+                            Some(Ok(r)) => Ok(r.bandwidth_hz.ln()),
+                            Some(Err(e)) => {
+                                self.def.done = Some(Err(e));
+                                return;
+                            }
+                        }
+                    }
+                };
+                self.scout = None;
+                match near {
+                    Ok(x) => {
+                        self.phase = Phase::Pair;
+                        let half = 0.45 * BRACKET.ln();
+                        let n = out.len();
+                        for y in [x - half, x + half] {
+                            let f = y.exp().clamp(floor, ceiling);
+                            if out[n..].iter().all(|&(g, _)| g != f) {
+                                out.push((f, false));
+                            }
+                        }
+                    }
+                    Err(f) => {
+                        self.phase = Phase::Definition;
+                        out.push((f, false));
+                    }
+                }
+            }
+            Phase::Pair => {
+                self.phase = Phase::Definition;
+                if let Some(f) = self.beyond_pair() {
+                    out.push((f.clamp(floor, ceiling), false));
+                } else {
+                    tmp.clear();
+                    self.def.propose(tmp);
+                    out.extend(tmp.iter().map(|&f| (f, false)));
+                }
+            }
+            Phase::Definition => {
+                tmp.clear();
+                self.def.propose(tmp);
+                out.extend(tmp.iter().map(|&f| (f, false)));
+            }
+        }
+    }
+
+    /// When the pair lies on one side of the crossing (the scouts' prediction off by more
+    /// than 0.45 %), one definition run 0.45 % beyond the crossing the pair's secant
+    /// predicts from its inner point (at most ×[`MAX_STEP_UP`] up, ×2 down; without a
+    /// secant one [`Search::step`]), inside the definition runs' bracket if there is one;
+    /// `None` when the pair brackets the crossing or does not set the end the step leaves.
+    fn beyond_pair(&self) -> Option<f64> {
+        let [p, q] = self.pair[..] else { return None };
+        let (p0, p1) = if p.frequency_hz < q.frequency_hz {
+            (p, q)
+        } else {
+            (q, p)
+        };
+        let up = p0.meets_criterion() && p1.meets_criterion();
+        let down = !p0.meets_criterion() && !p1.meets_criterion();
+        let (near, far) = if up { (p1, p0) } else { (p0, p1) };
+        let at_end = if up {
+            self.def.lo == Some(near) && self.def.hi.is_none()
+        } else {
+            down && self.def.hi == Some(near)
+        };
+        if !at_end || near.frequency_hz >= self.def.ceiling || near.frequency_hz <= self.def.floor {
+            return None;
+        }
+        let beyond = 0.45 * BRACKET.ln();
+        let hi_step = if up { MAX_STEP_UP.ln() } else { 2f64.ln() };
+        // The scouts' slope over their bracket (a few %) rather than the pair's secant
+        // (0.9 %, where the period-to-period jitter of the lag is a tenth of its rise).
+        let newton = self
+            .scout_slope
+            .map(|k| -near.margin().clamp(-10.0, 10.0) / k * if up { 1.0 } else { -1.0 })
+            .filter(|dx| dx.is_finite() && *dx > 0.0);
+        let d = newton
+            .or_else(|| secant_beyond(far, near, up))
+            .map_or(self.def.step.ln(), |dx| {
+                (dx + beyond).clamp(beyond, hi_step)
+            });
+        let x = near.frequency_hz.ln();
+        let mut y = if up { x + d } else { x - d };
+        if let Some(lo) = self.def.lo.filter(|_| down) {
+            let a = lo.frequency_hz.ln();
+            y = y.max(a + 0.1 * (x - a));
+        }
+        Some(y.exp())
+    }
+}
+
 /// Run the bandwidth searches of `jobs`, results in job order. Each round gathers the next
 /// one or two frequencies of every unfinished search and simulates them together with
 /// [`crate::scenario::simulate_many`] (lanes across jobs and frequencies); a search is done when its
@@ -327,106 +575,186 @@ impl Search {
 ///
 /// The search assumes one crossing near the guess: stepping out from the guess, it stops
 /// at the first frequency pair that brackets one. Each job's sine runs are at its
-/// [`SearchJob::steps`].
+/// [`SearchJob::steps`]; every run is the definition's (no scouts: [`search_many_scouted`]).
 pub fn search_many(jobs: &[SearchJob<'_>]) -> Vec<Result<SearchResult, SimError>> {
-    let mut searches: Vec<Search> = jobs
+    search_many_scouted(jobs, |_| None)
+}
+
+/// [`search_many`], a search at ±A scouted by `scouts(A)` ([`Scouts`]; only a job with
+/// steps of its own, [`SearchJob::steps`]): [`SearchResult::runs`] and
+/// [`SearchResult::steps`] count the scouts too.
+pub fn search_many_scouted(
+    jobs: &[SearchJob<'_>],
+    scouts: impl Fn(f64) -> Option<Scouts>,
+) -> Vec<Result<SearchResult, SimError>> {
+    search_many_traced(jobs, scouts)
+        .into_iter()
+        .map(|(r, _)| r)
+        .collect()
+}
+
+/// [`search_many_scouted`], with every search's runs in the order simulated.
+pub fn search_many_traced(
+    jobs: &[SearchJob<'_>],
+    scouts: impl Fn(f64) -> Option<Scouts>,
+) -> Vec<(Result<SearchResult, SimError>, Vec<SearchRun>)> {
+    let new_search = |j: &SearchJob<'_>| Search {
+        lo: None,
+        hi: None,
+        prev: None,
+        weight: (1.0, 1.0),
+        last_lo: None,
+        seen: Vec::new(),
+        floor: FLOOR_FRACTION * j.spec.requirement.frequency_hz,
+        ceiling: CEILING_HZ,
+        step: j.step.max(1.0 + 1e-3),
+        slope: j.slope,
+        runs: 0,
+        steps: 0,
+        scouts: 0,
+        done: None,
+    };
+    let scouted = |j: &SearchJob<'_>| scouts(j.amplitude_deg).filter(|_| j.steps.is_some());
+    let mut searches: Vec<Entry> = jobs
         .iter()
-        .map(|j| Search {
-            lo: None,
-            hi: None,
-            prev: None,
-            weight: (1.0, 1.0),
-            last_lo: None,
-            seen: Vec::new(),
-            floor: FLOOR_FRACTION * j.spec.requirement.frequency_hz,
-            ceiling: CEILING_HZ,
-            step: j.step.max(1.0 + 1e-3),
-            slope: j.slope,
-            runs: 0,
-            steps: 0,
-            done: None,
+        .map(|j| Entry {
+            def: new_search(j),
+            scout: scouted(j).map(|_| new_search(j)),
+            phase: if scouted(j).is_some() {
+                Phase::Scouting
+            } else {
+                Phase::Definition
+            },
+            scout_bracket: scouted(j).map_or(0.0, |s| s.bracket.max(BRACKET).ln()),
+            pair: Vec::new(),
+            scout_slope: None,
+            trace: Vec::new(),
         })
         .collect();
-    // The first point: the known one, else the guess.
-    let mut pending: Vec<(usize, f64)> = Vec::new();
+    // The first point: the known one, else the guess (a scout when scouting).
+    let mut pending: Vec<(usize, f64, bool)> = Vec::new();
     // Searches whose first proposal is already pending (not proposed again in round one).
     let mut started = vec![false; jobs.len()];
-    for (i, (j, s)) in jobs.iter().zip(&mut searches).enumerate() {
-        let guess = j.guess_hz.clamp(s.floor, s.ceiling);
+    for (i, (j, e)) in jobs.iter().zip(&mut searches).enumerate() {
+        let guess = j.guess_hz.clamp(e.def.floor, e.def.ceiling);
+        let scout = e.scout.is_some();
         match j.known {
             // Known point and guess together: often a bracket after the first round.
             Some(p) if (guess / p.frequency_hz).ln().abs() > BRACKET.ln() => {
-                s.add(p);
-                pending.push((i, guess));
+                e.def.add(p);
+                if let Some(s) = &mut e.scout {
+                    s.add(p);
+                }
+                pending.push((i, guess, scout));
                 started[i] = true;
             }
-            Some(p) => s.add(p),
+            Some(p) => {
+                e.def.add(p);
+                if let Some(s) = &mut e.scout {
+                    s.add(p);
+                }
+            }
             None => {
-                pending.push((i, guess));
+                pending.push((i, guess, scout));
                 started[i] = true;
             }
         }
     }
     // Each search's probe plant and step limit, built by its first run and reused by the
-    // others (they differ only in frequency: `Sim::with_probe`, the same bits).
+    // others (they differ only in frequency, transient and steps: `Sim::with_probe`, the
+    // same bits).
     let mut probes: Vec<Option<Probe>> = vec![None; jobs.len()];
-    let mut next = Vec::new();
+    let (mut tmp, mut next) = (Vec::new(), Vec::new());
     for _round in 0..MAX_ROUNDS {
-        for (i, s) in searches.iter_mut().enumerate() {
+        for (i, e) in searches.iter_mut().enumerate() {
             if std::mem::take(&mut started[i]) {
                 continue; // its first run is pending
             }
             next.clear();
-            s.propose(&mut next);
-            pending.extend(next.iter().map(|&f| (i, f)));
+            e.propose(&mut tmp, &mut next);
+            pending.extend(next.iter().map(|&(f, scout)| (i, f, scout)));
         }
         if pending.is_empty() {
             break;
         }
         let batch: Vec<SineJob<'_>> = pending
             .iter()
-            .map(|&(i, f)| SineJob {
-                spec: jobs[i].spec,
-                sizing: jobs[i].sizing,
-                mode: jobs[i].mode,
-                gains: jobs[i].gains,
-                amplitude_deg: jobs[i].amplitude_deg,
-                frequency_hz: f,
-                transient_s: TRANSIENT_S,
-                start: None,
-                steps: jobs[i].steps,
+            .map(|&(i, f, scout)| {
+                let j = &jobs[i];
+                let s = scouted(j).filter(|_| scout);
+                SineJob {
+                    spec: j.spec,
+                    sizing: j.sizing,
+                    mode: j.mode,
+                    gains: j.gains,
+                    amplitude_deg: j.amplitude_deg,
+                    frequency_hz: f,
+                    transient_s: s.map_or(TRANSIENT_S, |s| s.transient_s),
+                    start: None,
+                    steps: match s {
+                        Some(s) => j.steps.map(|st| s.steps(st)),
+                        None => j.steps,
+                    },
+                }
             })
             .collect();
         let mut batch_probes: Vec<Option<Probe>> =
-            pending.iter().map(|&(i, _)| probes[i]).collect();
+            pending.iter().map(|&(i, _, _)| probes[i]).collect();
         let (results, counts) = sine_jobs_probed(&batch, &mut batch_probes);
-        for (&(i, _), p) in pending.iter().zip(batch_probes) {
+        for (&(i, _, _), p) in pending.iter().zip(batch_probes) {
             probes[i] = probes[i].or(p);
         }
-        for ((&(i, f), r), n) in pending.iter().zip(results).zip(counts) {
-            let s = &mut searches[i];
-            if s.done.is_some() {
+        for ((&(i, f, scout), r), n) in pending.iter().zip(results).zip(counts) {
+            let e = &mut searches[i];
+            if e.def.done.is_some() {
                 continue;
             }
-            s.runs += 1;
-            s.steps += n;
-            match r {
-                Ok((m, _)) => s.add(point_of(f, &m)),
+            e.def.runs += 1;
+            e.def.steps += n;
+            e.def.scouts += usize::from(scout);
+            let point = match r {
+                Ok((m, _)) => point_of(f, &m),
                 // A sine that diverges (lever out of range, pressure, speed) does not meet
                 // the criterion at that frequency.
-                Err(SimError::Diverged { .. }) => s.add(ResponsePoint {
+                Err(SimError::Diverged { .. }) => ResponsePoint {
                     frequency_hz: f,
                     amplitude_ratio: 0.0,
                     phase_lag_deg: 180.0,
-                }),
-                Err(e) => s.done = Some(Err(e)),
+                },
+                Err(err) => {
+                    e.trace.push(SearchRun {
+                        frequency_hz: f,
+                        scout,
+                        steps: n,
+                        point: None,
+                    });
+                    e.def.done = Some(Err(err));
+                    continue;
+                }
+            };
+            e.trace.push(SearchRun {
+                frequency_hz: f,
+                scout,
+                steps: n,
+                point: Some(point),
+            });
+            if scout {
+                if let Some(s) = &mut e.scout {
+                    s.add(point);
+                }
+            } else {
+                e.def.add(point);
+                if e.phase == Phase::Pair {
+                    e.pair.push(point);
+                }
             }
         }
         pending.clear();
     }
     searches
         .into_iter()
-        .map(|mut s| {
+        .map(|e| {
+            let mut s = e.def;
             if s.done.is_none() {
                 // Not closed within MAX_ROUNDS (never seen): the best estimate so far.
                 let f = match (s.lo, s.hi) {
@@ -436,7 +764,7 @@ pub fn search_many(jobs: &[SearchJob<'_>]) -> Vec<Result<SearchResult, SimError>
                 };
                 s.finish(f);
             }
-            s.done.expect("every search ends")
+            (s.done.expect("every search ends"), e.trace)
         })
         .collect()
 }
@@ -460,6 +788,7 @@ mod tests {
             slope,
             runs: 0,
             steps: 0,
+            scouts: 0,
             done: None,
         };
         for &p in points {
