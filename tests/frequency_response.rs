@@ -893,3 +893,81 @@ fn scouts_study() {
         );
     }
 }
+
+/// A scouted search (issue 16, [`response::Scouts`]) ends on a bracket of *definition* runs:
+/// lo and hi are frequencies of runs with the definition's 0.2 s transient at the search's
+/// steps (the scouts never become an end), lo meets and hi fails, hi/lo ≤ 1.01, the
+/// bandwidth inside; the scouts ran first, each cheaper than any definition run of its
+/// search (coarser steps), and `runs`, `scouts` and `steps` count every run, scouts
+/// included. On the prototype and the spread's settling design, both modes, ±4° and ±20°.
+/// Exact checks (counts and frequencies compared bit for bit).
+#[test]
+fn scouted_searches_end_on_definition_runs_and_count_their_scouts() {
+    let mut settling = Spec::prototype();
+    settling.design.lead_mm = 1.5;
+    settling.design.gear_ratio = 2.0;
+    settling.design.output_piston_mm = 5.0;
+    settling.design.shaft_mm = 2.5;
+    settling.design.lever_mm = 18.0;
+    let specs = [Spec::prototype(), settling];
+    let sized: Vec<(Spec, Sizing)> = specs
+        .iter()
+        .map(|s| (s.clone(), meha_core::size(s).unwrap()))
+        .collect();
+    let mut jobs = Vec::new();
+    for (spec, sizing) in &sized {
+        for mode in [Mode::ActiveActive, Mode::ActiveDamped] {
+            let gains = resolve_gains(spec, sizing, mode, None).unwrap();
+            let lin = linear_bandwidth(&response::linear_loop(spec, sizing, mode, gains).unwrap());
+            for (amplitude, guess, slope) in [
+                (SMALL_SIGNAL_AMPLITUDE_DEG, 0.95, None),
+                (20.0, 0.4, Some(response::LARGE_SIGNAL_SLOPE)),
+            ] {
+                jobs.push(response::SearchJob {
+                    spec,
+                    sizing,
+                    mode,
+                    gains,
+                    amplitude_deg: amplitude,
+                    guess_hz: guess * lin.bandwidth_hz,
+                    step: response::GUESS_STEP,
+                    known: None,
+                    slope,
+                    steps: response::search_steps(amplitude),
+                });
+            }
+        }
+    }
+    for (j, (r, trace)) in jobs
+        .iter()
+        .zip(response::search_many_traced(&jobs, response::search_scouts))
+    {
+        let r = r.unwrap();
+        let what = format!("{:?} ±{}°: {r:?}", j.mode, j.amplitude_deg);
+        assert_eq!(r.runs, trace.len(), "{what}");
+        assert_eq!(r.scouts, trace.iter().filter(|t| t.scout).count(), "{what}");
+        assert_eq!(
+            r.steps,
+            trace.iter().map(|t| t.steps).sum::<usize>(),
+            "{what}"
+        );
+        assert!(r.scouts > 0 && trace[0].scout, "{what}");
+        let (scouts, defs): (Vec<&response::SearchRun>, Vec<_>) =
+            trace.iter().partition(|t| t.scout);
+        let cheapest_def = defs.iter().map(|t| t.steps).min().unwrap();
+        assert!(scouts.iter().all(|t| t.steps < cheapest_def), "{what}");
+        let end = |f: f64| {
+            defs.iter()
+                .find(|t| t.frequency_hz == f)
+                .and_then(|t| t.point)
+                .unwrap_or_else(|| panic!("{f} Hz is no definition run: {what}"))
+        };
+        assert!(end(r.lo_hz).meets_criterion(), "{what}");
+        assert!(!end(r.hi_hz).meets_criterion(), "{what}");
+        assert!(r.hi_hz / r.lo_hz <= BRACKET, "{what}");
+        assert!(
+            r.lo_hz <= r.bandwidth_hz && r.bandwidth_hz <= r.hi_hz,
+            "{what}"
+        );
+    }
+}
