@@ -1,9 +1,9 @@
 //! Cost of the bandwidth outputs (issues 11, 16) per design and mode, on the spread of
 //! designs that track in both modes: the `auto` gain rule, the linear bandwidth (linearise +
 //! scan), and the two nonlinear searches (`add_bandwidths` after the tracking runs, as the
-//! explorer calls it). Prints once the sine runs and plant steps per search; with
-//! `MEHA_BENCH_DUMP=<file>` writes the three bandwidths of every (design, mode), one line
-//! each, to compare two versions of the search.
+//! explorer calls it). Prints once the sine runs (and of them the scouts) and plant steps per
+//! search; with `MEHA_BENCH_DUMP=<file>` writes the three bandwidths of every (design, mode),
+//! one line each, to compare two versions of the search.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use meha_core::params::Mode;
@@ -50,6 +50,7 @@ fn bandwidths(c: &mut Criterion) {
     let found = response::bandwidths_many(&bj);
     let (mut small, mut large, mut n) = (0, 0, 0);
     let (mut small_steps, mut large_steps) = (0, 0);
+    let (mut small_scouts, mut large_scouts) = (0, 0);
     let mut dump = String::new();
     for b in found.iter().flatten() {
         if let (Some(s), Some(l)) = (b.small_signal, b.large_signal) {
@@ -57,6 +58,8 @@ fn bandwidths(c: &mut Criterion) {
             large += l.runs;
             small_steps += s.steps;
             large_steps += l.steps;
+            small_scouts += s.scouts;
+            large_scouts += l.scouts;
             n += 1;
             writeln!(
                 dump,
@@ -71,9 +74,12 @@ fn bandwidths(c: &mut Criterion) {
     }
     eprintln!(
         "{n} searched (design, mode): sine runs per search {:.2} small signal, {:.2} large \
-         signal; plant steps per search {:.0} small signal, {:.0} large signal",
+         signal (of them scouts {:.2}, {:.2}); plant steps per search {:.0} small signal, \
+         {:.0} large signal",
         small as f64 / f64::from(n.max(1)),
         large as f64 / f64::from(n.max(1)),
+        small_scouts as f64 / f64::from(n.max(1)),
+        large_scouts as f64 / f64::from(n.max(1)),
         small_steps as f64 / f64::from(n.max(1)),
         large_steps as f64 / f64::from(n.max(1)),
     );

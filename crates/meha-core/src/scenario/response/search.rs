@@ -1,6 +1,8 @@
 //! The nonlinear bandwidth search ([`search_many`]): per (design, mode, amplitude) a bracket
 //! stepped out from a first guess and narrowed to [`BRACKET`], every round of all searches
-//! one batch of lockstep lanes (docs/MODEL.md, "How the search steps").
+//! one batch of lockstep lanes (docs/MODEL.md, "How the search steps"); with [`Scouts`]
+//! ([`search_many_scouted`], the explorer's searches) the crossing is first located by cheap
+//! coarse-step runs, the final bracket made of definition runs only.
 
 use super::sine::{SineJob, SineSteps, point_of, sine_jobs_probed};
 use super::{BRACKET, CEILING_HZ, FLOOR_FRACTION, ResponsePoint};
@@ -359,7 +361,14 @@ impl Scouts {
     }
 }
 
-/// The scouts of the small-signal (±4°) searches (docs/MODEL.md, "How the search steps").
+/// The scouts of the small-signal (±4°) searches (issue 16; docs/MODEL.md, "How the search
+/// steps"): the definition's 0.2 s transient, steps 5× the ±4° runs' (window 6.65e-4 s,
+/// transient 5e-4 s) bounded by 3× their stability fractions (window ≤ 0.3 ×, transient
+/// ≤ 0.45 × the limit), scouting to a 3 % bracket: a scout costs ≈ a fifth of a definition
+/// run, and the pair straddling its crossing closes the bracket in 91 % of the tuning cut's
+/// searches. There −40.5 % plant steps per ±4° search (13 000 → 7 733), on the bench's
+/// spread −31.6 % (12 573 → 8 594). A 0.1 s transient instead puts the crossing 0.28 %
+/// high (median; p10 0.81 %), so its pairs miss a third of the time.
 pub const SMALL_SIGNAL_SCOUTS: Scouts = Scouts {
     transient_s: 0.2,
     coarsen: 5.0,
@@ -367,7 +376,12 @@ pub const SMALL_SIGNAL_SCOUTS: Scouts = Scouts {
     bracket: 1.03,
 };
 
-/// The scouts of the large-signal (±20°) searches (docs/MODEL.md, "How the search steps").
+/// The scouts of the large-signal (±20°) searches (issue 16; docs/MODEL.md, "How the search
+/// steps"): the definition's 0.2 s transient (a 0.1 or 0.15 s one misses the settling
+/// ±20° runs' crossing: its pair closes ≤ 15 % of the searches), steps 8× the ±20° runs'
+/// (window 1.6e-3 s, transient 8e-4 s) bounded by 3× their stability fractions, scouting to
+/// a 6 % bracket. On the tuning cut −40.7 % plant steps per ±20° search (13 465 → 7 985),
+/// on the bench's spread −39.1 % (16 400 → 9 987).
 pub const LARGE_SIGNAL_SCOUTS: Scouts = Scouts {
     transient_s: 0.2,
     coarsen: 8.0,
@@ -581,8 +595,8 @@ pub fn search_many(jobs: &[SearchJob<'_>]) -> Vec<Result<SearchResult, SimError>
 }
 
 /// [`search_many`], a search at ±A scouted by `scouts(A)` ([`Scouts`]; only a job with
-/// steps of its own, [`SearchJob::steps`]): [`SearchResult::runs`] and
-/// [`SearchResult::steps`] count the scouts too.
+/// steps of its own, [`SearchJob::steps`], and no explicit `[simulation] dt_s`):
+/// [`SearchResult::runs`] and [`SearchResult::steps`] count the scouts too.
 pub fn search_many_scouted(
     jobs: &[SearchJob<'_>],
     scouts: impl Fn(f64) -> Option<Scouts>,
@@ -614,7 +628,11 @@ pub fn search_many_traced(
         scouts: 0,
         done: None,
     };
-    let scouted = |j: &SearchJob<'_>| scouts(j.amplitude_deg).filter(|_| j.steps.is_some());
+    // Scouts need steps of their own: with an explicit `[simulation] dt_s` (used throughout)
+    // a scout would cost a definition run.
+    let scouted = |j: &SearchJob<'_>| {
+        scouts(j.amplitude_deg).filter(|_| j.steps.is_some() && j.spec.simulation.dt_s.is_none())
+    };
     let mut searches: Vec<Entry> = jobs
         .iter()
         .map(|j| Entry {
@@ -831,6 +849,41 @@ mod tests {
         assert!(!quadratic);
         let want = 5f64.ln() + (6f64 / 5.0).ln() * 2.0 / 3.0;
         assert!((x - want).abs() < 1e-12, "{} vs {}", x.exp(), want.exp());
+    }
+
+    /// A pair that misses the crossing (both meet, or both fail): one definition run 0.45 %
+    /// beyond the crossing the scouts' slope predicts from the pair's inner point (Newton
+    /// with the slope across the scouts' bracket, not the pair's own secant); none when the
+    /// pair brackets the crossing. Tolerance 1e-12 relative (a few roundings).
+    #[test]
+    fn a_missed_pair_steps_past_the_crossing_at_the_scouts_slope() {
+        let beyond = 0.45 * BRACKET.ln();
+        let entry = |pair: [ResponsePoint; 2], slope: f64| {
+            let mut def = search(&[], None);
+            for p in pair {
+                def.add(p);
+            }
+            Entry {
+                def,
+                scout: None,
+                phase: Phase::Pair,
+                scout_bracket: 1.03f64.ln(),
+                pair: pair.to_vec(),
+                scout_slope: Some(slope),
+                trace: Vec::new(),
+            }
+        };
+        // Both meet (margins 0.3 and 0.2; the lag binds): Newton from the upper at slope −20.
+        let e = entry([point(10.0, 3.0, 0.3), point(10.09, 3.0, 0.2)], -20.0);
+        let want = 10.09 * (0.2 / 20.0 + beyond).exp();
+        assert!((e.beyond_pair().unwrap() / want - 1.0).abs() < 1e-12);
+        // Both fail (margins −0.1 and −0.3): from the lower one, downwards.
+        let e = entry([point(10.0, 3.0, -0.1), point(10.09, 3.0, -0.3)], -20.0);
+        let want = 10.0 * (-(0.1 / 20.0 + beyond)).exp();
+        assert!((e.beyond_pair().unwrap() / want - 1.0).abs() < 1e-12);
+        // A bracketing pair needs no step.
+        let e = entry([point(10.0, 3.0, 0.1), point(10.09, 3.0, -0.1)], -20.0);
+        assert!(e.beyond_pair().is_none());
     }
 
     /// The bracketing's steps: with a typical slope, the Newton step |m|/slope plus 0.45 %
