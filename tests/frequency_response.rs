@@ -958,7 +958,7 @@ fn scouted_searches_end_on_definition_runs_and_count_their_scouts() {
         assert!(scouts.iter().all(|t| t.steps < cheapest_def), "{what}");
         let end = |f: f64| {
             defs.iter()
-                .find(|t| t.frequency_hz == f)
+                .find(|t| t.frequency_hz.to_bits() == f.to_bits())
                 .and_then(|t| t.point)
                 .unwrap_or_else(|| panic!("{f} Hz is no definition run: {what}"))
         };

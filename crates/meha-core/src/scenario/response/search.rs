@@ -473,25 +473,24 @@ impl Entry {
                     let slope = (mb - ma) / (b - a);
                     self.scout_slope = (slope.is_finite() && slope < 0.0).then_some(slope);
                 }
-                let near = match near {
-                    Some(x) => Ok(x),
-                    None => {
-                        tmp.clear();
-                        sc.propose(tmp);
-                        match sc.done.take() {
-                            None => {
-                                out.extend(tmp.iter().map(|&f| (f, true)));
-                                return;
-                            }
-                            // The scouts meet the criterion at the ceiling or fail it at the
-                            // floor: one definition run there decides.
-                            Some(Ok(r)) if r.bandwidth_hz >= ceiling => Err(ceiling),
-                            Some(Ok(r)) if r.bandwidth_hz <= 0.0 => Err(floor),
-                            Some(Ok(r)) => Ok(r.bandwidth_hz.ln()),
-                            Some(Err(e)) => {
-                                self.def.done = Some(Err(e));
-                                return;
-                            }
+                let near = if let Some(x) = near {
+                    Ok(x)
+                } else {
+                    tmp.clear();
+                    sc.propose(tmp);
+                    match sc.done.take() {
+                        None => {
+                            out.extend(tmp.iter().map(|&f| (f, true)));
+                            return;
+                        }
+                        // The scouts meet the criterion at the ceiling or fail it at the
+                        // floor: one definition run there decides.
+                        Some(Ok(r)) if r.bandwidth_hz >= ceiling => Err(ceiling),
+                        Some(Ok(r)) if r.bandwidth_hz <= 0.0 => Err(floor),
+                        Some(Ok(r)) => Ok(r.bandwidth_hz.ln()),
+                        Some(Err(e)) => {
+                            self.def.done = Some(Err(e));
+                            return;
                         }
                     }
                 };
@@ -503,7 +502,7 @@ impl Entry {
                         let n = out.len();
                         for y in [x - half, x + half] {
                             let f = y.exp().clamp(floor, ceiling);
-                            if out[n..].iter().all(|&(g, _)| g != f) {
+                            if out[n..].iter().all(|&(g, _)| g.to_bits() != f.to_bits()) {
                                 out.push((f, false));
                             }
                         }
