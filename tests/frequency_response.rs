@@ -701,7 +701,7 @@ fn env_or(k: &str, d: f64) -> f64 {
 /// production searches (`bandwidths_many`'s jobs, the tracking run as the ±20° search's
 /// first point) of a cut of `examples/quick.toml` — by default the tuning cut (shaft 3 mm,
 /// levers 21.5/25/30 mm, every `QUICK_EVERY`-th, default 1), with `SPREAD=1` the bench's
-/// spread — unscouted and scouted (`TR4`, `COARSE4`, `BRACKET4` and `TR20`, `COARSE20`,
+/// spread, with `DESIGNS` the designs listed — unscouted and scouted (`TR4`, `COARSE4`, `BRACKET4` and `TR20`, `COARSE20`,
 /// `BRACKET20`: the [`response::Scouts`] at ±4° and ±20°, default the adopted ones): runs
 /// and plant steps per search, the searches' change of bandwidth (median, p99, max), and
 /// that every final bracket is within 1 % with its bandwidth inside (asserted).
@@ -709,7 +709,30 @@ fn env_or(k: &str, d: f64) -> f64 {
 #[test]
 #[ignore = "a study (≈ 1 min in release): run with --ignored --nocapture"]
 fn scouts_study() {
-    let designs = if std::env::var_os("SPREAD").is_some() {
+    // `DESIGNS`: explicit designs instead, "lead,gear,input,output,shaft,lever;…".
+    let designs = if let Ok(list) = std::env::var("DESIGNS") {
+        list.split(';')
+            .filter_map(|d| {
+                let v: Vec<f64> = d.split(',').map(|x| x.trim().parse().unwrap()).collect();
+                let mut s = Spec::prototype();
+                for (key, x) in [
+                    "lead_mm",
+                    "gear_ratio",
+                    "input_piston_mm",
+                    "output_piston_mm",
+                    "shaft_mm",
+                    "lever_mm",
+                ]
+                .iter()
+                .zip(v)
+                {
+                    assert!(s.set("design", key, x), "no key {key}");
+                }
+                let z = meha_core::size(&s).ok()?;
+                Some((s, z))
+            })
+            .collect()
+    } else if std::env::var_os("SPREAD").is_some() {
         meha_tests::spread(80)
             .into_iter()
             .filter_map(|s| {

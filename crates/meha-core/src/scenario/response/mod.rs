@@ -24,13 +24,16 @@ use std::f64::consts::{FRAC_1_SQRT_2, PI};
 
 mod linear;
 pub use linear::linear_bandwidth;
+mod rounds;
 mod search;
 mod sine;
 
-pub use search::{
-    LARGE_SIGNAL_SCOUTS, LARGE_SIGNAL_SLOPE, MAX_ROUNDS, MAX_STEP_UP, PAIR_BRACKET,
-    SMALL_SIGNAL_SCOUTS, Scouts, SearchJob, SearchResult, SearchRun, search_many,
+pub use rounds::{
+    LARGE_SIGNAL_SCOUTS, MAX_SCOUTS, SMALL_SIGNAL_SCOUTS, Scouts, SearchRun, search_many,
     search_many_scouted, search_many_traced, search_scouts,
+};
+pub use search::{
+    LARGE_SIGNAL_SLOPE, MAX_ROUNDS, MAX_STEP_UP, PAIR_BRACKET, SearchJob, SearchResult,
 };
 pub use sine::{
     EndState, LARGE_SIGNAL_STEPS, SMALL_SIGNAL_STEPS, SineJob, SineSteps, point_of, saturation_hz,
