@@ -68,7 +68,7 @@ pub const SMALL_SIGNAL_SCOUTS: Scouts = Scouts {
 /// ±20° runs' crossing: its pair closes ≤ 15 % of the searches), steps 8× the ±20° runs'
 /// (window 1.6e-3 s, transient 8e-4 s) bounded by 3× their stability fractions, scouting to
 /// a 6 % bracket. On the tuning cut −40.7 % plant steps per ±20° search (13 465 → 7 985),
-/// on the bench's spread −39.1 % (16 400 → 9 987).
+/// on the bench's spread −37.2 % (16 400 → 10 305).
 pub const LARGE_SIGNAL_SCOUTS: Scouts = Scouts {
     transient_s: 0.2,
     coarsen: 8.0,
@@ -191,30 +191,27 @@ impl Entry {
                     }
                 };
                 self.scout = None;
-                match near {
-                    Ok(x) => {
-                        self.phase = Phase::Pair;
-                        let half = 0.45 * BRACKET.ln();
-                        let n = out.len();
-                        for y in [x - half, x + half] {
-                            let f = y.exp().clamp(floor, ceiling);
-                            if out[n..].iter().all(|&(g, _)| g.to_bits() != f.to_bits()) {
-                                out.push((f, false));
-                            }
+                if let Ok(x) = near {
+                    self.phase = Phase::Pair;
+                    let half = 0.45 * BRACKET.ln();
+                    let n = out.len();
+                    for y in [x - half, x + half] {
+                        let f = y.exp().clamp(floor, ceiling);
+                        if out[n..].iter().all(|&(g, _)| g.to_bits() != f.to_bits()) {
+                            out.push((f, false));
                         }
                     }
-                    Err(()) => {
-                        self.phase = Phase::Definition;
-                        let known = self.def.lo.or(self.def.hi);
-                        if known.is_some_and(|p| {
-                            (self.guess / p.frequency_hz).ln().abs() <= BRACKET.ln()
-                        }) {
-                            tmp.clear();
-                            self.def.propose(tmp);
-                            out.extend(tmp.iter().map(|&f| (f, false)));
-                        } else {
-                            out.push((self.guess, false));
-                        }
+                } else {
+                    self.phase = Phase::Definition;
+                    let known = self.def.lo.or(self.def.hi);
+                    if known
+                        .is_some_and(|p| (self.guess / p.frequency_hz).ln().abs() <= BRACKET.ln())
+                    {
+                        tmp.clear();
+                        self.def.propose(tmp);
+                        out.extend(tmp.iter().map(|&f| (f, false)));
+                    } else {
+                        out.push((self.guess, false));
                     }
                 }
             }

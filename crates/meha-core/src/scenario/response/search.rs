@@ -329,7 +329,7 @@ pub(super) fn secant_beyond(q: ResponsePoint, p: ResponsePoint, up: bool) -> Opt
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scenario::response::{GAIN_LIMIT, GUESS_STEP, LAG_LIMIT_DEG};
+    use crate::scenario::response::{CEILING_HZ, GAIN_LIMIT, GUESS_STEP, LAG_LIMIT_DEG};
 
     fn search(points: &[ResponsePoint], slope: Option<f64>) -> Search {
         let mut s = Search {
