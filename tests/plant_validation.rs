@@ -444,7 +444,7 @@ fn energy_balance_closes_on_tracking_at_the_default_step() {
                 e.electrical_j
             );
             assert!(
-                (9e-5..=1e-4).contains(&m.dt_s),
+                (0.9 * scenario::run::DT_MAX..=scenario::run::DT_MAX).contains(&m.dt_s),
                 "the default step: {}",
                 m.dt_s
             );
@@ -847,10 +847,10 @@ fn default_step_is_converged() {
 
 /// The issue-16 form of the convergence study (docs/MODEL.md): the default run is within
 /// 0.5 % of the dt → 0 limit on every metric, the limit taken as the run at a tenth of the
-/// default step throughout (1e-5 s since issue 16's round four, which is within 0.034 % of
-/// the run at 2.5e-6 s on every metric of these designs; the default run's worst change is
-/// 0.434 % against 1e-5 s and 0.448 % against 5e-6 s, so it stands in for the limit to far
-/// better than the 0.5 % bound).
+/// default step throughout (1.2e-5 s since issue 16's round seven, which is within 0.044 %
+/// of the run at 2.5e-6 s on every metric of these designs; the default run's worst change
+/// is 0.412 % against 1.2e-5 s, 0.443 % against 5e-6 s and 0.452 % against 2.5e-6 s, so it
+/// stands in for the limit to far better than the 0.5 % bound).
 #[test]
 fn default_step_is_within_the_bound_of_the_dt_limit() {
     study(
@@ -875,8 +875,10 @@ fn default_step_is_within_the_bound_of_the_dt_limit() {
 
 /// Transient study of issue 6 (docs/MODEL.md): the default run's transient at
 /// `TRANSIENT_DT_FACTOR` × dt (coarser than the window until issue 16's round three, finer
-/// since round four: 8e-5 s against 1e-4 s) changes every metric by < 0.5 % against the same run with the
-/// window's step throughout (`simulate_fixed_step`), on the convergence study's designs.
+/// in round four: 8e-5 s against 1e-4 s; the window's own step since round seven, lowered to
+/// divide 0.2 s while the window's divides the period, with the velocity update of the
+/// hand-over spanning their mean) changes every metric by < 0.5 % against the same run with
+/// the window's step throughout (`simulate_fixed_step`), on the convergence study's designs.
 #[test]
 fn coarse_transient_matches_the_fixed_step_run() {
     study(
@@ -888,4 +890,44 @@ fn coarse_transient_matches_the_fixed_step_run() {
             (coarse, fixed)
         },
     );
+}
+
+/// Issue 16, round seven (docs/MODEL.md "Integrator and step size"): the run starts the
+/// leapfrog with half a velocity update (`plant::step::advance_kicked`). The lever-35/piston-5
+/// design, active-damped, crest start: the side that the start unloads sits on its check
+/// valve for the first 5 ms, and the fluid refed there (the accumulator's pressure drop by
+/// 10 ms) is what the peak detector keeps for the whole run. With a whole first update (the
+/// velocities half a step off) it was 5.0 % too large at 1e-4 s and 2.4 % at 5e-5 s; with the
+/// half update 0.68 % and 0.31 % (what is left is still first order, e.g. Karnopp's breakaway
+/// at a step's end). Asserted: within 1.5 % at 1e-4 s against the run at 5e-6 s (a third of
+/// the old start's error), and smaller at 5e-5 s.
+#[test]
+fn crest_start_refeed_is_not_half_a_step_off() {
+    let kv = EXTREMES
+        .iter()
+        .find(|(n, _)| *n == "lever 35 mm, piston 5")
+        .unwrap()
+        .1;
+    let (spec, sizing) = plant_cases::with_design(kv);
+    let refed = |dt: f64| {
+        let mut run = Run::new(sine(20.0, 3.0, None, SineStart::Crest), Mode::ActiveDamped);
+        run.dt_s = Some(dt);
+        let mut tr = Trace {
+            every: 1,
+            ..Trace::default()
+        };
+        scenario::simulate(&spec, &sizing, &run, Some(&mut tr)).unwrap();
+        let k = tr.t_s.iter().position(|&t| t >= 0.01).unwrap();
+        tr.p_acc_pa[0] - tr.p_acc_pa[k]
+    };
+    let (r, a, b) = (refed(5e-6), refed(1e-4), refed(5e-5));
+    let (ea, eb) = ((a - r).abs() / r, (b - r).abs() / r);
+    eprintln!(
+        "accumulator drop by 10 ms: {r:.2} Pa at 5e-6 s, {a:.2} Pa at 1e-4 s ({:.3} %), \
+         {b:.2} Pa at 5e-5 s ({:.3} %)",
+        100.0 * ea,
+        100.0 * eb
+    );
+    assert!(ea < 0.015, "{:.3} %", 100.0 * ea);
+    assert!(eb < ea, "{eb} against {ea}");
 }

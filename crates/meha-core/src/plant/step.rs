@@ -116,8 +116,22 @@ fn motor_friction<R: Real>(f: &SealFriction<R>, sides: R) -> Stribeck<R> {
 #[allow(clippy::inline_always)]
 #[inline(always)]
 pub fn step(p: &Plant, s: &mut State, theta_cmd: f64) -> Result<StepOut, SimError> {
+    step_kicked(p, s, theta_cmd, p.dt)
+}
+
+/// [`step`] with the velocities' update spanning `kick` (s) instead of the step
+/// ([`advance_kicked`]): `plant.dt / 2` for the first step from a state given at one instant,
+/// the mean of the two steps where the step size changes.
+#[allow(clippy::inline_always)]
+#[inline(always)]
+pub fn step_kicked(
+    p: &Plant,
+    s: &mut State,
+    theta_cmd: f64,
+    kick: f64,
+) -> Result<StepOut, SimError> {
     let t0 = s.t;
-    let (out, checks) = advance(p, s, theta_cmd);
+    let (out, checks) = advance_kicked(p, s, theta_cmd, kick);
     if checks.failed() {
         Err(checks.error(t0, s).expect("a failed check is an error"))
     } else {
@@ -130,6 +144,31 @@ pub fn step(p: &Plant, s: &mut State, theta_cmd: f64) -> Result<StepOut, SimErro
 #[allow(clippy::inline_always)]
 #[inline(always)]
 pub fn advance<R: Real>(p: &Plant<R>, s: &mut State<R>, theta_cmd: R) -> (StepOut<R>, Checks<R>) {
+    advance_kicked(p, s, theta_cmd, p.dt)
+}
+
+/// [`advance`] with the velocity update (the "kick" of the two mechanical DOFs' momentum
+/// equations, eqs. 3-8/3-46 and 3-57/3-58) spanning `kick` (s) instead of `plant.dt`; every
+/// other update (positions, pressures, electrics, controller) spans `plant.dt`.
+///
+/// Why (issue 16, docs/MODEL.md "Integrator and step size", round seven): the semi-implicit
+/// Euler of the step is the leapfrog (Störmer–Verlet) scheme with the velocities at the
+/// middle of the steps, so a velocity update spans from the middle of the last step to the
+/// middle of this one. From a state given at one instant (the run's start at rest) the first
+/// update spans half a step, `kick` = dt/2; where the step changes from dt₁ to dt₂ (the
+/// transient's step to the window's) it spans (dt₁ + dt₂)/2. With `kick` = dt there the
+/// scheme starts from a velocity half a step off, an O(dt) error that the check valves (a
+/// peak detector) keep: the lever of a crest start moved 45 % too far in its first 0.2 ms at
+/// 1e-4 s, the side it unloads was refed 5 % more, and the window's mean pressure inherited
+/// it (the minimum pressure of the lever-35/piston-5 design, active-damped, +0.45 %).
+#[allow(clippy::inline_always)]
+#[inline(always)]
+pub fn advance_kicked<R: Real>(
+    p: &Plant<R>,
+    s: &mut State<R>,
+    theta_cmd: R,
+    kick: R,
+) -> (StepOut<R>, Checks<R>) {
     let dt = p.dt;
     let c = &p.circuit;
     let zero = dt.lit(0.0);
@@ -188,7 +227,7 @@ pub fn advance<R: Real>(p: &Plant<R>, s: &mut State<R>, theta_cmd: R) -> (StepOu
         s.omega,
         s.motor_stuck,
         drive_m,
-        dt * p.inv_inertia_motor,
+        kick * p.inv_inertia_motor,
     );
 
     // Lever DOF (eqs. 3-57, 3-58 with the exact moment arm a = dx/dδ).
@@ -225,7 +264,7 @@ pub fn advance<R: Real>(p: &Plant<R>, s: &mut State<R>, theta_cmd: R) -> (StepOu
         inv_vs: own.inv_vs * arm,
     };
     let (rate1, l_stuck, t_fr_out) =
-        karnopp(&fr_lever, s.delta_rate, s.lever_stuck, tau, dt / j_lever);
+        karnopp(&fr_lever, s.delta_rate, s.lever_stuck, tau, kick / j_lever);
 
     // Positions (symplectic: new velocities).
     let omega_avg = half * (s.omega + omega1);

@@ -14,7 +14,7 @@ use super::tracking_run;
 use crate::error::SimError;
 use crate::lanes::{Pack, Portable, Real};
 use crate::params::{Mode, Spec};
-use crate::plant::step::{Checks, advance};
+use crate::plant::step::{Checks, advance_kicked};
 use crate::plant::{Plant, State};
 use crate::sizing::Sizing;
 use std::collections::BTreeMap;
@@ -259,6 +259,9 @@ fn lockstep<K: Pack>(k: K, sims: Vec<Sim<'_>>) -> Vec<Result<(Metrics, State), S
     let (rot_c, rot_s) = (k.gather(&r, |s| s.rot_c), k.gather(&r, |s| s.rot_s));
     let (tr_c, tr_s) = (k.gather(&r, |s| s.rot_tr.0), k.gather(&r, |s| s.rot_tr.1));
     let dt = k.gather(&r, |s| s.dt);
+    // The velocity update's span on the first step and at the hand-over (`Sim::kick`).
+    let first_kick = k.gather(&r, |s| s.first_kick);
+    let half = dt.lit(0.5);
     let (mut ec, mut es) = (k.gather(&r, |s| s.ec), k.gather(&r, |s| s.es));
     let mut theta_cmd = k.gather(&r, |s| s.theta_cmd);
     // Shared by the group: the transient's length and the window's start; the lengths
@@ -286,8 +289,15 @@ fn lockstep<K: Pack>(k: K, sims: Vec<Sim<'_>>) -> Vec<Result<(Metrics, State), S
         // One pointer for the step's plant: without the barrier the optimiser selects every
         // field's address between the two plants (lea, lea, cmov per use, ≈ 10 % of a step).
         let p = std::hint::black_box(p);
+        let kick = if k_step == 0 {
+            first_kick * p.dt
+        } else if k_step == n_tr {
+            half * (plant_tr.dt + plant.dt)
+        } else {
+            p.dt
+        };
         let t0 = s.t;
-        let (out, checks) = advance(p, &mut s, theta_cmd);
+        let (out, checks) = advance_kicked(p, &mut s, theta_cmd, kick);
         let failed = checks.failed() & alive;
         if K::L::any(failed) {
             record_failures(k, failed, &checks, t0, &mut s, &init, &mut errors);

@@ -186,6 +186,11 @@ pub(super) struct Sim<'r> {
     /// Steps of the coarse transient (0: none).
     pub(super) n_tr: usize,
     pub(super) rot_tr: (f64, f64),
+    /// The first step's velocity update as a fraction of that step
+    /// ([`plant::step::advance_kicked`]): 0.5 from the state at one instant the run starts
+    /// from, 1 from a warm start (the end state of an earlier run, whose velocities are
+    /// already half a step on).
+    pub(super) first_kick: f64,
     pub(super) s: State,
     pub(super) reference: Option<State>,
     pub(super) fault_k: Option<usize>,
@@ -488,6 +493,7 @@ impl<'r> Sim<'r> {
             plant_tr,
             n_tr,
             rot_tr,
+            first_kick: 0.5,
             s,
             reference,
             fault_k,
@@ -576,6 +582,7 @@ impl<'r> Sim<'r> {
         self.n_steps = self.w0 + window;
         if let Some((state, phase)) = start {
             self.s = State { t: 0.0, ..state };
+            self.first_kick = 1.0;
             self.ec = phase.cos();
             self.es = phase.sin();
             self.a_cmd = self.command(0, self.ec, self.es);
@@ -705,6 +712,21 @@ impl<'r> Sim<'r> {
         );
     }
 
+    /// The span of step `k`'s velocity update (s; `p` its plant), the leapfrog's
+    /// ([`plant::step::advance_kicked`], docs/MODEL.md "Integrator and step size", round
+    /// seven): half the first step from the run's start state, the mean of the transient's
+    /// and the window's step where one hands over to the other, the step elsewhere.
+    #[inline]
+    pub(super) fn kick(&self, k: usize, p: &Plant) -> f64 {
+        if k == 0 {
+            self.first_kick * p.dt
+        } else if k == self.n_tr {
+            0.5 * (self.plant_tr.dt + self.plant.dt)
+        } else {
+            p.dt
+        }
+    }
+
     #[inline]
     pub(super) fn done(&self) -> bool {
         self.k >= self.n_steps
@@ -742,9 +764,10 @@ impl<'r> Sim<'r> {
         } else {
             (&self.plant, (self.rot_c, self.rot_s))
         };
-        let out = plant::step(p, &mut self.s, self.theta_cmd)?;
+        let kick = self.kick(k, p);
+        let out = plant::step::step_kicked(p, &mut self.s, self.theta_cmd, kick)?;
         if let Some(r) = self.reference.as_mut() {
-            plant::step(p, r, self.theta_cmd)?;
+            plant::step::step_kicked(p, r, self.theta_cmd, kick)?;
         }
         // Advance the command to t_{k+1}.
         let (ec, es) = (self.ec, self.es);

@@ -2,14 +2,14 @@
 //! stability fraction, the transients before a sine's scored window and the transient's step,
 //! the guard on a run's length (docs/MODEL.md "Integrator and step size").
 
-/// Largest default step (s): the convergence study of docs/MODEL.md. Issue 16, round four
-/// (the speed PI and back-EMF at the motor speed predicted at mid-step, `plant::step`):
-/// every metric of the prototype and the extreme designs within 0.45 % of the dt → 0 limit,
-/// 0.33 % on halving, with the transient at [`TRANSIENT_DT_FACTOR`] × it (8e-5 s). Fixed
-/// steps are not smooth in dt (stick–slip events): 9e-5 s gives 0.51 %, 1.2e-4 s 0.62 %
-/// (minimum pressure of the lever-35/piston-5 design, active-damped). 6.67e-5 s before
-/// (round three), 5e-5 s in round one, 4e-5 s before issue 16.
-pub const DT_MAX: f64 = 1e-4;
+/// Largest default step (s): the convergence study of docs/MODEL.md. Issue 16, round seven
+/// (the leapfrog's start, `plant::step::advance_kicked`): every metric of the prototype and
+/// the extreme designs within 0.41 % of the dt → 0 limit (0.44 % of the run at 5e-6 s),
+/// 0.32 % on halving, with the transient at the same step ([`TRANSIENT_DT_FACTOR`]). Fixed
+/// steps are now smooth in dt: 1e-4 / 1.1e-4 / 1.2e-4 / 1.3e-4 s give 0.36 / 0.39 / 0.46 /
+/// 0.48 % against 5e-6 s (the input peak pressure of lead 2 mm / gear 1). 1e-4 s in round four
+/// (transient 8e-5 s), 6.67e-5 s in round three, 5e-5 s in round one, 4e-5 s before issue 16.
+pub const DT_MAX: f64 = 1.2e-4;
 /// Default step as a fraction of the stability limit 2/|λ|max (–): |λ| dt ≤ 0.2.
 pub const DT_SAFETY: f64 = 0.1;
 /// Transient before the scored window of a crest-started sine (s): with 0.1 s the peak
@@ -20,14 +20,18 @@ pub const TRANSIENT_S: f64 = 0.2;
 /// Step of a crest-started sine's transient as a multiple of the window's step (–), when the
 /// step is the default (an explicit `dt_s` is used throughout). The transient only has to
 /// bring the plant onto its periodic orbit (check-valve pump-up, integrators); its states are
-/// handed to the window's step. The check valves' pump-up in the transient sets the mean
-/// pressure of the window, and it grows with the transient's step: with the 1e-4 s window,
-/// a transient at 1e-4 / 1.2e-4 s moves the minimum pressure of the lever-35/piston-5 design
-/// (active-damped) by 0.58 / 0.63 % from the dt → 0 limit, at 8e-5 s 0.43 %. So since round
-/// four the transient is *finer* than the window: 0.8 × 1e-4 s = 8e-5 s (2 500 + 3 334 steps
-/// at 3 Hz instead of 2 000 + 4 998). Was 1.5 × 6.67e-5 s = 1e-4 s (round three), 4 × 5e-5 s
-/// before. Convergence and transient studies: docs/MODEL.md.
-pub const TRANSIENT_DT_FACTOR: f64 = 0.8;
+/// handed to the window's step (the velocity update of the first window step spans the mean
+/// of the two steps, `plant::step::advance_kicked`). The check valves' pump-up in the
+/// transient sets the mean pressure of the window; before round seven it grew with the
+/// transient's step (the run started half a step off, see `advance_kicked`), so the transient
+/// had to be finer than the window (0.8 × 1e-4 s in round four). Since round seven it is the
+/// window's step: with 1.2e-4 s the minimum pressure of the lever-35/piston-5 design
+/// (active-damped) is 0.44 % off the run at 5e-6 s (0.34 % at a 0.8 × transient, for 417
+/// more steps)
+/// (1 667 + 2 778 steps at 3 Hz instead of round four's 2 500 + 3 334). Was 1.5 × 6.67e-5 s
+/// = 1e-4 s in round three, 4 × 5e-5 s before. Convergence and transient studies:
+/// docs/MODEL.md.
+pub const TRANSIENT_DT_FACTOR: f64 = 1.0;
 /// Transient before the scored window of a rest-started sine (s): the start-up and the
 /// check-valve pump-up take about one period more.
 pub const TRANSIENT_REST_PERIODS: f64 = 2.0;

@@ -63,37 +63,38 @@ pub struct SineSteps {
 }
 
 /// The steps of the large-signal (±20°) searches' sine runs (issue 16; docs/MODEL.md, "Step
-/// of the search runs"): the window at 2e-4 s, the transient at the tracking run's 1e-4 s,
+/// of the search runs"): the window and, since round seven, the transient at 2e-4 s,
 /// bounded by the stability limit as the tracking run's steps are (window ≤ 0.1 ×,
 /// transient ≤ 0.15 × the limit `stability::step_limit`). A search reads only each run's
 /// amplitude ratio and lag, whole-period projections, which converge at a coarser step than
-/// the stick–slip peaks that set the tracking run's step. Against the same searches at a
-/// tenth of the default step: every ±20° bandwidth of the convergence study's designs within
-/// 0.225 % (0.118 % at the tracking run's step), of the bench's spread (80 designs × 2 modes)
-/// within 0.231 % (0.132 %), for 42 % fewer plant steps per ±20° search.
-/// The window hardly matters at ±20°, the transient does: at 1.5e-4 s one spread design
-/// (lead 2 mm, gear 2, 5 mm pistons, active-damped, still settling after 0.2 s) moves by
-/// 0.88 %.
+/// the stick–slip peaks that set the tracking run's step. The transient was 1e-4 s until the
+/// leapfrog's start (round seven, `plant::step::advance_kicked`): at 1.5e-4 s one spread
+/// design (lead 2 mm, gear 2, 5 mm pistons, active-damped, still settling after 0.2 s) moved
+/// by 0.88 %. With it, against the same searches at a tenth of the default step: every ±20°
+/// bandwidth of the convergence study's designs within 0.062 %, of the bench's spread (every
+/// 2nd of 80 designs × 2 modes) within 0.095 %, for 31 % fewer plant steps per ±20° search
+/// on the spread than the 1e-4 s transient.
 pub const LARGE_SIGNAL_STEPS: SineSteps = SineSteps {
     window_s: 2e-4,
     window_safety: 0.1,
-    transient_s: 1e-4,
+    transient_s: 2e-4,
     transient_safety: 0.15,
 };
 
-/// The steps of the small-signal (±4°) searches' sine runs (issue 16, round five): the
-/// window at 1.33e-4 s (twice the 6.67e-5 s they were first studied at), the transient at
-/// 1e-4 s, bounded by the stability limit as [`LARGE_SIGNAL_STEPS`] is. At ±4° the transient
-/// sets the error: a 1.5e-4 s transient moves one of `examples/quick.toml`'s lead-2…3 mm
-/// active-active designs (13–14 Hz) by 0.56–0.60 % against the search at 1e-5 s throughout,
-/// while the window up to 1.67e-4 s leaves every bandwidth where the 6.67e-5 s window put it
-/// (on 2 630 quick.toml searches, lead ≥ 2 mm, both modes: max 0.370 % both, p99 0.062 %
-/// against 0.067 %; 2e-4 s moves one design by 0.573 %). 19 % fewer plant steps per ±4°
-/// search than the 6.67e-5 s window (docs/MODEL.md, "Step of the search runs").
+/// The steps of the small-signal (±4°) searches' sine runs (issue 16, round seven): the
+/// window and the transient at 2e-4 s (1.33e-4 s and 1e-4 s in round five), bounded by the
+/// stability limit as [`LARGE_SIGNAL_STEPS`] is. At ±4° the transient set the error before
+/// the leapfrog's start (round seven, `plant::step::advance_kicked`): a 1.5e-4 s transient
+/// moved one of `examples/quick.toml`'s lead-2…3 mm active-active designs (13–14 Hz) by
+/// 0.56–0.60 % against the search at 1e-5 s throughout. With it, on the 2 630 quick.toml
+/// searches with a lead ≥ 2 mm (both modes): max 0.406 %, p99 0.108 % (the round-five steps
+/// 0.394 % / 0.062 %; 2.5e-4 s moves one design by 0.548 %); on the convergence study's
+/// designs 0.106 %, on the bench's spread 0.184 %. 46 % fewer plant steps per ±4° search on
+/// quick.toml than the round-five steps (docs/MODEL.md, "Step of the search runs").
 pub const SMALL_SIGNAL_STEPS: SineSteps = SineSteps {
-    window_s: 1.33e-4,
+    window_s: 2e-4,
     window_safety: 0.1,
-    transient_s: 1e-4,
+    transient_s: 2e-4,
     transient_safety: 0.15,
 };
 
