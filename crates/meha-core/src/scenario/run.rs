@@ -115,9 +115,7 @@ pub fn simulate_with_energy(
     if let Some(tr) = trace.as_deref_mut() {
         sim.start_trace(tr);
     }
-    while !sim.done() {
-        sim.advance(trace.as_deref_mut())?;
-    }
+    sim.advance_to_end(trace.as_deref_mut())?;
     let energy = sim.energy_budget();
     if let Some(tr) = trace {
         tr.energy = energy;
@@ -734,25 +732,50 @@ impl<'r> Sim<'r> {
 
     /// `advance` until `done`, then `finish` (recording into `trace` when given).
     #[inline]
-    pub(super) fn run(mut self, mut trace: Option<&mut Trace>) -> Result<Metrics, SimError> {
-        while !self.done() {
-            self.advance(trace.as_deref_mut())?;
-        }
+    pub(super) fn run(mut self, trace: Option<&mut Trace>) -> Result<Metrics, SimError> {
+        self.advance_to_end(trace)?;
         Ok(self.finish())
     }
 
     /// [`Sim::run`] without a trace, also returning the state after the last step (where a
     /// warm-started run of a bandwidth search starts, [`Sim::with_start`]).
     pub(super) fn run_to_end(mut self) -> Result<(Metrics, State), SimError> {
-        while !self.done() {
-            self.advance(None)?;
-        }
+        self.advance_to_end(None)?;
         let s = self.s;
         Ok((self.finish(), s))
     }
 
-    /// One step of the plant (and the fault-free reference), the command and the metrics.
-    #[inline]
+    /// [`Sim::advance`] until [`Sim::done`] (recording into `trace` when given). On x86-64
+    /// with AVX2 and FMA (`pulp::x86::V3`, detected at run time as the lanes' kernel is) the
+    /// loop is compiled with that instruction set: VEX-encoded three-operand scalar
+    /// arithmetic, fewer register copies than the x86-64 baseline's SSE2. The operations
+    /// are the same IEEE ones in the same order (Rust never contracts a·b + c into an FMA),
+    /// so the results are bitwise those of the baseline loop, which runs elsewhere.
+    pub(super) fn advance_to_end(&mut self, trace: Option<&mut Trace>) -> Result<(), SimError> {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(v3) = pulp::x86::V3::try_new() {
+            return v3.vectorize(
+                #[inline(always)]
+                || self.advance_loop(trace),
+            );
+        }
+        self.advance_loop(trace)
+    }
+
+    #[allow(clippy::inline_always)]
+    #[inline(always)]
+    fn advance_loop(&mut self, mut trace: Option<&mut Trace>) -> Result<(), SimError> {
+        while !self.done() {
+            self.advance(trace.as_deref_mut())?;
+        }
+        Ok(())
+    }
+
+    /// One step of the plant (and the fault-free reference), the command and the metrics
+    /// (`#[inline(always)]`: compiled into [`Sim::advance_to_end`]'s loop with its
+    /// instruction set).
+    #[allow(clippy::inline_always)]
+    #[inline(always)]
     pub(super) fn advance(&mut self, trace: Option<&mut Trace>) -> Result<(), SimError> {
         let k = self.k;
         let dt = self.dt;
