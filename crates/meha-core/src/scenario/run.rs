@@ -115,9 +115,7 @@ pub fn simulate_with_energy(
     if let Some(tr) = trace.as_deref_mut() {
         sim.start_trace(tr);
     }
-    while !sim.done() {
-        sim.advance(trace.as_deref_mut())?;
-    }
+    sim.advance_to_end(trace.as_deref_mut())?;
     let energy = sim.energy_budget();
     if let Some(tr) = trace {
         tr.energy = energy;
@@ -186,6 +184,11 @@ pub(super) struct Sim<'r> {
     /// Steps of the coarse transient (0: none).
     pub(super) n_tr: usize,
     pub(super) rot_tr: (f64, f64),
+    /// The first step's velocity update as a fraction of that step
+    /// ([`plant::step::advance_kicked`]): 0.5 from the state at one instant the run starts
+    /// from, 1 from a warm start (the end state of an earlier run, whose velocities are
+    /// already half a step on).
+    pub(super) first_kick: f64,
     pub(super) s: State,
     pub(super) reference: Option<State>,
     pub(super) fault_k: Option<usize>,
@@ -488,6 +491,7 @@ impl<'r> Sim<'r> {
             plant_tr,
             n_tr,
             rot_tr,
+            first_kick: 0.5,
             s,
             reference,
             fault_k,
@@ -576,6 +580,7 @@ impl<'r> Sim<'r> {
         self.n_steps = self.w0 + window;
         if let Some((state, phase)) = start {
             self.s = State { t: 0.0, ..state };
+            self.first_kick = 1.0;
             self.ec = phase.cos();
             self.es = phase.sin();
             self.a_cmd = self.command(0, self.ec, self.es);
@@ -705,6 +710,21 @@ impl<'r> Sim<'r> {
         );
     }
 
+    /// The span of step `k`'s velocity update (s; `p` its plant), the leapfrog's
+    /// ([`plant::step::advance_kicked`], docs/MODEL.md "Integrator and step size", round
+    /// seven): half the first step from the run's start state, the mean of the transient's
+    /// and the window's step where one hands over to the other, the step elsewhere.
+    #[inline]
+    pub(super) fn kick(&self, k: usize, p: &Plant) -> f64 {
+        if k == 0 {
+            self.first_kick * p.dt
+        } else if k == self.n_tr {
+            0.5 * (self.plant_tr.dt + self.plant.dt)
+        } else {
+            p.dt
+        }
+    }
+
     #[inline]
     pub(super) fn done(&self) -> bool {
         self.k >= self.n_steps
@@ -712,25 +732,50 @@ impl<'r> Sim<'r> {
 
     /// `advance` until `done`, then `finish` (recording into `trace` when given).
     #[inline]
-    pub(super) fn run(mut self, mut trace: Option<&mut Trace>) -> Result<Metrics, SimError> {
-        while !self.done() {
-            self.advance(trace.as_deref_mut())?;
-        }
+    pub(super) fn run(mut self, trace: Option<&mut Trace>) -> Result<Metrics, SimError> {
+        self.advance_to_end(trace)?;
         Ok(self.finish())
     }
 
     /// [`Sim::run`] without a trace, also returning the state after the last step (where a
     /// warm-started run of a bandwidth search starts, [`Sim::with_start`]).
     pub(super) fn run_to_end(mut self) -> Result<(Metrics, State), SimError> {
-        while !self.done() {
-            self.advance(None)?;
-        }
+        self.advance_to_end(None)?;
         let s = self.s;
         Ok((self.finish(), s))
     }
 
-    /// One step of the plant (and the fault-free reference), the command and the metrics.
-    #[inline]
+    /// [`Sim::advance`] until [`Sim::done`] (recording into `trace` when given). On x86-64
+    /// with AVX2 and FMA (`pulp::x86::V3`, detected at run time as the lanes' kernel is) the
+    /// loop is compiled with that instruction set: VEX-encoded three-operand scalar
+    /// arithmetic, fewer register copies than the x86-64 baseline's SSE2. The operations
+    /// are the same IEEE ones in the same order (Rust never contracts a·b + c into an FMA),
+    /// so the results are bitwise those of the baseline loop, which runs elsewhere.
+    pub(super) fn advance_to_end(&mut self, trace: Option<&mut Trace>) -> Result<(), SimError> {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(v3) = pulp::x86::V3::try_new() {
+            return v3.vectorize(
+                #[inline(always)]
+                || self.advance_loop(trace),
+            );
+        }
+        self.advance_loop(trace)
+    }
+
+    #[allow(clippy::inline_always)]
+    #[inline(always)]
+    fn advance_loop(&mut self, mut trace: Option<&mut Trace>) -> Result<(), SimError> {
+        while !self.done() {
+            self.advance(trace.as_deref_mut())?;
+        }
+        Ok(())
+    }
+
+    /// One step of the plant (and the fault-free reference), the command and the metrics
+    /// (`#[inline(always)]`: compiled into [`Sim::advance_to_end`]'s loop with its
+    /// instruction set).
+    #[allow(clippy::inline_always)]
+    #[inline(always)]
     pub(super) fn advance(&mut self, trace: Option<&mut Trace>) -> Result<(), SimError> {
         let k = self.k;
         let dt = self.dt;
@@ -742,9 +787,10 @@ impl<'r> Sim<'r> {
         } else {
             (&self.plant, (self.rot_c, self.rot_s))
         };
-        let out = plant::step(p, &mut self.s, self.theta_cmd)?;
+        let kick = self.kick(k, p);
+        let out = plant::step::step_kicked(p, &mut self.s, self.theta_cmd, kick)?;
         if let Some(r) = self.reference.as_mut() {
-            plant::step(p, r, self.theta_cmd)?;
+            plant::step::step_kicked(p, r, self.theta_cmd, kick)?;
         }
         // Advance the command to t_{k+1}.
         let (ec, es) = (self.ec, self.es);
