@@ -587,47 +587,7 @@ fn step_study() {
 /// axes) with a lead of at least `lead_min` mm that sizes and is feasible (the explorer's
 /// `ok` rows are simulated, the infeasible ones not).
 fn quick_designs(every: usize, lead_min: f64) -> Vec<(Spec, Sizing)> {
-    let axis = |start: f64, stop: f64, step: f64| -> Vec<f64> {
-        let n = ((stop - start) / step).round() as usize;
-        (0..=n).map(|i| start + step * i as f64).collect()
-    };
-    let mut out = Vec::new();
-    let mut k = 0usize;
-    for lead in axis(1.0, 3.0, 0.25) {
-        for gear in axis(1.25, 3.5, 0.25) {
-            for input in axis(5.0, 7.0, 0.5) {
-                for output in axis(5.0, 8.0, 0.5) {
-                    for shaft in axis(2.5, 3.5, 0.25) {
-                        for lever in [20.0, 21.5, 23.33, 25.0, 27.5, 30.0] {
-                            if lead < lead_min - 1e-9 {
-                                continue;
-                            }
-                            k += 1;
-                            if !k.is_multiple_of(every) {
-                                continue;
-                            }
-                            let mut s = Spec::prototype();
-                            for (key, v) in [
-                                ("lead_mm", lead),
-                                ("gear_ratio", gear),
-                                ("input_piston_mm", input),
-                                ("output_piston_mm", output),
-                                ("shaft_mm", shaft),
-                                ("lever_mm", lever),
-                            ] {
-                                assert!(s.set("design", key, v), "no key {key}");
-                            }
-                            let Ok(z) = meha_core::size(&s) else { continue };
-                            if z.feasible() {
-                                out.push((s, z));
-                            }
-                        }
-                    }
-                }
-            }
-        }
-    }
-    out
+    meha_tests::quick_grid(every, |[lead, ..]| lead >= lead_min - 1e-9)
 }
 
 /// Issue 16's check of a coarser ±4° step on `examples/quick.toml` (docs/MODEL.md, "Step of

@@ -29,6 +29,59 @@ pub fn spread(n: usize) -> Vec<Spec> {
         .collect()
 }
 
+/// Every `every`-th design of `examples/quick.toml`'s grid — the prototype with its six design
+/// axes, lead outermost, lever innermost — among those `keep` accepts (it sees lead, gear
+/// ratio, input piston, output piston, shaft, lever in mm / –), that sizes and is feasible
+/// (the explorer's `ok` rows are simulated, the infeasible ones not). The searches' studies
+/// (docs/MODEL.md "How the search steps", "Step of the search runs") draw their cuts from it.
+pub fn quick_grid(every: usize, keep: impl Fn([f64; 6]) -> bool) -> Vec<(Spec, meha_core::Sizing)> {
+    let axis = |start: f64, stop: f64, step: f64| -> Vec<f64> {
+        let n = ((stop - start) / step).round() as usize;
+        (0..=n).map(|i| start + step * i as f64).collect()
+    };
+    let mut out = Vec::new();
+    let mut k = 0usize;
+    for lead in axis(1.0, 3.0, 0.25) {
+        for gear in axis(1.25, 3.5, 0.25) {
+            for input in axis(5.0, 7.0, 0.5) {
+                for output in axis(5.0, 8.0, 0.5) {
+                    for shaft in axis(2.5, 3.5, 0.25) {
+                        for lever in [20.0, 21.5, 23.33, 25.0, 27.5, 30.0] {
+                            let d = [lead, gear, input, output, shaft, lever];
+                            if !keep(d) {
+                                continue;
+                            }
+                            k += 1;
+                            if !k.is_multiple_of(every) {
+                                continue;
+                            }
+                            let mut s = Spec::prototype();
+                            for (key, v) in [
+                                "lead_mm",
+                                "gear_ratio",
+                                "input_piston_mm",
+                                "output_piston_mm",
+                                "shaft_mm",
+                                "lever_mm",
+                            ]
+                            .into_iter()
+                            .zip(d)
+                            {
+                                assert!(s.set("design", key, v), "no key {key}");
+                            }
+                            let Ok(z) = meha_core::size(&s) else { continue };
+                            if z.feasible() {
+                                out.push((s, z));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
 /// The workspace root (where `examples/` lives).
 pub fn workspace_root() -> std::path::PathBuf {
     std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))

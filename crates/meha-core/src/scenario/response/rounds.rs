@@ -315,21 +315,12 @@ pub fn search_many_traced(
     jobs: &[SearchJob<'_>],
     scouts: impl Fn(f64) -> Option<Scouts>,
 ) -> Vec<(Result<SearchResult, SimError>, Vec<SearchRun>)> {
-    let new_search = |j: &SearchJob<'_>| Search {
-        lo: None,
-        hi: None,
-        prev: None,
-        weight: (1.0, 1.0),
-        last_lo: None,
-        seen: Vec::new(),
-        floor: FLOOR_FRACTION * j.spec.requirement.frequency_hz,
-        ceiling: CEILING_HZ,
-        step: j.step.max(1.0 + 1e-3),
-        slope: j.slope,
-        runs: 0,
-        steps: 0,
-        scouts: 0,
-        done: None,
+    let new_search = |j: &SearchJob<'_>| {
+        Search::new(
+            FLOOR_FRACTION * j.spec.requirement.frequency_hz,
+            j.step.max(1.0 + 1e-3),
+            j.slope,
+        )
     };
     // Scouts need steps of their own: with an explicit `[simulation] dt_s` (used throughout)
     // a scout would cost a definition run.
@@ -496,39 +487,11 @@ pub fn search_many_traced(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scenario::response::{GAIN_LIMIT, GUESS_STEP, LAG_LIMIT_DEG};
+    use crate::scenario::response::search::tests::point;
 
     /// A definition search with `points` (floor 0.75 Hz, no slope).
     fn search(points: &[ResponsePoint]) -> Search {
-        let mut s = Search {
-            lo: None,
-            hi: None,
-            prev: None,
-            weight: (1.0, 1.0),
-            last_lo: None,
-            seen: Vec::new(),
-            floor: 0.75,
-            ceiling: CEILING_HZ,
-            step: GUESS_STEP,
-            slope: None,
-            runs: 0,
-            steps: 0,
-            scouts: 0,
-            done: None,
-        };
-        for &p in points {
-            s.add(p);
-        }
-        s
-    }
-
-    /// A point whose gain is `gain_db` above −3 dB and whose lag is `phase` × 15° below 45°.
-    fn point(frequency_hz: f64, gain_db: f64, phase: f64) -> ResponsePoint {
-        ResponsePoint {
-            frequency_hz,
-            amplitude_ratio: GAIN_LIMIT * 10f64.powf(gain_db / 20.0),
-            phase_lag_deg: LAG_LIMIT_DEG - 15.0 * phase,
-        }
+        crate::scenario::response::search::tests::search(points, None)
     }
 
     /// A pair that misses the crossing (both meet, or both fail): one definition run 0.45 %

@@ -3,7 +3,7 @@
 //! the steps and the predicted crossing (docs/MODEL.md, "How the search steps").
 
 use super::sine::SineSteps;
-use super::{BRACKET, ResponsePoint};
+use super::{BRACKET, CEILING_HZ, ResponsePoint};
 use crate::error::SimError;
 use crate::params::{Mode, Spec};
 use crate::plant::Gains;
@@ -104,6 +104,27 @@ pub(super) struct Search {
 }
 
 impl Search {
+    /// A search with no point yet: the floor (Hz), the step factor of its bracketing (–)
+    /// and its typical slope ([`SearchJob::slope`]); the ceiling is [`CEILING_HZ`].
+    pub(super) fn new(floor: f64, step: f64, slope: Option<f64>) -> Self {
+        Self {
+            lo: None,
+            hi: None,
+            prev: None,
+            weight: (1.0, 1.0),
+            last_lo: None,
+            seen: Vec::new(),
+            floor,
+            ceiling: CEILING_HZ,
+            step,
+            slope,
+            runs: 0,
+            steps: 0,
+            scouts: 0,
+            done: None,
+        }
+    }
+
     pub(super) fn add(&mut self, p: ResponsePoint) {
         self.seen.push(p);
         if p.meets_criterion() {
@@ -327,27 +348,16 @@ pub(super) fn secant_beyond(q: ResponsePoint, p: ResponsePoint, up: bool) -> Opt
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
-    use crate::scenario::response::{CEILING_HZ, GAIN_LIMIT, GUESS_STEP, LAG_LIMIT_DEG};
+    use crate::scenario::response::{GAIN_LIMIT, GUESS_STEP, LAG_LIMIT_DEG};
 
-    fn search(points: &[ResponsePoint], slope: Option<f64>) -> Search {
-        let mut s = Search {
-            lo: None,
-            hi: None,
-            prev: None,
-            weight: (1.0, 1.0),
-            last_lo: None,
-            seen: Vec::new(),
-            floor: 0.75,
-            ceiling: CEILING_HZ,
-            step: GUESS_STEP,
-            slope,
-            runs: 0,
-            steps: 0,
-            scouts: 0,
-            done: None,
-        };
+    /// A search with `points` (floor 0.75 Hz, step [`GUESS_STEP`], `slope`).
+    pub(in crate::scenario::response) fn search(
+        points: &[ResponsePoint],
+        slope: Option<f64>,
+    ) -> Search {
+        let mut s = Search::new(0.75, GUESS_STEP, slope);
         for &p in points {
             s.add(p);
         }
@@ -355,7 +365,11 @@ mod tests {
     }
 
     /// A point whose gain is `gain_db` above −3 dB and whose lag is `phase` × 15° below 45°.
-    fn point(frequency_hz: f64, gain_db: f64, phase: f64) -> ResponsePoint {
+    pub(in crate::scenario::response) fn point(
+        frequency_hz: f64,
+        gain_db: f64,
+        phase: f64,
+    ) -> ResponsePoint {
         ResponsePoint {
             frequency_hz,
             amplitude_ratio: GAIN_LIMIT * 10f64.powf(gain_db / 20.0),
