@@ -27,10 +27,9 @@ pub const TRANSIENT_S: f64 = 0.2;
 /// had to be finer than the window (0.8 × 1e-4 s in round four). Since round seven it is the
 /// window's step: with 1.2e-4 s the minimum pressure of the lever-35/piston-5 design
 /// (active-damped) is 0.44 % off the run at 5e-6 s (0.34 % at a 0.8 × transient, for 417
-/// more steps)
-/// (1 667 + 2 778 steps at 3 Hz instead of round four's 2 500 + 3 334). Was 1.5 × 6.67e-5 s
-/// = 1e-4 s in round three, 4 × 5e-5 s before. Convergence and transient studies:
-/// docs/MODEL.md.
+/// more steps), with 1 667 + 2 778 steps at 3 Hz instead of round four's 2 500 + 3 334. Was
+/// 1.5 × 6.67e-5 s = 1e-4 s in round three, 4 × 5e-5 s before. Convergence and transient
+/// studies: docs/MODEL.md.
 pub const TRANSIENT_DT_FACTOR: f64 = 1.0;
 /// Transient before the scored window of a rest-started sine (s): the start-up and the
 /// check-valve pump-up take about one period more.
