@@ -55,8 +55,9 @@ pub const MAX_SCOUTS: usize = 10;
 /// ≤ 0.45 × the limit), scouting to a 3 % bracket: a scout costs ≈ a fifth of a definition
 /// run, and the pair straddling its crossing closes the bracket in 91 % of the tuning cut's
 /// searches (90 % on the 2e-4 s steps). There −40.5 % plant steps per ±4° search
-/// (13 000 → 7 733; on the 2e-4 s steps −29.4 %, 7 079 → 4 996 on every 5th of the cut). A 0.1 s transient instead puts the crossing 0.28 %
-/// high (median; p10 0.81 %), so its pairs miss a third of the time.
+/// (13 000 → 7 733; on the 2e-4 s steps −29.4 %, 7 079 → 4 996 on every 5th of the cut).
+/// A 0.1 s transient instead puts the crossing 0.28 % high (median; p10 0.81 %), so its
+/// pairs miss a third of the time.
 pub const SMALL_SIGNAL_SCOUTS: Scouts = Scouts {
     transient_s: 0.2,
     coarsen: 3.0,
