@@ -33,12 +33,7 @@ pub struct Scouts {
 impl Scouts {
     /// The steps of a scout of a search whose runs are at `steps`.
     fn steps(self, steps: SineSteps) -> SineSteps {
-        SineSteps {
-            window_s: steps.window_s * self.coarsen,
-            window_safety: steps.window_safety * self.safety,
-            transient_s: steps.transient_s * self.coarsen,
-            transient_safety: steps.transient_safety * self.safety,
-        }
+        steps.coarsened(self.coarsen, self.safety)
     }
 }
 
@@ -210,9 +205,7 @@ impl Entry {
                     if known
                         .is_some_and(|p| (self.guess / p.frequency_hz).ln().abs() <= BRACKET.ln())
                     {
-                        tmp.clear();
-                        self.def.propose(tmp);
-                        out.extend(tmp.iter().map(|&f| (f, false)));
+                        self.propose_definition(tmp, out);
                     } else {
                         out.push((self.guess, false));
                     }
@@ -223,17 +216,19 @@ impl Entry {
                 if let Some(f) = self.beyond_pair() {
                     out.push((f.clamp(floor, ceiling), false));
                 } else {
-                    tmp.clear();
-                    self.def.propose(tmp);
-                    out.extend(tmp.iter().map(|&f| (f, false)));
+                    self.propose_definition(tmp, out);
                 }
             }
-            Phase::Definition => {
-                tmp.clear();
-                self.def.propose(tmp);
-                out.extend(tmp.iter().map(|&f| (f, false)));
-            }
+            Phase::Definition => self.propose_definition(tmp, out),
         }
+    }
+
+    /// The definition runs' search's next frequencies ([`Search::propose`]), as definition
+    /// runs.
+    fn propose_definition(&mut self, tmp: &mut Vec<f64>, out: &mut Vec<(f64, bool)>) {
+        tmp.clear();
+        self.def.propose(tmp);
+        out.extend(tmp.iter().map(|&f| (f, false)));
     }
 
     /// When the pair lies on one side of the crossing (the scouts' prediction off by more

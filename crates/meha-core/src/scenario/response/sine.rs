@@ -116,11 +116,18 @@ impl SineSteps {
     /// tenth of the default step throughout, as the tracking runs' dt → 0 study).
     #[must_use]
     pub fn scaled(self, factor: f64) -> Self {
+        self.coarsened(factor, factor)
+    }
+
+    /// The largest steps times `step` and their stability fractions times `safety` (the
+    /// scouts' steps, `response::Scouts`).
+    #[must_use]
+    pub fn coarsened(self, step: f64, safety: f64) -> Self {
         Self {
-            window_s: self.window_s * factor,
-            window_safety: self.window_safety * factor,
-            transient_s: self.transient_s * factor,
-            transient_safety: self.transient_safety * factor,
+            window_s: self.window_s * step,
+            window_safety: self.window_safety * safety,
+            transient_s: self.transient_s * step,
+            transient_safety: self.transient_safety * safety,
         }
     }
 }
