@@ -122,14 +122,7 @@ fn small_grid_end_to_end() {
             "column {h} has no unit"
         );
     }
-    for axis in [
-        "lead_mm",
-        "gear_ratio",
-        "input_piston_mm",
-        "output_piston_mm",
-        "shaft_mm",
-        "lever_mm",
-    ] {
+    for axis in meha_tests::DESIGN_AXES {
         designs.col(axis);
     }
 

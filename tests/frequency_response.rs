@@ -222,21 +222,27 @@ fn saturation_separates_large_from_small_signal() {
     }
 }
 
-/// The searches close to 1 %: lo meets the criterion, hi fails it, hi/lo ≤ 1.01 and the
-/// reported bandwidth lies between them (checked by scalar runs at lo and hi at the
-/// searches' own steps, [`response::search_steps`]: the batch's lanes give the scalar
-/// bits, so these are the runs the search saw).
-#[test]
-fn searches_bracket_the_bandwidth_to_one_percent() {
-    // The spread's lever-18 mm design with lead 1.5 mm, gear 2 and 5 mm output pistons (its
-    // ±20° lag at the bandwidth: 45.05° in the first period, 51.14° in the next; active-damped
-    // 45.11° → 51.19°; at earlier steps 64.4° / 67.6° after seven periods).
+/// The spread's lever-18 mm design with lead 1.5 mm, gear 2 and 5 mm output pistons, still
+/// settling after 0.2 s at ±20° (its ±20° lag at the bandwidth: 45.05° in the first period,
+/// 51.14° in the next; active-damped 45.11° → 51.19°; at earlier steps 64.4° / 67.6° after
+/// seven periods).
+fn settling_design() -> Spec {
     let mut spec = Spec::prototype();
     spec.design.lead_mm = 1.5;
     spec.design.gear_ratio = 2.0;
     spec.design.output_piston_mm = 5.0;
     spec.design.shaft_mm = 2.5;
     spec.design.lever_mm = 18.0;
+    spec
+}
+
+/// The searches close to 1 %: lo meets the criterion, hi fails it, hi/lo ≤ 1.01 and the
+/// reported bandwidth lies between them (checked by scalar runs at lo and hi at the
+/// searches' own steps, [`response::search_steps`]: the batch's lanes give the scalar
+/// bits, so these are the runs the search saw).
+#[test]
+fn searches_bracket_the_bandwidth_to_one_percent() {
+    let spec = settling_design();
     for (spec, mode, b) in bandwidths(&[spec], &[Mode::ActiveActive, Mode::ActiveDamped]) {
         let sizing = meha_core::size(&spec).unwrap();
         for (amplitude, r) in [
@@ -522,15 +528,7 @@ fn warm_start_continues_the_orbit_but_the_large_signal_point_is_not_periodic() {
         "{w:?} {l:?}"
     );
 
-    // The spread's lever-18 mm design with lead 1.5 mm, gear 2 and 5 mm output pistons (its
-    // ±20° lag at the bandwidth: 45.05° in the first period, 51.14° in the next; active-damped
-    // 45.11° → 51.19°; at earlier steps 64.4° / 67.6° after seven periods).
-    let mut spec = Spec::prototype();
-    spec.design.lead_mm = 1.5;
-    spec.design.gear_ratio = 2.0;
-    spec.design.output_piston_mm = 5.0;
-    spec.design.shaft_mm = 2.5;
-    spec.design.lever_mm = 18.0;
+    let spec = settling_design();
     for (spec, mode, b) in bandwidths(&[spec], &[Mode::ActiveActive, Mode::ActiveDamped]) {
         let sizing = meha_core::size(&spec).unwrap();
         let f = b.large_signal.unwrap().bandwidth_hz;
@@ -673,27 +671,7 @@ fn env_or(k: &str, d: f64) -> f64 {
 fn scouts_study() {
     // `DESIGNS`: explicit designs instead, "lead,gear,input,output,shaft,lever;…".
     let designs = if let Ok(list) = std::env::var("DESIGNS") {
-        list.split(';')
-            .filter_map(|d| {
-                let v: Vec<f64> = d.split(',').map(|x| x.trim().parse().unwrap()).collect();
-                let mut s = Spec::prototype();
-                for (key, x) in [
-                    "lead_mm",
-                    "gear_ratio",
-                    "input_piston_mm",
-                    "output_piston_mm",
-                    "shaft_mm",
-                    "lever_mm",
-                ]
-                .iter()
-                .zip(v)
-                {
-                    assert!(s.set("design", key, x), "no key {key}");
-                }
-                let z = meha_core::size(&s).ok()?;
-                Some((s, z))
-            })
-            .collect()
+        meha_tests::designs_listed(&list)
     } else if std::env::var_os("SPREAD").is_some() {
         meha_tests::spread(80)
             .into_iter()
@@ -888,13 +866,7 @@ fn scouts_study() {
 /// Exact checks (counts and frequencies compared bit for bit).
 #[test]
 fn scouted_searches_end_on_definition_runs_and_count_their_scouts() {
-    let mut settling = Spec::prototype();
-    settling.design.lead_mm = 1.5;
-    settling.design.gear_ratio = 2.0;
-    settling.design.output_piston_mm = 5.0;
-    settling.design.shaft_mm = 2.5;
-    settling.design.lever_mm = 18.0;
-    let specs = [Spec::prototype(), settling];
+    let specs = [Spec::prototype(), settling_design()];
     let sized: Vec<(Spec, Sizing)> = specs
         .iter()
         .map(|s| (s.clone(), meha_core::size(s).unwrap()))

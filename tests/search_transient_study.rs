@@ -607,28 +607,7 @@ fn quick_small_signal_step_study() {
     // `DESIGNS`: explicit designs instead, "lead,gear,input,output,shaft,lever;…" (e.g. the
     // ones a candidate moved most in a full run of the grid).
     let designs = match std::env::var("DESIGNS") {
-        Ok(list) => list
-            .split(';')
-            .filter_map(|d| {
-                let v: Vec<f64> = d.split(',').map(|x| x.trim().parse().unwrap()).collect();
-                let mut s = Spec::prototype();
-                for (key, x) in [
-                    "lead_mm",
-                    "gear_ratio",
-                    "input_piston_mm",
-                    "output_piston_mm",
-                    "shaft_mm",
-                    "lever_mm",
-                ]
-                .iter()
-                .zip(v)
-                {
-                    assert!(s.set("design", key, x), "no key {key}");
-                }
-                let z = meha_core::size(&s).ok()?;
-                Some((s, z))
-            })
-            .collect(),
+        Ok(list) => meha_tests::designs_listed(&list),
         Err(_) => quick_designs(
             env_or("QUICK_EVERY", 23.0) as usize,
             env_or("LEAD_MIN", 2.0),

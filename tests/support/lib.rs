@@ -29,6 +29,40 @@ pub fn spread(n: usize) -> Vec<Spec> {
         .collect()
 }
 
+/// The six design axes of the examples' grids, in their order (lead outermost, lever
+/// innermost), as `[design]` keys and `designs.csv` columns.
+pub const DESIGN_AXES: [&str; 6] = [
+    "lead_mm",
+    "gear_ratio",
+    "input_piston_mm",
+    "output_piston_mm",
+    "shaft_mm",
+    "lever_mm",
+];
+
+/// The prototype with the design axes [`DESIGN_AXES`] set to `values`, in that order (fewer
+/// values set the first ones).
+pub fn design_spec(values: &[f64]) -> Spec {
+    let mut s = Spec::prototype();
+    for (key, &v) in DESIGN_AXES.iter().zip(values) {
+        assert!(s.set("design", key, v), "no key {key}");
+    }
+    s
+}
+
+/// The designs of a studies' `DESIGNS` list, "lead,gear,input,output,shaft,lever;…" (the
+/// axes of [`DESIGN_AXES`]), each with its sizing; those that do not size are left out.
+pub fn designs_listed(list: &str) -> Vec<(Spec, meha_core::Sizing)> {
+    list.split(';')
+        .filter_map(|d| {
+            let v: Vec<f64> = d.split(',').map(|x| x.trim().parse().unwrap()).collect();
+            let s = design_spec(&v);
+            let z = meha_core::size(&s).ok()?;
+            Some((s, z))
+        })
+        .collect()
+}
+
 /// Every `every`-th design of `examples/quick.toml`'s grid — the prototype with its six design
 /// axes, lead outermost, lever innermost — among those `keep` accepts (it sees lead, gear
 /// ratio, input piston, output piston, shaft, lever in mm / –), that sizes and is feasible
@@ -55,20 +89,7 @@ pub fn quick_grid(every: usize, keep: impl Fn([f64; 6]) -> bool) -> Vec<(Spec, m
                             if !k.is_multiple_of(every) {
                                 continue;
                             }
-                            let mut s = Spec::prototype();
-                            for (key, v) in [
-                                "lead_mm",
-                                "gear_ratio",
-                                "input_piston_mm",
-                                "output_piston_mm",
-                                "shaft_mm",
-                                "lever_mm",
-                            ]
-                            .into_iter()
-                            .zip(d)
-                            {
-                                assert!(s.set("design", key, v), "no key {key}");
-                            }
+                            let s = design_spec(&d);
                             let Ok(z) = meha_core::size(&s) else { continue };
                             if z.feasible() {
                                 out.push((s, z));
