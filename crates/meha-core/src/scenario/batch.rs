@@ -127,6 +127,20 @@ pub(super) fn simulate_sims(
             }
             rest = tail;
         }
+        if rest.len() >= MIN_PADDED {
+            // Two or three runs left: one group of four with copies of the last run in the
+            // empty lanes (their results are dropped) costs less than running them one by
+            // one.
+            let mut lanes: Vec<Sim<'_>> = rest
+                .iter()
+                .map(|&(_, j)| sims[j].take().expect("each job is taken once"))
+                .collect();
+            let pad = lanes.last().expect("at least two runs").clone();
+            lanes.resize(4, pad);
+            for (&(_, j), r) in rest.iter().zip(kernel.run(lanes)) {
+                out[j] = Some(r);
+            }
+        }
     }
     for (j, sim) in sims.into_iter().enumerate() {
         if let Some(sim) = sim {
@@ -137,6 +151,12 @@ pub(super) fn simulate_sims(
         .map(|r| r.expect("every job has a result"))
         .collect()
 }
+
+/// The fewest runs of one schedule that go through the lanes as a group of four, the empty
+/// lanes filled with copies (issue 16): a group step of four AVX2 lanes costs ≈ 1.4 scalar
+/// steps (the prototype's tracking run: 107 ns per scalar step, ≈ 152 ns per group step),
+/// so two or three runs are cheaper in one padded group, a single run alone.
+const MIN_PADDED: usize = 2;
 
 /// A crest-started sine without fault: what the lanes cover.
 fn lane_ready(sim: &Sim<'_>) -> bool {
@@ -406,4 +426,49 @@ fn record_failures<K: Pack>(
         state.t = t;
     }
     *s = State::lanes(k, &states.iter().collect::<Vec<_>>());
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::command::CommandUnit;
+    use crate::scenario::simulate;
+
+    /// Two or three runs of one schedule go through one group of four lanes, the empty lanes
+    /// filled with copies ([`MIN_PADDED`]); one run alone. Every result bitwise the scalar
+    /// run's, for 1–7 jobs (remainders 1, 2, 3 beside full groups): the copies' results are
+    /// dropped, and a lane computes only its own run. Compared through `{:?}` of the metrics
+    /// (shortest round-trip digits: equal strings are equal bits).
+    #[test]
+    fn padded_groups_give_the_scalar_bits() {
+        let spec = Spec::prototype();
+        let sizing = crate::size(&spec).unwrap();
+        let freqs = [3.0, 5.0, 7.5, 10.0, 12.0, 14.0, 9.0];
+        let runs: Vec<Run> = freqs
+            .iter()
+            .map(|&f| {
+                Run::new(
+                    Scenario::Sine {
+                        amplitude: 4.0,
+                        unit: CommandUnit::Deg,
+                        frequency_hz: f,
+                        duration_s: None,
+                        start: SineStart::Crest,
+                    },
+                    Mode::ActiveActive,
+                )
+            })
+            .collect();
+        let scalar: Vec<String> = runs
+            .iter()
+            .map(|r| format!("{:?}", simulate(&spec, &sizing, r, None).unwrap()))
+            .collect();
+        for n in 1..=runs.len() {
+            let jobs: Vec<(&Spec, &Sizing, &Run)> =
+                runs[..n].iter().map(|r| (&spec, &sizing, r)).collect();
+            for (i, m) in simulate_many(&jobs).into_iter().enumerate() {
+                assert_eq!(format!("{:?}", m.unwrap()), scalar[i], "{n} jobs, job {i}");
+            }
+        }
+    }
 }
