@@ -710,12 +710,14 @@ fn scouts_study() {
     let (s4, s20) = (response::SMALL_SIGNAL_SCOUTS, response::LARGE_SIGNAL_SCOUTS);
     let small = response::Scouts {
         transient_s: env_or("TR4", s4.transient_s),
+        base: s4.base,
         coarsen: env_or("COARSE4", s4.coarsen),
         safety: env_or("SAFETY4", s4.safety),
         bracket: env_or("BRACKET4", s4.bracket),
     };
     let large = response::Scouts {
         transient_s: env_or("TR20", s20.transient_s),
+        base: s20.base,
         coarsen: env_or("COARSE20", s20.coarsen),
         safety: env_or("SAFETY20", s20.safety),
         bracket: env_or("BRACKET20", s20.bracket),

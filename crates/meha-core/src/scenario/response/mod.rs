@@ -29,8 +29,8 @@ mod search;
 mod sine;
 
 pub use rounds::{
-    LARGE_SIGNAL_SCOUTS, MAX_SCOUTS, SMALL_SIGNAL_SCOUTS, Scouts, SearchRun, search_many,
-    search_many_scouted, search_many_traced, search_scouts,
+    LARGE_SIGNAL_SCOUTS, MAX_SCOUTS, SCOUT_BASE_STEPS, SMALL_SIGNAL_SCOUTS, Scouts, SearchRun,
+    search_many, search_many_scouted, search_many_traced, search_scouts,
 };
 pub use search::{
     LARGE_SIGNAL_SLOPE, MAX_ROUNDS, MAX_STEP_UP, PAIR_BRACKET, SearchJob, SearchResult,

@@ -21,21 +21,38 @@ use crate::scenario::run::{Probe, TRANSIENT_S};
 pub struct Scouts {
     /// Cold transient of a scout run before its scored period (s).
     pub transient_s: f64,
-    /// Factor on the largest window and transient steps of the search's runs (–, ≥ 1).
+    /// The steps the factors below multiply: [`SCOUT_BASE_STEPS`], the search runs' steps
+    /// the scouts were tuned on (not the definition runs' own steps, which are coarser since
+    /// round eight).
+    pub base: SineSteps,
+    /// Factor on the largest window and transient steps of `base` (–, ≥ 1).
     pub coarsen: f64,
-    /// Factor on their stability fractions (–, ≥ 1; 1: where the stability limit binds the
-    /// scout's step is the definition's).
+    /// Factor on its stability fractions (–, ≥ 1).
     pub safety: f64,
     /// The scouting ends once its bracket is within this (hi/lo, –, ≥ [`BRACKET`]).
     pub bracket: f64,
 }
 
 impl Scouts {
-    /// The steps of a scout of a search whose runs are at `steps`.
-    fn steps(self, steps: SineSteps) -> SineSteps {
-        steps.coarsened(self.coarsen, self.safety)
+    /// The steps of a scout run.
+    fn steps(self) -> SineSteps {
+        self.base.coarsened(self.coarsen, self.safety)
     }
 }
+
+/// The steps [`Scouts::coarsen`] and [`Scouts::safety`] multiply (issue 16): both search
+/// runs' steps of round seven, window and transient 2e-4 s bounded by 0.1 × and 0.15 × the
+/// stability limit, on which the scouts' factors were checked (docs/MODEL.md, *Scouts*).
+/// Since round eight the definition runs' transients are coarser (3e-4 s at ±4°, 4e-4 s at
+/// ±20°, [`super::SMALL_SIGNAL_STEPS`], [`super::LARGE_SIGNAL_STEPS`]) and their ±20° window
+/// too; the scouts keep these absolute steps (×3: 6e-4 s at ±4°, ×5: 1e-3 s at ±20°), so
+/// that their bias and the share of pairs that close stay as measured.
+pub const SCOUT_BASE_STEPS: SineSteps = SineSteps {
+    window_s: 2e-4,
+    window_safety: 0.1,
+    transient_s: 2e-4,
+    transient_safety: 0.15,
+};
 
 /// Most scouts of one search (–): past them the search goes on unscouted from its first
 /// guess. On the tuning cut a search takes 2–8 scouts (3.5–4 on average); one of
@@ -55,6 +72,7 @@ pub const MAX_SCOUTS: usize = 10;
 /// pairs miss a third of the time.
 pub const SMALL_SIGNAL_SCOUTS: Scouts = Scouts {
     transient_s: 0.2,
+    base: SCOUT_BASE_STEPS,
     coarsen: 3.0,
     safety: 3.0,
     bracket: 1.03,
@@ -69,6 +87,7 @@ pub const SMALL_SIGNAL_SCOUTS: Scouts = Scouts {
 /// 2e-4 s steps −34.0 %, 8 895 → 5 874 on every 5th of the cut).
 pub const LARGE_SIGNAL_SCOUTS: Scouts = Scouts {
     transient_s: 0.2,
+    base: SCOUT_BASE_STEPS,
     coarsen: 5.0,
     safety: 3.0,
     bracket: 1.06,
@@ -403,7 +422,7 @@ pub fn search_many_traced(
                     transient_s: s.map_or(TRANSIENT_S, |s| s.transient_s),
                     start: None,
                     steps: match s {
-                        Some(s) => j.steps.map(|st| s.steps(st)),
+                        Some(s) => Some(s.steps()),
                         None => j.steps,
                     },
                 }
