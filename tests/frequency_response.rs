@@ -568,9 +568,10 @@ fn warm_start_continues_the_orbit_but_the_large_signal_point_is_not_periodic() {
 /// (1.2e-5 s since issue 16's round seven; the dt/20 search is within 0.004 % of it on the
 /// study's designs). On the cases where the step study (`search_transient_study
 /// step_study`, 9 designs × 3 modes) measured the largest changes in earlier rounds — the
-/// 8 mm pistons active-active at ±4° (0.248 % then; round seven's 2e-4 s steps: 0.038 %),
-/// gear 3 with lead 1.5 mm active-active at ±20° (0.225 %; now 0.022 %) — and the prototype
-/// active-damped (0.112 % / 0.131 %; now 0.086 % / 0.062 %). The
+/// 8 mm pistons active-active at ±4° (0.248 % then; round seven's 2e-4 s steps: 0.038 %;
+/// round eight's 3e-4 s ±4° transient: 0.055 %), gear 3 with lead 1.5 mm active-active at
+/// ±20° (0.225 %; 0.022 %; round eight's 3e-4 / 4e-4 s ±20° steps: 0.068 %) — and the
+/// prototype active-damped (0.112 % / 0.131 %; 0.086 % / 0.062 %; 0.111 % / 0.048 %). The
 /// reference runs without the tracking run as its first point (all its runs at the fine
 /// step); the explorer's search has it (at the tracking run's step), as here.
 #[test]

@@ -614,6 +614,14 @@ fn quick_small_signal_step_study() {
         ),
     };
     let jobs = in_spread_modes(&designs);
+    // `AMP=20`: the ±20° searches instead (from the guess min(0.95 × linear,
+    // 1.3 × saturation), without the tracking point: the steps' effect alone).
+    let large = env_or("AMP", SMALL_SIGNAL_AMPLITUDE_DEG) > 10.0;
+    let amplitude = if large {
+        20.0
+    } else {
+        SMALL_SIGNAL_AMPLITUDE_DEG
+    };
     // The ±4° search job as `bandwidths_many` builds it (guess: the smaller of 0.95 × the
     // linear bandwidth and 1.15 × the ±4° saturation frequency).
     let mut base: Vec<SearchJob<'_>> = Vec::new();
@@ -625,10 +633,15 @@ fn quick_small_signal_step_study() {
             continue;
         };
         let linear = response::linear_bandwidth(&lin).bandwidth_hz;
-        let sat = response::saturation_hz(spec, sizing, mode, SMALL_SIGNAL_AMPLITUDE_DEG).unwrap();
+        let sat = response::saturation_hz(spec, sizing, mode, amplitude).unwrap();
         let lin_guess = response::LINEAR_GUESS * linear;
+        let per_sat = if large {
+            response::LARGE_GUESS
+        } else {
+            response::SMALL_GUESS
+        };
         let guess = if sat > 0.0 {
-            lin_guess.min(response::SMALL_GUESS * sat)
+            lin_guess.min(per_sat * sat)
         } else {
             lin_guess
         };
@@ -637,15 +650,19 @@ fn quick_small_signal_step_study() {
             sizing,
             mode,
             gains,
-            amplitude_deg: SMALL_SIGNAL_AMPLITUDE_DEG,
+            amplitude_deg: amplitude,
             guess_hz: guess,
             step: response::GUESS_STEP,
             known: None,
-            slope: None,
-            steps: response::search_steps(SMALL_SIGNAL_AMPLITUDE_DEG),
+            slope: large.then_some(response::LARGE_SIGNAL_SLOPE),
+            steps: response::search_steps(amplitude),
         });
     }
-    eprintln!("{} ±4° searches ({} designs)", base.len(), designs.len());
+    eprintln!(
+        "{} ±{amplitude}° searches ({} designs)",
+        base.len(),
+        designs.len()
+    );
     let at = |steps: Option<SineSteps>| -> Vec<Option<response::SearchResult>> {
         let j: Vec<SearchJob<'_>> = base.iter().map(|j| SearchJob { steps, ..*j }).collect();
         response::search_many(&j)
@@ -663,14 +680,14 @@ fn quick_small_signal_step_study() {
     let t0 = std::time::Instant::now();
     let reference = at(Some(tenth));
     eprintln!("reference at 1e-5 s: {:.1} s", t0.elapsed().as_secs_f64());
-    let mut candidates = vec![response::SMALL_SIGNAL_STEPS];
+    let mut candidates = vec![response::search_steps(amplitude).unwrap()];
     for w in env_list("WIN", &[6.67e-5, 1e-4, 1.33e-4]) {
         for t in env_list("TR", &[1e-4, 1.5e-4, 2e-4]) {
             candidates.push(SineSteps {
                 window_s: w,
-                window_safety: 0.1,
+                window_safety: env_or("SAFETY_W", 0.1),
                 transient_s: t,
-                transient_safety: 0.15,
+                transient_safety: env_or("SAFETY_T", 0.15),
             });
         }
     }

@@ -61,9 +61,9 @@ pub const SCOUT_BASE_STEPS: SineSteps = SineSteps {
 pub const MAX_SCOUTS: usize = 10;
 
 /// The scouts of the small-signal (±4°) searches (issue 16; docs/MODEL.md, "How the search
-/// steps"): the definition's 0.2 s transient, steps 3× the ±4° runs' (window and transient
-/// 6e-4 s; tuned as 5× the 1.33e-4 / 1e-4 s steps before, re-checked on the 2e-4 s ones)
-/// bounded by 3× their stability fractions (window ≤ 0.3 ×, transient
+/// steps"): the definition's 0.2 s transient, steps 3× [`SCOUT_BASE_STEPS`] (window and
+/// transient 6e-4 s; tuned as 5× the 1.33e-4 / 1e-4 s steps before, re-checked on the 2e-4 s
+/// ones) bounded by 3× its stability fractions (window ≤ 0.3 ×, transient
 /// ≤ 0.45 × the limit), scouting to a 3 % bracket: a scout costs ≈ a fifth of a definition
 /// run, and the pair straddling its crossing closes the bracket in 91 % of the tuning cut's
 /// searches (90 % on the 2e-4 s steps). There −40.5 % plant steps per ±4° search
@@ -80,9 +80,9 @@ pub const SMALL_SIGNAL_SCOUTS: Scouts = Scouts {
 
 /// The scouts of the large-signal (±20°) searches (issue 16; docs/MODEL.md, "How the search
 /// steps"): the definition's 0.2 s transient (a 0.1 or 0.15 s one misses the settling
-/// ±20° runs' crossing: its pair closes ≤ 15 % of the searches), steps 5× the ±20° runs'
-/// (window and transient 1e-3 s; tuned as 8× the 2e-4 / 1e-4 s steps before, re-checked on
-/// the 2e-4 / 2e-4 s ones) bounded by 3× their stability fractions, scouting to a 6 %
+/// ±20° runs' crossing: its pair closes ≤ 15 % of the searches), steps 5×
+/// [`SCOUT_BASE_STEPS`] (window and transient 1e-3 s; tuned as 8× the 2e-4 / 1e-4 s steps
+/// before, re-checked on the 2e-4 / 2e-4 s ones) bounded by 3× its stability fractions, scouting to a 6 %
 /// bracket. On the tuning cut −40.7 % plant steps per ±20° search (13 465 → 7 985; on the
 /// 2e-4 s steps −34.0 %, 8 895 → 5 874 on every 5th of the cut).
 pub const LARGE_SIGNAL_SCOUTS: Scouts = Scouts {

@@ -63,38 +63,37 @@ pub struct SineSteps {
 }
 
 /// The steps of the large-signal (±20°) searches' sine runs (issue 16; docs/MODEL.md, "Step
-/// of the search runs"): the window and, since round seven, the transient at 2e-4 s,
-/// bounded by the stability limit as the tracking run's steps are (window ≤ 0.1 ×,
-/// transient ≤ 0.15 × the limit `stability::step_limit`). A search reads only each run's
-/// amplitude ratio and lag, whole-period projections, which converge at a coarser step than
-/// the stick–slip peaks that set the tracking run's step. The transient was 1e-4 s until the
-/// leapfrog's start (round seven, `plant::step::advance_kicked`): at 1.5e-4 s one spread
-/// design (lead 2 mm, gear 2, 5 mm pistons, active-damped, still settling after 0.2 s) moved
-/// by 0.88 %. With it, against the same searches at a tenth of the default step: every ±20°
-/// bandwidth of the convergence study's designs within 0.062 %, of the bench's spread (every
-/// 2nd of 80 designs × 2 modes) within 0.095 %, for 31 % fewer plant steps per ±20° search
-/// on the spread than the 1e-4 s transient.
+/// of the search runs"): since round eight window 3e-4 s, transient 4e-4 s (2e-4 / 2e-4 s in
+/// round seven, the transient 1e-4 s before the leapfrog's start), bounded by the stability
+/// limit as the tracking run's steps are (window ≤ 0.1 ×, transient ≤ 0.15 × the limit
+/// `stability::step_limit`; a bound transient on the ladder of [`on_ladder`]). A search reads
+/// only each run's amplitude ratio and lag, whole-period projections, which converge at a
+/// coarser step than the stick–slip peaks that set the tracking run's step. Against the same
+/// searches at 1e-5 s throughout, on every 37th feasible design of `examples/quick.toml`
+/// (2 356 unscouted searches, every lead): median 0.025 %, p99 0.090 %, max 0.149 %
+/// (round seven's steps: 0.015 / 0.060 / 0.081 %), 6 203 plant steps per search against
+/// 9 009; on the convergence study's designs within 0.248 %, on the bench's spread within
+/// 0.403 % (both the 1 % bracket's spread, as with round seven's steps).
 pub const LARGE_SIGNAL_STEPS: SineSteps = SineSteps {
-    window_s: 2e-4,
+    window_s: 3e-4,
     window_safety: 0.1,
-    transient_s: 2e-4,
+    transient_s: 4e-4,
     transient_safety: 0.15,
 };
 
-/// The steps of the small-signal (±4°) searches' sine runs (issue 16, round seven): the
-/// window and the transient at 2e-4 s (1.33e-4 s and 1e-4 s in round five), bounded by the
-/// stability limit as [`LARGE_SIGNAL_STEPS`] is. At ±4° the transient set the error before
-/// the leapfrog's start (round seven, `plant::step::advance_kicked`): a 1.5e-4 s transient
-/// moved one of `examples/quick.toml`'s lead-2…3 mm active-active designs (13–14 Hz) by
-/// 0.56–0.60 % against the search at 1e-5 s throughout. With it, on the 2 630 quick.toml
-/// searches with a lead ≥ 2 mm (both modes): max 0.406 %, p99 0.108 % (the round-five steps
-/// 0.394 % / 0.062 %; 2.5e-4 s moves one design by 0.548 %); on the convergence study's
-/// designs 0.106 %, on the bench's spread 0.184 %. 46 % fewer plant steps per ±4° search on
-/// quick.toml than the round-five steps (docs/MODEL.md, "Step of the search runs").
+/// The steps of the small-signal (±4°) searches' sine runs (issue 16): since round eight
+/// window 2e-4 s, transient 3e-4 s (round seven: both 2e-4 s; round five 1.33e-4 / 1e-4 s),
+/// bounded by the stability limit as [`LARGE_SIGNAL_STEPS`] is. On the 2 630 unscouted ±4°
+/// searches of `examples/quick.toml`'s lead-2…3 mm designs (both modes; the ones a coarser
+/// transient moved most before the leapfrog's start) against the search at 1e-5 s: median
+/// 0.049 %, p99 0.132 %, max 0.373 %, none over 0.5 % (round seven's steps 0.038 / 0.108 /
+/// 0.406 %; a 4e-4 s transient puts one design at 0.524 %), 5 805 plant steps per search
+/// against 7 285; on the convergence study's designs 0.129 %, on the bench's spread 0.244 %
+/// (docs/MODEL.md, "Step of the search runs").
 pub const SMALL_SIGNAL_STEPS: SineSteps = SineSteps {
     window_s: 2e-4,
     window_safety: 0.1,
-    transient_s: 2e-4,
+    transient_s: 3e-4,
     transient_safety: 0.15,
 };
 
@@ -130,6 +129,30 @@ impl SineSteps {
             transient_safety: self.transient_safety * safety,
         }
     }
+}
+
+/// The transient's steps of a run at `steps` on a ladder (issue 16, round eight): where the
+/// stability limit `limit` binds the transient step (transient_safety × limit below
+/// transient_s), its count of steps over the transient `transient` (s) is rounded up to the
+/// next rung of the ladder n₀, n₁ = n₀ + ⌈n₀/5⌉, … (n₀ the count at transient_s; rungs ≈ 20 %
+/// apart), so that the runs of designs with nearby limits share one schedule and advance in
+/// one group of lanes ([`crate::scenario::simulate_many`] groups runs by their transient's
+/// steps). The step only gets finer (never above the bound). Returns the largest transient
+/// step and its stability fraction to give [`Sim::with_steps`]: `steps`' own where the
+/// limit does not bind, else one that makes it take the rung's count of steps.
+fn on_ladder(steps: SineSteps, limit: f64, transient: f64) -> (f64, f64) {
+    let own = (steps.transient_s, steps.transient_safety);
+    let bound = steps.transient_s.min(steps.transient_safety * limit);
+    if !(bound > 0.0 && bound < steps.transient_s && transient > 0.0 && transient.is_finite()) {
+        return own;
+    }
+    let n = (transient / bound).ceil() as usize;
+    let mut rung = ((transient / steps.transient_s).ceil() as usize).max(1);
+    while rung < n {
+        rung += rung.div_ceil(5);
+    }
+    // `with_steps` takes ⌈transient / step⌉ steps: half a step of margin against rounding.
+    (transient / (rung as f64 - 0.5), f64::INFINITY)
 }
 
 /// One sine run of a bandwidth search: [`sine_run`] of `amplitude_deg` at `frequency_hz`
@@ -183,13 +206,16 @@ impl SineJob<'_> {
 
     fn with_own_steps<'r>(&self, sim: Sim<'r>) -> Sim<'r> {
         match self.steps {
-            Some(st) => sim.with_steps(
-                self.spec,
-                st.window_s,
-                st.window_safety,
-                st.transient_s,
-                st.transient_safety,
-            ),
+            Some(st) => {
+                let (transient_s, transient_safety) = on_ladder(st, sim.limit, sim.transient().1);
+                sim.with_steps(
+                    self.spec,
+                    st.window_s,
+                    st.window_safety,
+                    transient_s,
+                    transient_safety,
+                )
+            }
             None => sim,
         }
     }
@@ -349,6 +375,44 @@ pub fn saturation_hz(
 mod tests {
     use super::*;
     use crate::scenario::run::TRANSIENT_S;
+
+    /// The transient's ladder (issue 16, round eight): where the stability limit does not bind,
+    /// the steps are the search's own; where it binds, the run takes a rung's count of steps
+    /// (n₀ = ⌈0.2 s / 3e-4 s⌉ = 667, then +⌈n/5⌉ each), never a step above the bound
+    /// transient_safety × limit, at most one rung finer than the bound needs, and the limits
+    /// 0.5–2 ms (a factor 4: 300 distinct counts without the ladder) share at most 9 counts.
+    /// Exact: counts are integers, the bound is compared as `with_steps` computes it.
+    #[test]
+    fn a_bound_transient_takes_a_rung_of_the_ladder() {
+        let st = SMALL_SIGNAL_STEPS;
+        assert_eq!(
+            on_ladder(st, 1.0, TRANSIENT_S),
+            (st.transient_s, st.transient_safety)
+        );
+        assert_eq!(
+            on_ladder(st, 2.5e-3, TRANSIENT_S),
+            (st.transient_s, st.transient_safety)
+        );
+        let mut rungs = vec![(TRANSIENT_S / st.transient_s).ceil() as usize];
+        while rungs.len() < 40 {
+            let n = *rungs.last().unwrap();
+            rungs.push(n + n.div_ceil(5));
+        }
+        let mut counts = std::collections::BTreeSet::new();
+        for k in 0..300 {
+            let limit = 5e-4 * 4f64.powf(f64::from(k) / 300.0);
+            let (step, safety) = on_ladder(st, limit, TRANSIENT_S);
+            // What `Sim::with_steps` does with them.
+            let dt_tr = step.min(safety * limit);
+            let n = (TRANSIENT_S / dt_tr).ceil() as usize;
+            let i = rungs.iter().position(|&r| r == n).expect("a rung");
+            let bound = st.transient_safety * limit;
+            assert!(TRANSIENT_S / n as f64 <= bound, "{limit}: {n}");
+            assert!(TRANSIENT_S / rungs[i - 1] as f64 > bound, "{limit}: {n}");
+            counts.insert(n);
+        }
+        assert!(counts.len() <= 9, "{counts:?}");
+    }
 
     /// The probe a search's first run builds, reused by its runs at other frequencies, gives
     /// the bits of each run building its own (issue 16); a probe that does not match a run
