@@ -35,13 +35,35 @@ pub fn header_line(schema: &Schema) -> Vec<u8> {
 fn num(out: &mut Vec<u8>, v: Option<f64>) {
     out.push(b',');
     if let Some(v) = v.filter(|v| v.is_finite()) {
-        let _ = write!(out, "{:?}", v + 0.0);
+        debug_form(out, v + 0.0);
+    }
+}
+
+/// Append `v` (finite) exactly as `{:?}` writes it, ≈ 3× faster where it can: writing the
+/// ≈ 100 numbers of a simulated design's row was ≈ 10 % of a bandwidth-off grid.
+///
+/// Both `{:?}` and ryu write the shortest digits that read back as `v`, the closest to `v`
+/// of them, and for 1e-4 ≤ |v| < 1e16 both as plain decimals (`0.00012`, `3.5`,
+/// `1234567890123456.0`; outside it `{:?}` switches to exponents, `1e-5`, which ryu spells
+/// differently). They part only where two such candidates are equally close (83476241954778.125:
+/// `{:?}` writes `…78.13`, ryu `…78.12`). That needs `v`'s
+/// exact decimal expansion to be one digit longer than the shortest, so at most 18
+/// significant digits; `v` = N/2^k with N odd has exactly k fractional decimal digits, at least
+/// k − 3 of them significant when |v| ≥ 1e-4, so it needs k ≤ 21. Values with at most 22
+/// fractional bits (v·2²² an integer: grid values such as 2.25, counts, 0) therefore go through
+/// `{:?}` itself, every other one through ryu (unit test `debug_form_is_debug`).
+fn debug_form(out: &mut Vec<u8>, v: f64) {
+    let a = v.abs();
+    if (1e-4..1e16).contains(&a) && (a * 4_194_304.0).fract() != 0.0 {
+        out.extend_from_slice(ryu::Buffer::new().format_finite(v).as_bytes());
+    } else {
+        let _ = write!(out, "{v:?}");
     }
 }
 
 /// Append one row (newline-terminated) to `out`.
 pub fn write_row(schema: &Schema, row: &Row, out: &mut Vec<u8>) {
-    let _ = write!(out, "{}", row.index);
+    out.extend_from_slice(itoa::Buffer::new().format(row.index).as_bytes());
     for i in 0..schema.variables().len() {
         num(out, row.values.get(i).copied());
     }
@@ -178,7 +200,58 @@ fn column(spec: Spec, rows: &[Row]) -> Column {
 mod tests {
     use super::*;
     use crate::grid::Grid;
+    use rand_chacha::ChaCha8Rng;
+    use rand_chacha::rand_core::{RngCore, SeedableRng};
     use std::path::Path;
+
+    /// `debug_form` writes byte for byte what `{:?}` writes (the CSV's documented form) on
+    /// random bit patterns (every exponent), random values in every decade from 1e-8 to 1e18,
+    /// short binary fractions N/2^k (k ≤ 40: the ties, and the fractional-bit rule's edge),
+    /// the edges of the range handed to ryu and the tie found when it was written.
+    #[test]
+    fn debug_form_is_debug() {
+        let mut rng = ChaCha8Rng::seed_from_u64(16);
+        let mut values = vec![
+            0.0,
+            1e-4,
+            1e16,
+            f64::MIN_POSITIVE,
+            f64::MAX,
+            f64::MIN,
+            5e-324,
+            1.0,
+            0.1,
+            1.0 / 3.0,
+            1234567890123456.0,
+            9_007_199_254_740_993.0,
+            f64::from_bits(0x42d2_faf4_efed_f688), // 83476241954778.125 exactly: a tie
+        ];
+        for e in [1e-4_f64, 1e16] {
+            values.extend([e.next_down(), e.next_up(), -e.next_down(), -e]);
+        }
+        for _ in 0..100_000 {
+            let v = f64::from_bits(rng.next_u64());
+            values.push(v);
+            let decade = (rng.next_u64() % 27) as i32 - 8;
+            let m = 1.0 + (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64 * 9.0;
+            values.push(m * 10f64.powi(decade));
+            // Short binary fractions N/2^k, where the ties live (k ≤ 22 takes `{:?}`).
+            let k = (rng.next_u64() % 41) as i32;
+            let n = (rng.next_u64() >> (11 + rng.next_u64() % 40)) as f64;
+            values.push(n * 2f64.powi(-k));
+        }
+        let mut out = Vec::new();
+        for v in values.into_iter().filter(|v| v.is_finite()) {
+            out.clear();
+            debug_form(&mut out, v);
+            assert_eq!(
+                String::from_utf8_lossy(&out),
+                format!("{v:?}"),
+                "{:#x}",
+                v.to_bits()
+            );
+        }
+    }
 
     #[test]
     fn columns_match_the_csv_cell_for_cell() {
