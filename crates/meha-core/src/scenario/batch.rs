@@ -57,7 +57,7 @@ pub fn tracking_many_with(
 /// of 1e-4 s for a bandwidth search's run) are grouped, sorted by length and
 /// advanced four or eight at a time; a lane whose run is shorter is read out at its last
 /// step and idles until the longest of its group ends. A remainder of two or three goes
-/// through one group of four with copies in the empty lanes ([`MIN_PADDED`]); other runs
+/// through one group of four with copies in the empty lanes (`MIN_PADDED`); other runs
 /// (steps, series, rest starts, faults) and a single remaining run run one by one.
 pub fn simulate_many(jobs: &[(&Spec, &Sizing, &Run)]) -> Vec<Result<Metrics, SimError>> {
     simulate_many_with(jobs, LaneKernel::Auto)

@@ -66,7 +66,7 @@ pub struct SineSteps {
 /// of the search runs"): since round eight window 3e-4 s, transient 4e-4 s (2e-4 / 2e-4 s in
 /// round seven, the transient 1e-4 s before the leapfrog's start), bounded by the stability
 /// limit as the tracking run's steps are (window ≤ 0.1 ×, transient ≤ 0.15 × the limit
-/// `stability::step_limit`; a bound transient on the ladder of [`on_ladder`]). A search reads
+/// `stability::step_limit`; a bound transient on the ladder of `on_ladder`). A search reads
 /// only each run's amplitude ratio and lag, whole-period projections, which converge at a
 /// coarser step than the stick–slip peaks that set the tracking run's step. Against the same
 /// searches at 1e-5 s throughout, on every 37th feasible design of `examples/quick.toml`
