@@ -76,9 +76,10 @@ pub fn karnopp<R: Real>(
     }
 }
 
-/// [`karnopp`] with the sliding friction magnitude at `v` given, `sliding` =
-/// `f.magnitude_where(v, !stuck)` (eq. 3-51; the step computes it once for the motor, for
-/// its mid-step speed prediction too). Bitwise the same as [`karnopp`].
+/// [`karnopp`] with the sliding friction magnitude given (eq. 3-51): with
+/// `sliding_magnitude` = `f.magnitude_where(v, !stuck)` bitwise the same as [`karnopp`]; the
+/// motor's step passes it at its predicted speed instead (`plant::step::advance_kicked`,
+/// docs/MODEL.md "Integrator and step size", issue 16 round eight).
 #[inline(always)]
 pub fn karnopp_at<R: Real>(
     f: &Stribeck<R>,

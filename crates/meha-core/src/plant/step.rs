@@ -2,7 +2,8 @@
 //!
 //! Scheme (docs/MODEL.md): controller sample at the motor speed predicted at mid-step → exact
 //! electrical update (zero-order-hold voltage) → semi-implicit (symplectic) Euler of the two
-//! mechanical DOFs with Karnopp friction, forces from the pressures at the start of the step
+//! mechanical DOFs with Karnopp friction (the motor's kinetic friction at the predicted speed,
+//! a breakaway's at the kick's mean speed), forces from the pressures at the start of the step
 //! → pressures from the flows of the *new* velocities → check valves and accumulator. No
 //! allocation, no `dyn`.
 //!
@@ -206,6 +207,15 @@ pub fn advance_kicked<R: Real>(
         zero,
         predicted,
     );
+    // The kinetic friction the kick applies (eq. 3-51) at that predicted speed, not at the
+    // stored one (issue 16, round eight, docs/MODEL.md "Integrator and step size"): the
+    // leapfrog's stored velocity is the last step's mid-step value, half a step before the
+    // instant the pressures and the current are at, and ω + dt/2 × ω̇₀ is the speed there
+    // (the same prediction; the step's other forces, the pressures', act at that instant).
+    // At the stored speed the Stribeck drop after a breakaway came half a step late (fixed
+    // 1.5e-4 s against 5e-6 s, the stick–slip peak of the input pressures of lead 2 mm /
+    // gear 1, single: +0.63 % → +0.52 %, and < 0.3 % with the breakaway below).
+    let fr_kick = fr_motor.magnitude_where(omega_mid, !s.motor_stuck);
 
     // Controller (Fig. 3-10) and electrics (eqs. 3-5..3-7) at the predicted speed.
     let (w_cmd, v_dem, v_sat) = s
@@ -223,12 +233,32 @@ pub fn advance_kicked<R: Real>(
     let drive_m = t_motor - p.screw * f_nut; // eqs. 3-46, 3-48
     let (omega1, m_stuck, t_fr_in) = karnopp_at(
         &fr_motor,
-        fr_sliding,
+        fr_kick,
         s.omega,
         s.motor_stuck,
         drive_m,
         kick * p.inv_inertia_motor,
     );
+    // Breakaway (issue 16, round eight): a kick from rest applies the Stribeck friction
+    // (eq. 3-51) at its mean speed ω₁/2 (ω₁ predicted with F_s, Karnopp's value at rest),
+    // instead of F_s for the whole kick, which held the motor back as if the breakaway came
+    // later (the crest start's breakaway sets the check valves' pump-up of the transient:
+    // the minimum pressure of lever 35 / piston 5, active-damped, +0.56 % → +0.39 % off the
+    // run at 5e-6 s with a 1.5e-4 s transient). Capped at F_s, so a kick from rest never
+    // reverses. Only where a lane breaks away.
+    let broke = s.motor_stuck & !m_stuck;
+    let (omega1, t_fr_in) = if R::any(broke) {
+        let fr = -fr_motor
+            .magnitude(half * omega1)
+            .min(fr_motor.fs)
+            .copysign(drive_m);
+        (
+            R::select(broke, kick * p.inv_inertia_motor * (drive_m + fr), omega1),
+            R::select(broke, fr, t_fr_in),
+        )
+    } else {
+        (omega1, t_fr_in)
+    };
 
     // Lever DOF (eqs. 3-57, 3-58 with the exact moment arm a = dx/dδ).
     let (arm, arm_d) = (s.arm, s.arm_d); // lever at δ, evaluated at the end of the last step

@@ -22,15 +22,18 @@ pub const TRANSIENT_S: f64 = 0.2;
 /// bring the plant onto its periodic orbit (check-valve pump-up, integrators); its states are
 /// handed to the window's step (the velocity update of the first window step spans the mean
 /// of the two steps, `plant::step::advance_kicked`). The check valves' pump-up in the
-/// transient sets the mean pressure of the window; before round seven it grew with the
-/// transient's step (the run started half a step off, see `advance_kicked`), so the transient
-/// had to be finer than the window (0.8 × 1e-4 s in round four). Since round seven it is the
-/// window's step: with 1.2e-4 s the minimum pressure of the lever-35/piston-5 design
-/// (active-damped) is 0.44 % off the run at 5e-6 s (0.34 % at a 0.8 × transient, for 417
-/// more steps), with 1 667 + 2 778 steps at 3 Hz instead of round four's 2 500 + 3 334. Was
-/// 1.5 × 6.67e-5 s = 1e-4 s in round three, 4 × 5e-5 s before. Convergence and transient
-/// studies: docs/MODEL.md.
-pub const TRANSIENT_DT_FACTOR: f64 = 1.0;
+/// transient sets the mean pressure of the window, so the transient's step sets the minimum
+/// pressure of the lever-35/piston-5 design (active-damped), the study's worst case. Since
+/// issue 16's round eight (the motor's friction at its predicted speed and a breakaway's at
+/// the kick's mean speed, `plant::step::advance_kicked`) 1.25 × 1.2e-4 s = 1.5e-4 s: that
+/// minimum pressure is 0.39 % off the run at 5e-6 s (0.36–0.43 % for any factor from 1 to
+/// 1.45; 0.54–0.68 % at 1.6, 1.85 and 2.2, scattered: not smooth in the transient's step),
+/// with 1 334 + 2 778 steps at 3 Hz instead of 1 667 + 2 778. Without round eight's friction
+/// a factor of 1.1–1.4 gave 0.53–0.61 %. Was 1 × dt in round seven, 0.8 × 1e-4 s in round
+/// four (the run then started half a step off, see `advance_kicked`), 1.5 × 6.67e-5 s =
+/// 1e-4 s in round three, 4 × 5e-5 s before. Convergence and transient studies:
+/// docs/MODEL.md.
+pub const TRANSIENT_DT_FACTOR: f64 = 1.25;
 /// Transient before the scored window of a rest-started sine (s): the start-up and the
 /// check-valve pump-up take about one period more.
 pub const TRANSIENT_REST_PERIODS: f64 = 2.0;
