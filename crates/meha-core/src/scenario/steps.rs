@@ -3,11 +3,14 @@
 //! the guard on a run's length (docs/MODEL.md "Integrator and step size").
 
 /// Largest default step (s): the convergence study of docs/MODEL.md. Issue 16, round seven
-/// (the leapfrog's start, `plant::step::advance_kicked`): every metric of the prototype and
-/// the extreme designs within 0.41 % of the dt → 0 limit (0.44 % of the run at 5e-6 s),
-/// 0.32 % on halving, with the transient at the same step ([`TRANSIENT_DT_FACTOR`]). Fixed
-/// steps are now smooth in dt: 1e-4 / 1.1e-4 / 1.2e-4 / 1.3e-4 s give 0.36 / 0.39 / 0.46 /
-/// 0.48 % against 5e-6 s (the input peak pressure of lead 2 mm / gear 1). 1e-4 s in round four
+/// (the leapfrog's start, `plant::step::advance_kicked`), kept in round eight (the motor's
+/// friction at its predicted speed): every metric of the prototype and the extreme designs
+/// within 0.37 % of the dt → 0 limit (0.39 % of the run at 5e-6 s), 0.31 % on halving, with
+/// the transient at 1.25 × this step ([`TRANSIENT_DT_FACTOR`]). Fixed steps of 1e-4 / 1.2e-4 /
+/// 1.3e-4 / 1.5e-4 s give 0.31 / 0.41 / 0.48 / 0.51 % against 5e-6 s; above 1.3e-4 s the
+/// peak current at the voltage limit (a corner sampled at the step ends) makes the studies
+/// fail at some steps and pass at others (1.35e-4 s: 0.51 % on halving; 1.4e-4 s: 0.72 % of
+/// the transient against the fixed step). 1e-4 s in round four
 /// (transient 8e-5 s), 6.67e-5 s in round three, 5e-5 s in round one, 4e-5 s before issue 16.
 pub const DT_MAX: f64 = 1.2e-4;
 /// Default step as a fraction of the stability limit 2/|λ|max (–): |λ| dt ≤ 0.2.
