@@ -200,7 +200,7 @@ pub fn advance_kicked<R: Real>(
     // F_c, eq. 3-51's magnitude outside its Stribeck band (bitwise: `magnitude_where` returns
     // F_c there), an O(dt (F_s − F_c)/J) change of the predicted speed inside it: the
     // Stribeck curve is evaluated once per step, at the predicted speed below (issue 16,
-    // round eight: with it evaluated at the stored speed here too, 3.7 % more instructions
+    // round eight: with it evaluated at the stored speed here too, 1.3 % more instructions
     // per 4-lane step, the studies within 0.04 % of these, docs/MODEL.md "Integrator and
     // step size").
     let accel =
