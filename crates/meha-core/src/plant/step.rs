@@ -190,21 +190,16 @@ pub fn advance_kicked<R: Real>(
         &p.friction_motor,
         (s.p_a + drop_c).abs() + (s.p_b - drop_c).abs(),
     );
+    let fr_sliding = fr_motor.magnitude_where(s.omega, !s.motor_stuck); // eq. 3-51
 
     // The motor speed predicted at mid-step, what the held voltage acts on (issue 16,
     // docs/MODEL.md "Integrator and step size"): ω + dt/2 × the acceleration at the start of
     // the step (eqs. 3-6, 3-46, 3-48, 3-51 with the current, pressures and kinetic friction
     // there; no extra plant evaluation), at rest while stuck and not past rest (friction
     // stops a reversal). The speed PI and the back-EMF sampled at the step's start instead
-    // act dt/2 late: 0.55–0.84 % on peak currents at 1e-4 s. The prediction's friction is
-    // F_c, eq. 3-51's magnitude outside its Stribeck band (bitwise: `magnitude_where` returns
-    // F_c there), an O(dt (F_s − F_c)/J) change of the predicted speed inside it: the
-    // Stribeck curve is evaluated once per step, at the predicted speed below (issue 16,
-    // round eight: with it evaluated at the stored speed here too, 1.3 % more instructions
-    // per 4-lane step, the studies within 0.04 % of these, docs/MODEL.md "Integrator and
-    // step size").
+    // act dt/2 late: 0.55–0.84 % on peak currents at 1e-4 s.
     let accel =
-        (p.electrics.torque_constant * s.current - p.screw * f_nut - fr_motor.fc.copysign(s.omega))
+        (p.electrics.torque_constant * s.current - p.screw * f_nut - fr_sliding.copysign(s.omega))
             * p.inv_inertia_motor;
     let predicted = s.omega + half * dt * accel;
     let omega_mid = R::select(
