@@ -898,9 +898,12 @@ fn coarse_transient_matches_the_fixed_step_run() {
 /// valve for the first 5 ms, and the fluid refed there (the accumulator's pressure drop by
 /// 10 ms) is what the peak detector keeps for the whole run. With a whole first update (the
 /// velocities half a step off) it was 5.0 % too large at 1e-4 s and 2.4 % at 5e-5 s; with the
-/// half update 0.68 % and 0.31 %, and 0.40 % and 0.17 % since round eight (the breakaway's
-/// kick at the Stribeck friction of its mean speed, `plant::step::advance_kicked`). Asserted: within 1.5 % at 1e-4 s against the run at 5e-6 s (a third of
-/// the old start's error), and smaller at 5e-5 s.
+/// half update 0.68 % and 0.31 %, and 0.40 % and 0.17 % since round eight (the motor's
+/// friction at its predicted speed, a breakaway's kick at the Stribeck friction of its mean
+/// speed, `plant::step::advance_kicked`). Asserted: within 1.5 % at 1e-4 s against the run at
+/// 5e-6 s (a third of the old start's error), and smaller at 5e-5 s; and within 0.6 % at
+/// 1e-4 s, between round eight's 0.40 % and round seven's 0.68 % (its friction at the stored
+/// speed and breakaways kicked at F_s), so that round eight's friction is held to.
 #[test]
 fn crest_start_refeed_is_not_half_a_step_off() {
     let kv = EXTREMES
@@ -929,5 +932,10 @@ fn crest_start_refeed_is_not_half_a_step_off() {
         100.0 * eb
     );
     assert!(ea < 0.015, "{:.3} %", 100.0 * ea);
+    assert!(
+        ea < 0.006,
+        "round seven's friction again? {:.3} %",
+        100.0 * ea
+    );
     assert!(eb < ea, "{eb} against {ea}");
 }
