@@ -569,9 +569,9 @@ fn warm_start_continues_the_orbit_but_the_large_signal_point_is_not_periodic() {
 /// study's designs). On the cases where the step study (`search_transient_study
 /// step_study`, 9 designs × 3 modes) measured the largest changes in earlier rounds — the
 /// 8 mm pistons active-active at ±4° (0.248 % then; round seven's 2e-4 s steps: 0.038 %;
-/// round eight's 3e-4 s ±4° transient: 0.055 %), gear 3 with lead 1.5 mm active-active at
-/// ±20° (0.225 %; 0.022 %; round eight's 3e-4 / 4e-4 s ±20° steps: 0.068 %) — and the
-/// prototype active-damped (0.112 % / 0.131 %; 0.086 % / 0.062 %; 0.111 % / 0.048 %). The
+/// round eight's 3e-4 s ±4° transient: 0.056 %), gear 3 with lead 1.5 mm active-active at
+/// ±20° (0.225 %; 0.022 %; round eight's 3e-4 / 4e-4 s ±20° steps: 0.063 %) — and the
+/// prototype active-damped (0.112 % / 0.131 %; 0.086 % / 0.062 %; 0.109 % / 0.037 %). The
 /// reference runs without the tracking run as its first point (all its runs at the fine
 /// step); the explorer's search has it (at the tracking run's step), as here.
 #[test]

@@ -70,10 +70,11 @@ pub struct SineSteps {
 /// only each run's amplitude ratio and lag, whole-period projections, which converge at a
 /// coarser step than the stick–slip peaks that set the tracking run's step. Against the same
 /// searches at 1e-5 s throughout, on every 37th feasible design of `examples/quick.toml`
-/// (2 356 unscouted searches, every lead): median 0.025 %, p99 0.090 %, max 0.149 %
-/// (round seven's steps: 0.015 / 0.060 / 0.081 %), 6 203 plant steps per search against
-/// 9 009; on the convergence study's designs within 0.248 %, on the bench's spread within
-/// 0.403 % (both the 1 % bracket's spread, as with round seven's steps).
+/// (2 356 unscouted searches, every lead; the plant of round eight): median 0.027 %, p99
+/// 0.082 %, max 0.105 % (round seven's steps: 0.015 / 0.058 / 0.081 %), 6 203 plant steps
+/// per search against 9 012; on the convergence study's designs within 0.452 %, on the
+/// bench's spread within 0.426 % (both the 1 % bracket's spread: round seven's steps 0.453 /
+/// 0.428 % there).
 pub const LARGE_SIGNAL_STEPS: SineSteps = SineSteps {
     window_s: 3e-4,
     window_safety: 0.1,
@@ -85,11 +86,12 @@ pub const LARGE_SIGNAL_STEPS: SineSteps = SineSteps {
 /// window 2e-4 s, transient 3e-4 s (round seven: both 2e-4 s; round five 1.33e-4 / 1e-4 s),
 /// bounded by the stability limit as [`LARGE_SIGNAL_STEPS`] is. On the 2 630 unscouted ±4°
 /// searches of `examples/quick.toml`'s lead-2…3 mm designs (both modes; the ones a coarser
-/// transient moved most before the leapfrog's start) against the search at 1e-5 s: median
-/// 0.049 %, p99 0.132 %, max 0.373 %, none over 0.5 % (round seven's steps 0.038 / 0.108 /
-/// 0.406 %; a 4e-4 s transient puts one design at 0.524 %), 5 805 plant steps per search
-/// against 7 285; on the convergence study's designs 0.129 %, on the bench's spread 0.244 %
-/// (docs/MODEL.md, "Step of the search runs").
+/// transient moved most before the leapfrog's start) against the search at 1e-5 s, with the
+/// plant of round eight: median 0.048 %, p99 0.139 %, max 0.560 % — one search over 0.5 %,
+/// a final bracket placed differently (4 runs against 5); round seven's steps 0.037 /
+/// 0.104 / 0.655 %, also one over — 5 801 plant steps per search against 7 275; on the
+/// convergence study's designs 0.110 %, on the bench's spread 0.163 % (docs/MODEL.md, "Step
+/// of the search runs").
 pub const SMALL_SIGNAL_STEPS: SineSteps = SineSteps {
     window_s: 2e-4,
     window_safety: 0.1,
