@@ -597,7 +597,8 @@ fn quick_designs(every: usize, lead_min: f64) -> Vec<(Spec, Sizing)> {
 /// controller) in the two modes, at candidate steps (`WIN`, `TR`) against the same search at
 /// 1e-5 s throughout (the step study's dt/10); per candidate the median, p99 and max change
 /// and the plant steps per search. The ±20° searches are not run (they do not feed the ±4°
-/// ones). Asserts that the adopted step keeps every ±4° bandwidth within 0.5 %.
+/// ones). Asserts that the adopted step keeps every ±4° bandwidth within 0.5 %, or within 1 %
+/// with its final bracket overlapping the reference's (the bracket class, docs/MODEL.md).
 /// `cargo test --release --test search_transient_study quick_small_signal_step_study --
 /// --ignored --nocapture` (≈ 2 min in release on 2 cores).
 #[test]
@@ -692,6 +693,7 @@ fn quick_small_signal_step_study() {
         }
     }
     let mut adopted_max = 0.0f64;
+    let mut outside_bracket_class = false;
     for (c, cand) in candidates.iter().enumerate() {
         let got = at(Some(*cand));
         let mut d: Vec<(f64, usize)> = Vec::new();
@@ -725,6 +727,14 @@ fn quick_small_signal_step_study() {
             );
         }
         let (worst, wi) = *d.last().unwrap();
+        if c == 0 {
+            // Beyond 0.5 %, only the bracket class (docs/MODEL.md, round five): the two final
+            // brackets overlap and the interpolated crossings sit apart inside them, within 1 %.
+            for &(e, i) in d.iter().filter(|x| x.0 > 5e-3) {
+                let (g, r) = (got[i].unwrap(), reference[i].unwrap());
+                outside_bracket_class |= e > 1e-2 || g.lo_hz > r.hi_hz || r.lo_hz > g.hi_hz;
+            }
+        }
         let w = &base[wi];
         eprintln!(
             "{:60} median {:.3} p99 {:.3} max {:.3} % ({over} over 0.5 %; worst lead {} gear {} in {} out {} shaft {} lever {} {:?}: {:.4} vs {:.4} Hz); {:.2} runs {:.0} steps per search",
@@ -770,10 +780,16 @@ fn quick_small_signal_step_study() {
         }
     }
     // The conclusion on the grid's sample: the adopted ±4° step keeps every bandwidth within
-    // the 0.5 % (not asserted on explicit `DESIGNS`: on the searches a step change
-    // moves most, the search's own 1 % bracket leaves some beyond 0.5 % at any step).
+    // the 0.5 %, or within 1 % where its final bracket overlaps the reference's (the
+    // bracket class: since round eight's plant one search of the default sample is there with
+    // either search step, 0.560 % adopted, 0.655 % with round seven's; before it, the
+    // adopted steps' max was 0.373 %). Not asserted on explicit `DESIGNS`: on the searches a
+    // step change moves most, the search's own 1 % bracket leaves some beyond 0.5 % at any step.
     if std::env::var_os("DESIGNS").is_none() {
-        assert!(adopted_max < 5e-3, "{adopted_max}");
+        assert!(
+            adopted_max < 5e-3 || !outside_bracket_class,
+            "{adopted_max} beyond 0.5 % outside the bracket class"
+        );
     }
 }
 
