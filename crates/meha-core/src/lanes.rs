@@ -64,6 +64,8 @@ pub trait Real:
     fn any(m: Self::Mask) -> bool;
     /// `exp(x)` (the standard library's, per lane) where `m`, else 0.
     fn exp_where(m: Self::Mask, x: Self) -> Self;
+    /// `ln(1 + x)` (the standard library's `ln_1p`, per lane) where `m`, else 0.
+    fn ln_1p_where(m: Self::Mask, x: Self) -> Self;
     /// 1 where `m`, else 0 (–).
     fn ones(m: Self::Mask) -> Self;
 
@@ -138,6 +140,10 @@ impl Real for f64 {
         if m { exp_out_of_line(x) } else { 0.0 }
     }
     #[inline]
+    fn ln_1p_where(m: bool, x: Self) -> Self {
+        if m { ln_1p_out_of_line(x) } else { 0.0 }
+    }
+    #[inline]
     fn ones(m: bool) -> Self {
         if m { 1.0 } else { 0.0 }
     }
@@ -150,6 +156,13 @@ impl Real for f64 {
 #[inline(never)]
 fn exp_out_of_line(x: f64) -> f64 {
     x.exp()
+}
+
+/// `x.ln_1p()` behind a call, for the same reason as [`exp_out_of_line`] (the peak
+/// detector's corner needs it only where a voltage clamp engages).
+#[inline(never)]
+fn ln_1p_out_of_line(x: f64) -> f64 {
+    x.ln_1p()
 }
 
 impl Real for F64x4 {
@@ -204,6 +217,21 @@ impl Real for F64x4 {
         let xs = x.to_array();
         F64x4::from(std::array::from_fn::<f64, 4, _>(|i| {
             if bits >> i & 1 == 1 { xs[i].exp() } else { 0.0 }
+        }))
+    }
+    #[inline]
+    fn ln_1p_where(m: F64x4, x: Self) -> Self {
+        let bits = m.to_bitmask();
+        if bits == 0 {
+            return F64x4::ZERO;
+        }
+        let xs = x.to_array();
+        F64x4::from(std::array::from_fn::<f64, 4, _>(|i| {
+            if bits >> i & 1 == 1 {
+                xs[i].ln_1p()
+            } else {
+                0.0
+            }
         }))
     }
     #[inline]
@@ -478,6 +506,22 @@ mod avx {
                 std::array::from_fn(|i| if bits >> i & 1 == 1 { xs[i].exp() } else { 0.0 });
             x.with(cast::<[f64; 4], __m256d>(e))
         }
+        #[inline]
+        fn ln_1p_where(m: AvxMask, x: Self) -> Self {
+            let bits = m.s.avx._mm256_movemask_pd(m.m);
+            if bits == 0 {
+                return x.lit(0.0);
+            }
+            let xs = cast::<__m256d, [f64; 4]>(x.v);
+            let e: [f64; 4] = std::array::from_fn(|i| {
+                if bits >> i & 1 == 1 {
+                    xs[i].ln_1p()
+                } else {
+                    0.0
+                }
+            });
+            x.with(cast::<[f64; 4], __m256d>(e))
+        }
         #[inline(always)]
         fn ones(m: AvxMask) -> Self {
             let one = Avx4 {
@@ -702,6 +746,21 @@ mod avx512 {
             let xs = cast::<__m512d, [f64; 8]>(x.v);
             let e: [f64; 8] =
                 std::array::from_fn(|i| if m.k >> i & 1 == 1 { xs[i].exp() } else { 0.0 });
+            x.with(cast::<[f64; 8], __m512d>(e))
+        }
+        #[inline]
+        fn ln_1p_where(m: Avx8Mask, x: Self) -> Self {
+            if m.k == 0 {
+                return x.lit(0.0);
+            }
+            let xs = cast::<__m512d, [f64; 8]>(x.v);
+            let e: [f64; 8] = std::array::from_fn(|i| {
+                if m.k >> i & 1 == 1 {
+                    xs[i].ln_1p()
+                } else {
+                    0.0
+                }
+            });
             x.with(cast::<[f64; 8], __m512d>(e))
         }
         #[inline(always)]

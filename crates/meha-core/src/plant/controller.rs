@@ -52,6 +52,29 @@ impl Gains {
     }
 }
 
+impl<R: Real> Gains<R> {
+    /// The gains of the controller sampled once per step and held (issue 16, round nine,
+    /// docs/MODEL.md "Integrator and step size"), `half_dt` = dt/2 (s): each proportional gain
+    /// raised by its integral gain × dt/2, K_p + K_i dt/2, so that the output at t_n holds the
+    /// integrals by the trapezoid rule, ∫₀^{t_n} e dt = Σ_{k<n} e_k dt + (e_n − e₀) dt/2,
+    /// instead of the integrators' left sums, which lag the continuous PI of Fig. 3-10 by
+    /// dt/2 (the constant e₀ dt/2 is left out: the loop's integrators absorb it). The
+    /// integrators themselves ([`ControllerState::integrate`]) keep their left sums. The
+    /// lag was first order on every active-active peak current (the prototype +0.26 % at
+    /// 1e-4 s, +0.51 % at 2e-4 s against the run at 5e-6 s; −0.01 / −0.07 % with it): the
+    /// Tustin form of a sampled PI.
+    #[inline(always)]
+    #[must_use]
+    pub fn sampled(&self, half_dt: R) -> Self {
+        Self {
+            kp_position: self.kp_position + self.ki_position * half_dt,
+            ki_position: self.ki_position,
+            kp_speed: self.kp_speed + self.ki_speed * half_dt,
+            ki_speed: self.ki_speed,
+        }
+    }
+}
+
 /// Controller state.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ControllerState<R = f64> {

@@ -40,6 +40,9 @@ pub struct ElectricStep<R: Real = f64> {
     pub mean_square: R,
     /// Voltage actually applied (V), after the current limit.
     pub voltage: R,
+    /// The current the held voltage drives the motor towards, (V − K_m ω)/R_a (A): the
+    /// quasi-static current of the step, which the exact update approaches with L_a/R_a.
+    pub steady: R,
     /// The current limit was active.
     pub current_limited: R::Mask,
 }
@@ -96,6 +99,7 @@ impl<R: Real> Electrics<R> {
             mean_current: mean,
             mean_square,
             voltage: v,
+            steady: i_ss,
             current_limited: limited,
         }
     }

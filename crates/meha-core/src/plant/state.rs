@@ -56,6 +56,15 @@ pub struct StepOut<R: Real = f64> {
     pub mean_current: R,
     /// Voltage or current at its limit during this step.
     pub saturated: R::Mask,
+    /// The controller's voltage demand clamped at the supply this step (not the current
+    /// limit): where the clamp engages, the current's peak is a corner between two samples
+    /// (`scenario::accumulate`).
+    pub voltage_clamped: R::Mask,
+    /// The step's quasi-static current (A, `ElectricStep::steady`) and the electrical time
+    /// constant L_a/R_a in steps (–): the peak detector's corner.
+    pub current_steady: R,
+    /// See `current_steady`.
+    pub lag_steps: R,
     /// Accumulator pressure (Pa).
     pub p_acc: R,
     /// Damped partner's chamber pressures (Pa), equal to the active ones otherwise.

@@ -218,9 +218,13 @@ pub fn advance_kicked<R: Real>(
     let fr_kick = fr_motor.magnitude_where(omega_mid, !s.motor_stuck);
 
     // Controller (Fig. 3-10) and electrics (eqs. 3-5..3-7) at the predicted speed.
-    let (w_cmd, v_dem, v_sat) = s
-        .ctrl
-        .output(&p.gains, &p.limits, theta_cmd, s.theta, omega_mid);
+    let (w_cmd, v_dem, v_sat) = s.ctrl.output(
+        &p.gains.sampled(half * dt),
+        &p.limits,
+        theta_cmd,
+        s.theta,
+        omega_mid,
+    );
     let el = p
         .electrics
         .step(s.current, v_dem, omega_mid, p.current_limit);
@@ -319,11 +323,19 @@ pub fn advance_kicked<R: Real>(
     let bad_stroke = nut_out | !x.abs().le(p.output_stroke);
     let (va, vb) = c.volumes(x, x_nut);
     let bad_volume = !(va.gt(zero) & vb.gt(zero));
+    // The output pistons' flow over the step (eq. 3-52, Q = A dx/dt = A a(δ) δ̇) with the arm
+    // at mid-step, a(δ) + a'(δ) Δδ/2 = a(δ_{n+½}) + O(Δδ²), so that it moves A (x(δ₁) − x(δ₀))
+    // to second order, the volume change the chambers' geometry (eqs. 3-55, 3-56) sees (issue
+    // 16, round nine, docs/MODEL.md "Integrator and step size"). With the arm at the step's
+    // start the pressures drifted by ½ A a' Δδ² B/V per step, O(dt) over a stroke: the
+    // minimum pressure of lever 35 / piston 5, active-damped, −0.38 % off the run at 5e-6 s
+    // at a fixed 2e-4 s (−0.23 % with the mid-step arm).
+    let arm_mid = arm + half * dt * rate1 * arm_d;
     let (mut pa, mut pb, fl) = c.advance(
         s.p_a,
         s.p_b,
         p.screw * omega1,
-        arm * rate1,
+        arm_mid * rate1,
         va,
         vb,
         p_acc,
@@ -355,6 +367,9 @@ pub fn advance_kicked<R: Real>(
             voltage: el.voltage,
             mean_current: el.mean_current,
             saturated,
+            voltage_clamped: v_sat,
+            current_steady: el.steady,
+            lag_steps: p.electrics.inductance * p.electrics.conductance / dt,
             p_acc,
             partner_p_high: hi,
             partner_p_low: lo,

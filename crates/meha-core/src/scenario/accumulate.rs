@@ -13,6 +13,19 @@ pub(super) struct Acc<R: Real = f64> {
     pub(super) max_e: R,
     pub(super) peak_i: R,
     pub(super) peak_v: R,
+    /// The peak detector's corner (`peak_current`): |I| of the last two steps (A), newest
+    /// first; |u| of the last three (A); whether the voltage clamp held in the last two (1
+    /// or 0); the largest current of the samples before those two and of located corners
+    /// (A); 1 where the last sample is beside a located corner (it never joins the maximum).
+    pub(super) i_last: [R; 2],
+    /// See `i_last`.
+    pub(super) u_last: [R; 3],
+    /// See `i_last`.
+    pub(super) clamped_last: [R; 2],
+    /// See `i_last`.
+    pub(super) committed: R,
+    /// See `i_last`.
+    pub(super) skip: R,
     /// Steps at the voltage or current limit (–, a whole number).
     pub(super) sat: R,
     pub(super) p_max: R,
@@ -38,6 +51,11 @@ impl<R: Real> Acc<R> {
             max_e: zero,
             peak_i: zero,
             peak_v: zero,
+            i_last: [zero; 2],
+            u_last: [zero; 3],
+            clamped_last: [zero; 2],
+            committed: zero,
+            skip: zero,
             sat: zero,
             p_max: like.lit(f64::NEG_INFINITY),
             p_min: like.lit(f64::INFINITY),
@@ -71,7 +89,7 @@ impl<R: Real> Acc<R> {
         self.n += 1;
         self.sum_e2 = self.sum_e2 + e * e;
         self.max_e = self.max_e.max(e.abs());
-        self.peak_i = self.peak_i.max(s.current.abs());
+        self.peak_current(s.current.abs(), out);
         self.peak_v = self.peak_v.max(out.voltage.abs());
         self.sat = self.sat + R::ones(out.saturated);
         self.p_max = self.p_max.max(
@@ -88,6 +106,60 @@ impl<R: Real> Acc<R> {
         self.yi = self.yi - y * s1;
         self.cr = self.cr + y_cmd * c1;
         self.ci = self.ci - y_cmd * s1;
+    }
+
+    /// The peak current (eqs. 3-5..3-7) with the voltage clamp's onset located between the
+    /// samples (issue 16, round nine, docs/MODEL.md "Integrator and step size"); `i0` = |I|
+    /// at the end of this step.
+    ///
+    /// Where the speed PI's demand reaches the supply, |I| peaks in a corner: it rises with
+    /// the demand until the held voltage clamps, then falls as (V_max − K_m|ω|)/R_a with
+    /// the speed. The step ends sample that corner with a phase quantised to dt, so the
+    /// largest sample was up to ≈ dt × the slopes below it and scattered in dt (piston 8 mm,
+    /// single, fixed steps against 5e-6 s: −0.29 % at 1.2e-4 s, +0.05 % at 1.5e-4 s,
+    /// −0.54 % at 1.44e-4 s). Here, at the step after the clamp engaged (step m clamped,
+    /// m − 1 not), the corner is the intersection of the line through the quasi-static
+    /// currents u = (V − K_m ω)/R_a of steps m − 2, m − 1 (rising) with the line through
+    /// those of m, m + 1 (falling), u* (exact for linear pieces, O(dt²) otherwise; u is what
+    /// each held voltage drives, so the lines do not depend on how far the current settled
+    /// within a step). The motor's current follows u with its lag τ = L_a/R_a, which rounds
+    /// the corner: a lag driven by a corner of slopes s₁ up and s₂ down peaks at
+    /// u* − s₂ τ ln(1 + s₁/s₂) (the lag's response to the two ramps), ≈ 0.3 % of the peak
+    /// for the prototype's motor. That value replaces the two samples beside the corner in
+    /// the running maximum; every other sample counts as before. Away from clamp onsets
+    /// (the smooth maxima of the active-active runs, a current limit) this is the largest
+    /// sample, bitwise as before.
+    #[allow(clippy::inline_always)]
+    #[inline(always)]
+    fn peak_current(&mut self, i0: R, out: &StepOut<R>) {
+        let zero = i0.lit(0.0);
+        let u0 = out.current_steady.abs();
+        let [u1, u2, u3] = self.u_last;
+        let [i1, i2] = self.i_last;
+        let at_corner = if self.n >= 5 {
+            let onset = self.clamped_last[0].gt(zero) & !self.clamped_last[1].gt(zero);
+            let s1 = u2 - u3;
+            let s2 = u0 - u1;
+            // The intersection's place within step m − 1 → m (0..1).
+            let x = (u1 - s2 - u2) / (s1 - s2);
+            let at = onset & s1.gt(zero) & s2.lt(zero) & x.ge(zero) & x.le(i0.lit(1.0));
+            if R::any(at) {
+                let ratio = R::select(at, s1 / -s2, zero);
+                let peak = u2 + s1 * x + s2 * out.lag_steps * R::ln_1p_where(at, ratio);
+                self.committed = R::select(at, self.committed.max(peak), self.committed);
+            }
+            at
+        } else {
+            i0.lit_mask(false)
+        };
+        // The sample two steps back joins the maximum unless it is beside a corner.
+        let beside = self.skip.gt(zero) | at_corner;
+        self.committed = R::select(beside, self.committed, self.committed.max(i2));
+        self.skip = R::ones(at_corner);
+        self.peak_i = self.committed.max(i0).max(R::select(at_corner, zero, i1));
+        self.u_last = [u0, u1, u2];
+        self.i_last = [i0, i1];
+        self.clamped_last = [R::ones(out.voltage_clamped), self.clamped_last[0]];
     }
 
     /// Add one step of the whole run (transient included) to the input-chamber extremes: the
@@ -109,6 +181,11 @@ impl<R: Real> Acc<R> {
             max_e: f(self.max_e),
             peak_i: f(self.peak_i),
             peak_v: f(self.peak_v),
+            i_last: self.i_last.map(f),
+            u_last: self.u_last.map(f),
+            clamped_last: self.clamped_last.map(f),
+            committed: f(self.committed),
+            skip: f(self.skip),
             sat: f(self.sat),
             p_max: f(self.p_max),
             p_min: f(self.p_min),
