@@ -847,10 +847,11 @@ fn default_step_is_converged() {
 
 /// The issue-16 form of the convergence study (docs/MODEL.md): the default run is within
 /// 0.5 % of the dt → 0 limit on every metric, the limit taken as the run at a tenth of the
-/// default step throughout (1.2e-5 s since issue 16's round seven, which is within 0.032 %
-/// of the run at 2.5e-6 s on every metric of these designs since round eight; the default
-/// run's worst change is 0.364 % against 1.2e-5 s, 0.390 % against 5e-6 s and 0.395 % against
-/// 2.5e-6 s, so it stands in for the limit to far better than the 0.5 % bound).
+/// default step throughout (1.4e-5 s since issue 16's round nine, which is within 0.022 %
+/// of the run at 2.5e-6 s on every metric of these designs; the default run's worst change
+/// is 0.339 % against 1.4e-5 s, 0.344 % against 5e-6 s and 0.346 % against 2.5e-6 s, so it
+/// stands in for the limit to far better than the 0.5 % bound; round eight at 1.2e-4 s:
+/// 0.364 / 0.390 / 0.395 %).
 #[test]
 fn default_step_is_within_the_bound_of_the_dt_limit() {
     study(
@@ -875,9 +876,10 @@ fn default_step_is_within_the_bound_of_the_dt_limit() {
 
 /// Transient study of issue 6 (docs/MODEL.md): the default run's transient at
 /// `TRANSIENT_DT_FACTOR` × dt (coarser than the window until issue 16's round three, finer
-/// in round four: 8e-5 s against 1e-4 s; the window's own step in round seven; 1.25 × it =
-/// 1.5e-4 s since round eight, lowered to divide 0.2 s while the window's divides the
-/// period, with the velocity update of the hand-over spanning their mean) changes every metric by < 0.5 % against the same run with
+/// in round four: 8e-5 s against 1e-4 s; the window's own step in round seven; 1.25 × it,
+/// 1.5e-4 s in round eight and 1.75e-4 s since round nine, lowered to divide 0.2 s while the
+/// window's divides the period, with the velocity update of the hand-over spanning their
+/// mean) changes every metric by < 0.5 % against the same run with
 /// the window's step throughout (`simulate_fixed_step`), on the convergence study's designs.
 #[test]
 fn coarse_transient_matches_the_fixed_step_run() {
@@ -900,7 +902,9 @@ fn coarse_transient_matches_the_fixed_step_run() {
 /// velocities half a step off) it was 5.0 % too large at 1e-4 s and 2.4 % at 5e-5 s; with the
 /// half update 0.68 % and 0.31 %, and 0.40 % and 0.17 % since round eight (the motor's
 /// friction at its predicted speed, a breakaway's kick at the Stribeck friction of its mean
-/// speed, `plant::step::advance_kicked`). Asserted: within 1.5 % at 1e-4 s against the run at
+/// speed, `plant::step::advance_kicked`), 0.143 % and 0.084 % since round nine (the PI's
+/// integrals by the trapezoid rule, the output flow at the mid-step arm). Asserted: within
+/// 1.5 % at 1e-4 s against the run at
 /// 5e-6 s (a third of the old start's error), and smaller at 5e-5 s; and within 0.6 % at
 /// 1e-4 s, between round eight's 0.40 % and round seven's 0.68 % (its friction at the stored
 /// speed and breakaways kicked at F_s), so that round eight's friction is held to.

@@ -147,3 +147,45 @@ impl<R: Real> ControllerState<R> {
         );
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    /// The held output at t_n is the continuous PI of Fig. 3-10 with its integral by the
+    /// trapezoid rule (`Gains::sampled`): for a speed error rising as a ramp e = a t from
+    /// zero the rule is exact, so v_n = K_p a t_n + K_i a t_n²/2 to rounding (1e-12), where
+    /// the integrator's left sum alone lags by K_i a t_n dt/2 (2.5e-4 relative at step 20 of
+    /// these gains, far above the tolerance).
+    #[test]
+    fn sampled_output_holds_the_trapezoid_integral() {
+        let g = Gains {
+            kp_position: 0.0,
+            ki_position: 0.0,
+            kp_speed: 0.14,
+            ki_speed: 30.0,
+        };
+        let lim = ControlLimits {
+            speed: 1e9,
+            voltage: 1e9,
+        };
+        let (a, dt) = (2.0e4, 1.6e-4);
+        let mut c = ControllerState::default();
+        let mut left_sum_error = 0.0_f64;
+        for n in 0..200 {
+            let t = f64::from(n) * dt;
+            let omega = -a * t; // θ = θ_cmd: w_cmd = 0, the speed error e = a t
+            let (w, v, sat) = c.output(&g.sampled(0.5 * dt), &lim, 0.0, 0.0, omega);
+            let exact = g.kp_speed * a * t + g.ki_speed * a * t * t / 2.0;
+            if n > 0 {
+                assert_relative_eq!(v, exact, max_relative = 1e-12);
+                let (_, held, _) = c.output(&g, &lim, 0.0, 0.0, omega);
+                left_sum_error = left_sum_error.max((held - exact).abs() / exact);
+            }
+            assert!(!sat);
+            c.integrate(&g, &lim, 0.0, 0.0, omega, w, v, false, dt);
+        }
+        assert!(left_sum_error > 1e-4, "{left_sum_error}");
+    }
+}

@@ -61,10 +61,10 @@ pub struct StepOut<R: Real = f64> {
     /// (`scenario::accumulate`).
     pub voltage_clamped: R::Mask,
     /// The step's quasi-static current (A, `ElectricStep::steady`) and the electrical time
-    /// constant L_a/R_a in steps (–): the peak detector's corner.
+    /// constant L_a/R_a (s): the peak detector's corner.
     pub current_steady: R,
     /// See `current_steady`.
-    pub lag_steps: R,
+    pub current_lag_s: R,
     /// Accumulator pressure (Pa).
     pub p_acc: R,
     /// Damped partner's chamber pressures (Pa), equal to the active ones otherwise.

@@ -369,7 +369,7 @@ pub fn advance_kicked<R: Real>(
             saturated,
             voltage_clamped: v_sat,
             current_steady: el.steady,
-            lag_steps: p.electrics.inductance * p.electrics.conductance / dt,
+            current_lag_s: p.electrics.inductance * p.electrics.conductance,
             p_acc,
             partner_p_high: hi,
             partner_p_low: lo,

@@ -89,7 +89,7 @@ impl<R: Real> Acc<R> {
         self.n += 1;
         self.sum_e2 = self.sum_e2 + e * e;
         self.max_e = self.max_e.max(e.abs());
-        self.peak_current(s.current.abs(), out);
+        self.peak_current(s.current.abs(), out, dt);
         self.peak_v = self.peak_v.max(out.voltage.abs());
         self.sat = self.sat + R::ones(out.saturated);
         self.p_max = self.p_max.max(
@@ -110,7 +110,7 @@ impl<R: Real> Acc<R> {
 
     /// The peak current (eqs. 3-5..3-7) with the voltage clamp's onset located between the
     /// samples (issue 16, round nine, docs/MODEL.md "Integrator and step size"); `i0` = |I|
-    /// at the end of this step.
+    /// at the end of this step of length `dt` (s).
     ///
     /// Where the speed PI's demand reaches the supply, |I| peaks in a corner: it rises with
     /// the demand until the held voltage clamps, then falls as (V_max − K_m|ω|)/R_a with
@@ -131,13 +131,13 @@ impl<R: Real> Acc<R> {
     /// sample, bitwise as before.
     #[allow(clippy::inline_always)]
     #[inline(always)]
-    fn peak_current(&mut self, i0: R, out: &StepOut<R>) {
+    fn peak_current(&mut self, i0: R, out: &StepOut<R>, dt: R) {
         let zero = i0.lit(0.0);
         let u0 = out.current_steady.abs();
         let [u1, u2, u3] = self.u_last;
         let [i1, i2] = self.i_last;
-        let at_corner = if self.n >= 5 {
-            let onset = self.clamped_last[0].gt(zero) & !self.clamped_last[1].gt(zero);
+        let onset = self.clamped_last[0].gt(zero) & !self.clamped_last[1].gt(zero);
+        let at_corner = if self.n >= 5 && R::any(onset) {
             let s1 = u2 - u3;
             let s2 = u0 - u1;
             // The intersection's place within step m − 1 → m (0..1).
@@ -145,7 +145,8 @@ impl<R: Real> Acc<R> {
             let at = onset & s1.gt(zero) & s2.lt(zero) & x.ge(zero) & x.le(i0.lit(1.0));
             if R::any(at) {
                 let ratio = R::select(at, s1 / -s2, zero);
-                let peak = u2 + s1 * x + s2 * out.lag_steps * R::ln_1p_where(at, ratio);
+                let lag = out.current_lag_s / dt;
+                let peak = u2 + s1 * x + s2 * lag * R::ln_1p_where(at, ratio);
                 self.committed = R::select(at, self.committed.max(peak), self.committed);
             }
             at
@@ -213,4 +214,75 @@ pub(super) struct StepAcc {
     pub(super) theta_peak: f64,
     pub(super) last_out: f64,
     pub(super) ever_in: bool,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plant::Power;
+
+    fn out(u: f64, clamped: bool, lag: f64) -> StepOut {
+        StepOut {
+            voltage: 0.0,
+            mean_current: 0.0,
+            saturated: clamped,
+            voltage_clamped: clamped,
+            current_steady: u,
+            current_lag_s: lag,
+            p_acc: 0.0,
+            partner_p_high: 0.0,
+            partner_p_low: 0.0,
+            input_p_high: 0.0,
+            input_p_low: 0.0,
+            input_p_relaxed: 0.0,
+            power: Power::default(),
+        }
+    }
+
+    /// The peak detector's corner (`Acc::peak_current`) on a synthetic clamp onset: the
+    /// quasi-static current u rises at s₁ = 380 A/s to a corner of 2.58 A at t* and falls at
+    /// s₂ = 290 A/s after it (piston 8 mm, single, at the voltage limit), the samples are the
+    /// exact lag (τ = 35 µs) of the held u, and the clamp flag is set from the first step
+    /// after t*. The continuous current (the lag driven by u) peaks at
+    /// u* − s₂ τ ln(1 + s₁/s₂); at every phase of t* within the step the detector is within
+    /// 2e-5 relative of it (the lines are exact, what is left is the samples' lag residue
+    /// e^{−dt/τ}, ≈ 1 % of the step's jump), while the largest sample alone misses it by up
+    /// to 0.9 % and by more than 0.25 % at some phase.
+    #[test]
+    fn clamp_corner_is_located_between_the_samples() {
+        let (s1, s2, corner, tau, dt): (f64, f64, f64, f64, f64) =
+            (380.0, 290.0, 2.58, 35e-6, 1.6e-4);
+        let truth = corner - s2 * tau * (1.0 + s1 / s2).ln();
+        let decay = (-dt / tau).exp();
+        let mut worst_plain = 0.0_f64;
+        for phase in 0..20 {
+            // 25 steps of rise and 25 of fall around t* (|u| ≥ 1 A throughout).
+            let t_star = 25.0 * dt + (f64::from(phase) + 0.5) / 20.0 * dt;
+            let u_at = |t: f64| {
+                if t < t_star {
+                    corner - s1 * (t_star - t)
+                } else {
+                    corner - s2 * (t - t_star)
+                }
+            };
+            let mut acc = Acc::new(0.0);
+            let (mut i, mut plain) = (u_at(0.0), 0.0_f64);
+            for k in 0..50 {
+                let t = f64::from(k) * dt;
+                let u = u_at(t);
+                i = u + (i - u) * decay;
+                acc.n += 1;
+                acc.peak_current(i.abs(), &out(u, t >= t_star, tau), dt);
+                plain = plain.max(i);
+            }
+            let err = (acc.peak_i - truth).abs() / truth;
+            assert!(
+                err < 2e-5,
+                "phase {phase}: {} against {truth} ({err:e})",
+                acc.peak_i
+            );
+            worst_plain = worst_plain.max((plain - truth).abs() / truth);
+        }
+        assert!(worst_plain > 2.5e-3, "{worst_plain}");
+    }
 }
