@@ -188,7 +188,18 @@ pub fn write_for(
     grid: &Grid,
     opts: &ReportOptions,
 ) -> Result<ReportInfo, ExploreError> {
-    write_space(dir, &Space::of_grid(grid), opts)
+    write_space(dir, &Space::of_grid(grid), opts, None)
+}
+
+/// [`write_for`] with the pass over `designs.csv` already made: `scan` must be the scan of the
+/// file in `dir` (a run builds it from the rows it writes, [`scan::RowScan`]).
+pub(crate) fn write_for_scanned(
+    dir: &Path,
+    grid: &Grid,
+    opts: &ReportOptions,
+    scan: scan::Scan,
+) -> Result<ReportInfo, ExploreError> {
+    write_space(dir, &Space::of_grid(grid), opts, Some(scan))
 }
 
 /// [`write()`] for a search's directory with its file in hand; refused when `schema` is not
@@ -204,13 +215,14 @@ pub fn write_for_search(
             schema.path().display()
         )));
     }
-    write_space(dir, &Space::of_search(schema), opts)
+    write_space(dir, &Space::of_search(schema), opts, None)
 }
 
 fn write_space(
     dir: &Path,
     grid: &Space<'_>,
     opts: &ReportOptions,
+    scanned: Option<scan::Scan>,
 ) -> Result<ReportInfo, ExploreError> {
     let t0 = Instant::now();
     let summary = Summary::read(dir)?;
@@ -233,10 +245,12 @@ fn write_space(
     let front = table::Table::read(&dir.join(output::PARETO_CSV))?;
     let designs = dir.join(output::DESIGNS_CSV);
     let t_scan = Instant::now();
-    let scan = if designs.is_file() && summary.files.iter().any(|f| f == output::DESIGNS_CSV) {
-        Some(scan::scan(&designs, grid, opts.threads)?)
-    } else {
+    let scan = if !(designs.is_file() && summary.files.iter().any(|f| f == output::DESIGNS_CSV)) {
         None
+    } else if scanned.is_some() {
+        scanned
+    } else {
+        Some(scan::scan(&designs, grid, opts.threads)?)
     };
     let scan_s = t_scan.elapsed().as_secs_f64();
     let t_front = Instant::now();

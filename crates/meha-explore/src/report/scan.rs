@@ -9,9 +9,15 @@
 //! A grid's axis positions come from the index column (the grid's mixed radix), not from
 //! parsing the value cells; a search's from its value cells ([`Positions`]), and a search's
 //! scan also keeps every `ok` design's values and generation (its budget is small).
+//!
+//! A grid run that writes every row of its `designs.csv` itself (not resumed, not a shard)
+//! makes the same scan from the rows in memory as it writes them ([`RowScan`]: the same
+//! per-row count, [`Part::add`], fed the values the written cells read back as), so its report
+//! does not read the 1.3 GB back; `meha-explore report DIR` and merges read the file.
 
 use super::space::{Positions, Space};
 use crate::error::ExploreError;
+use crate::evaluate::Row;
 use rayon::prelude::*;
 use std::collections::HashMap;
 use std::io::{BufRead, BufReader, Read, Seek, SeekFrom};
@@ -150,9 +156,9 @@ fn failure_key(reason: &str, status: &[u8]) -> (String, FailKind) {
     }
 }
 
-/// One range's partial result.
+/// One range's (or one chunk's) partial result; parts merge in file order ([`Merger`]).
 #[derive(Default)]
-struct Part {
+pub(crate) struct Part {
     rows: u64,
     per_axis: Vec<Vec<u64>>,
     ok_index: Vec<u64>,
@@ -161,6 +167,81 @@ struct Part {
     ok_generation: Vec<u64>,
     rejected: Vec<(u64, String, f64, f64)>,
     failures: HashMap<String, PartFailure>,
+}
+
+impl Part {
+    fn new(radix: &[u64]) -> Part {
+        Part {
+            per_axis: radix.iter().map(|&n| vec![0; n as usize]).collect(),
+            ..Part::default()
+        }
+    }
+
+    /// Count one design: its index, axis positions, status, reasons (`; `-separated, as in
+    /// the CSV cell) and its cells' finite values by column (`cell`), and a search's
+    /// generation.
+    #[allow(clippy::too_many_arguments)]
+    fn add(
+        &mut self,
+        layout: &Layout,
+        index: u64,
+        pos: &[usize],
+        status: &[u8],
+        reasons: &str,
+        cell: impl Fn(usize) -> Option<f64>,
+        generation: Option<u64>,
+    ) {
+        self.rows += 1;
+        for (a, &p) in pos.iter().enumerate() {
+            self.per_axis[a][p] += 1;
+        }
+        if status == b"ok" {
+            self.ok_index.push(index);
+            for &c in &layout.objectives {
+                self.ok_objectives.push(cell(c).unwrap_or(f64::NAN));
+            }
+            for &c in &layout.values {
+                self.ok_values.push(cell(c).unwrap_or(f64::NAN));
+            }
+            self.ok_generation.extend(generation);
+            return;
+        }
+        let radix = &layout.radix;
+        let mut first: Option<String> = None;
+        for reason in reasons.split("; ").filter(|r| !r.is_empty()) {
+            let (key, kind) = failure_key(reason, status);
+            let (key, bound) = split_bound(key);
+            let e = self
+                .failures
+                .entry(key.clone())
+                .or_insert_with(|| PartFailure {
+                    kind,
+                    designs: 0,
+                    per_axis: radix.iter().map(|&n| vec![0; n as usize]).collect(),
+                    first: index,
+                    last: index,
+                    bound: None,
+                });
+            if let Some(b) = bound {
+                e.bound = Some(e.bound.map_or((b, b), |(lo, hi)| (lo.min(b), hi.max(b))));
+            }
+            // A design listing the same limit twice (two modes) counts once.
+            if e.last != index || e.designs == 0 {
+                e.designs += 1;
+                for (a, &p) in pos.iter().enumerate() {
+                    e.per_axis[a][p] += 1;
+                }
+                e.last = index;
+            }
+            first.get_or_insert(key);
+        }
+        if status == b"rejected"
+            && let (Some(k), [cx, cy, ..]) = (first, layout.objectives.as_slice())
+            && let (Some(x), Some(y)) = (cell(*cx), cell(*cy))
+        {
+            self.rejected.push((index, k, x, y));
+        }
+    }
 }
 
 /// A failure's count within one range.
@@ -191,18 +272,53 @@ struct Layout {
 }
 
 impl Layout {
+    /// The columns of `grid`'s `designs.csv` the scan reads.
+    fn of(grid: &Space<'_>, bad: &dyn Fn(String) -> ExploreError) -> Result<Layout, ExploreError> {
+        let names = grid.header();
+        let col = |n: &str| names.iter().position(|c| c == n);
+        Ok(Layout {
+            status: col("status").unwrap_or(0),
+            reasons: col("reasons").unwrap_or(0),
+            objectives: grid
+                .objectives()
+                .iter()
+                .map(|o| col(&o.name).ok_or_else(|| bad(format!("no column {}", o.name))))
+                .collect::<Result<_, _>>()?,
+            radix: grid.positions().iter().map(|p| p.len() as u64).collect(),
+            values: if grid.is_search() {
+                grid.axes()
+                    .iter()
+                    .map(|a| col(a.key).ok_or_else(|| bad(format!("no column {}", a.key))))
+                    .collect::<Result<_, _>>()?
+            } else {
+                Vec::new()
+            },
+            positions: grid.positions().to_vec(),
+            generation: if grid.is_search() {
+                col(crate::search_run::csv::GENERATION)
+            } else {
+                None
+            },
+        })
+    }
+
     /// The axis positions of the design `index` whose row is `rec`.
-    fn positions(&self, mut index: u64, rec: &csv::ByteRecord, out: &mut [usize]) {
+    fn positions(&self, index: u64, rec: &csv::ByteRecord, out: &mut [usize]) {
         if self.values.is_empty() {
-            for (slot, &n) in out.iter_mut().zip(&self.radix).rev() {
-                *slot = (index % n) as usize;
-                index /= n;
-            }
+            grid_positions(&self.radix, index, out);
         } else {
             for ((slot, &c), p) in out.iter_mut().zip(&self.values).zip(&self.positions) {
                 *slot = p.of(parse_f64(&rec[c]).unwrap_or(f64::NAN));
             }
         }
+    }
+}
+
+/// A grid design's axis positions: its index in the grid's mixed radix (last axis fastest).
+fn grid_positions(radix: &[u64], mut index: u64, out: &mut [usize]) {
+    for (slot, &n) in out.iter_mut().zip(radix).rev() {
+        *slot = (index % n) as usize;
+        index /= n;
     }
 }
 
@@ -228,12 +344,8 @@ fn read_range(
         .has_headers(false)
         .flexible(true)
         .from_reader(BufReader::with_capacity(1 << 20, f.take(end - start)));
-    let radix = &layout.radix;
-    let mut part = Part {
-        per_axis: radix.iter().map(|&n| vec![0; n as usize]).collect(),
-        ..Part::default()
-    };
-    let mut pos = vec![0usize; radix.len()];
+    let mut part = Part::new(&layout.radix);
+    let mut pos = vec![0usize; layout.radix.len()];
     let mut rec = csv::ByteRecord::new();
     let need = layout
         .reasons
@@ -258,66 +370,22 @@ fn read_range(
                     String::from_utf8_lossy(&rec[0])
                 ))
             })?;
-        part.rows += 1;
         layout.positions(index, &rec, &mut pos);
-        for (a, &p) in pos.iter().enumerate() {
-            part.per_axis[a][p] += 1;
-        }
-        let status = &rec[layout.status];
-        if status == b"ok" {
-            part.ok_index.push(index);
-            for &c in &layout.objectives {
-                part.ok_objectives
-                    .push(parse_f64(&rec[c]).unwrap_or(f64::NAN));
-            }
-            for &c in &layout.values {
-                part.ok_values.push(parse_f64(&rec[c]).unwrap_or(f64::NAN));
-            }
-            if let Some(c) = layout.generation {
-                part.ok_generation.push(
-                    std::str::from_utf8(&rec[c])
-                        .ok()
-                        .and_then(|s| s.parse().ok())
-                        .unwrap_or(0),
-                );
-            }
-            continue;
-        }
-        let reasons = String::from_utf8_lossy(&rec[layout.reasons]);
-        let mut first: Option<String> = None;
-        for reason in reasons.split("; ").filter(|r| !r.is_empty()) {
-            let (key, kind) = failure_key(reason, status);
-            let (key, bound) = split_bound(key);
-            let e = part
-                .failures
-                .entry(key.clone())
-                .or_insert_with(|| PartFailure {
-                    kind,
-                    designs: 0,
-                    per_axis: radix.iter().map(|&n| vec![0; n as usize]).collect(),
-                    first: index,
-                    last: index,
-                    bound: None,
-                });
-            if let Some(b) = bound {
-                e.bound = Some(e.bound.map_or((b, b), |(lo, hi)| (lo.min(b), hi.max(b))));
-            }
-            // A design listing the same limit twice (two modes) counts once.
-            if e.last != index || e.designs == 0 {
-                e.designs += 1;
-                for (a, &p) in pos.iter().enumerate() {
-                    e.per_axis[a][p] += 1;
-                }
-                e.last = index;
-            }
-            first.get_or_insert(key);
-        }
-        if status == b"rejected"
-            && let (Some(k), [cx, cy, ..]) = (first, layout.objectives.as_slice())
-            && let (Some(x), Some(y)) = (parse_f64(&rec[*cx]), parse_f64(&rec[*cy]))
-        {
-            part.rejected.push((index, k, x, y));
-        }
+        let generation = layout.generation.map(|c| {
+            std::str::from_utf8(&rec[c])
+                .ok()
+                .and_then(|s| s.parse().ok())
+                .unwrap_or(0)
+        });
+        part.add(
+            layout,
+            index,
+            &pos,
+            &rec[layout.status],
+            &String::from_utf8_lossy(&rec[layout.reasons]),
+            |c| parse_f64(&rec[c]),
+            generation,
+        );
     }
     Ok(part)
 }
@@ -338,32 +406,7 @@ pub fn scan(path: &Path, grid: &Space<'_>, threads: usize) -> Result<Scan, Explo
             "its header is not the columns of this grid (another grid or meha version)".into(),
         ));
     }
-    let names = grid.header();
-    let col = |n: &str| names.iter().position(|c| c == n);
-    let layout = Layout {
-        status: col("status").unwrap_or(0),
-        reasons: col("reasons").unwrap_or(0),
-        objectives: grid
-            .objectives()
-            .iter()
-            .map(|o| col(&o.name).ok_or_else(|| bad(format!("no column {}", o.name))))
-            .collect::<Result<_, _>>()?,
-        radix: grid.positions().iter().map(|p| p.len() as u64).collect(),
-        values: if grid.is_search() {
-            grid.axes()
-                .iter()
-                .map(|a| col(a.key).ok_or_else(|| bad(format!("no column {}", a.key))))
-                .collect::<Result<_, _>>()?
-        } else {
-            Vec::new()
-        },
-        positions: grid.positions().to_vec(),
-        generation: if grid.is_search() {
-            col(crate::search_run::csv::GENERATION)
-        } else {
-            None
-        },
-    };
+    let layout = Layout::of(grid, &bad)?;
     // Range starts at line starts: the first line that starts at or after each cut.
     let body = header.len() as u64;
     let mut starts = vec![body];
@@ -398,14 +441,40 @@ pub fn scan(path: &Path, grid: &Space<'_>, threads: usize) -> Result<Scan, Explo
 
 /// Merge the ranges' parts in file order.
 fn merge(parts: Vec<Part>, radix: &[u64]) -> Scan {
-    let mut out = Scan {
-        per_axis: radix.iter().map(|&n| vec![0; n as usize]).collect(),
-        ..Scan::default()
-    };
-    let mut order: Vec<String> = Vec::new();
-    let mut acc: HashMap<String, Failure> = HashMap::new();
-    let mut rejected = Vec::new();
+    let mut m = Merger::new(radix);
     for p in parts {
+        m.push(p);
+    }
+    m.finish()
+}
+
+/// Parts merged one at a time, in file order, into a [`Scan`] (the same result however the
+/// rows were cut into parts).
+pub(crate) struct Merger {
+    out: Scan,
+    radix: Vec<u64>,
+    order: Vec<String>,
+    acc: HashMap<String, Failure>,
+    rejected: Vec<(u64, String, f64, f64)>,
+}
+
+impl Merger {
+    fn new(radix: &[u64]) -> Merger {
+        Merger {
+            out: Scan {
+                per_axis: radix.iter().map(|&n| vec![0; n as usize]).collect(),
+                ..Scan::default()
+            },
+            radix: radix.to_vec(),
+            order: Vec::new(),
+            acc: HashMap::new(),
+            rejected: Vec::new(),
+        }
+    }
+
+    /// Add the part that follows the parts pushed so far in the file.
+    pub(crate) fn push(&mut self, p: Part) {
+        let out = &mut self.out;
         out.rows += p.rows;
         for (a, v) in p.per_axis.iter().enumerate() {
             for (i, c) in v.iter().enumerate() {
@@ -420,48 +489,123 @@ fn merge(parts: Vec<Part>, radix: &[u64]) -> Scan {
         let mut keys: Vec<(&String, &PartFailure)> = p.failures.iter().collect();
         keys.sort_by_key(|(_, v)| v.first);
         for (k, pf) in keys {
-            let (kind, n, per_axis) = (&pf.kind, pf.designs, &pf.per_axis);
-            let bound = pf.bound;
-            let e = acc.entry(k.clone()).or_insert_with(|| {
-                order.push(k.clone());
+            let e = self.acc.entry(k.clone()).or_insert_with(|| {
+                self.order.push(k.clone());
                 Failure {
                     key: k.clone(),
                     bound: None,
-                    kind: *kind,
+                    kind: pf.kind,
                     designs: 0,
-                    per_axis: radix.iter().map(|&n| vec![0; n as usize]).collect(),
+                    per_axis: self.radix.iter().map(|&n| vec![0; n as usize]).collect(),
                 }
             });
-            e.designs += n;
-            if let Some((lo, hi)) = bound {
+            e.designs += pf.designs;
+            if let Some((lo, hi)) = pf.bound {
                 e.bound = Some(e.bound.map_or((lo, hi), |(a, b)| (a.min(lo), b.max(hi))));
             }
-            for (a, v) in per_axis.iter().enumerate() {
+            for (a, v) in pf.per_axis.iter().enumerate() {
                 for (i, c) in v.iter().enumerate() {
                     e.per_axis[a][i] += c;
                 }
             }
         }
-        rejected.extend(p.rejected);
+        self.rejected.extend(p.rejected);
     }
-    let mut failures: Vec<Failure> = order.iter().filter_map(|k| acc.remove(k)).collect();
-    failures.sort_by(|a, b| b.designs.cmp(&a.designs).then(a.key.cmp(&b.key)));
-    let pos: HashMap<&str, usize> = failures
-        .iter()
-        .enumerate()
-        .map(|(i, f)| (f.key.as_str(), i))
-        .collect();
-    out.rejected = rejected
-        .into_iter()
-        .map(|(i, k, x, y)| (i, pos.get(k.as_str()).copied().unwrap_or(0), x, y))
-        .collect();
-    out.failures = failures;
-    out
+
+    /// The scan of every part pushed.
+    pub(crate) fn finish(mut self) -> Scan {
+        let mut failures: Vec<Failure> = self
+            .order
+            .iter()
+            .filter_map(|k| self.acc.remove(k))
+            .collect();
+        failures.sort_by(|a, b| b.designs.cmp(&a.designs).then(a.key.cmp(&b.key)));
+        let pos: HashMap<&str, usize> = failures
+            .iter()
+            .enumerate()
+            .map(|(i, f)| (f.key.as_str(), i))
+            .collect();
+        self.out.rejected = self
+            .rejected
+            .into_iter()
+            .map(|(i, k, x, y)| (i, pos.get(k.as_str()).copied().unwrap_or(0), x, y))
+            .collect();
+        self.out.failures = failures;
+        self.out
+    }
+}
+
+/// The scan of a grid's `designs.csv` made from its rows while a run writes them, so that the
+/// run's report need not read the file back (≈ 5 % of a bandwidth-off `examples/grid.toml`).
+/// A row counts exactly as its written line does: the same reasons text, and each cell the
+/// value that the written digits read back as (`designs.csv` writes the shortest round trip
+/// of `v + 0.0`; a cell left empty, i.e. a missing or non-finite value, reads as none).
+pub(crate) struct RowScan {
+    layout: Layout,
+    /// Variables before `status`; output columns after `reasons` in `refs` order.
+    variables: usize,
+    refs: Vec<crate::outputs::OutputRef>,
+}
+
+impl RowScan {
+    /// For the rows of `grid` (a grid, not a search).
+    pub(crate) fn new(grid: &crate::grid::Grid) -> Result<RowScan, ExploreError> {
+        let space = Space::of_grid(grid);
+        let bad = |why: String| ExploreError::Refused(format!("designs.csv: {why}"));
+        Ok(RowScan {
+            layout: Layout::of(&space, &bad)?,
+            variables: grid.schema().variables().len(),
+            refs: grid.schema().layout().refs().to_vec(),
+        })
+    }
+
+    /// An empty part.
+    pub(crate) fn part(&self) -> Part {
+        Part::new(&self.layout.radix)
+    }
+
+    /// The value that column `c` of `row`'s written line reads back as.
+    fn cell(&self, row: &Row, c: usize) -> Option<f64> {
+        let v = if (1..=self.variables).contains(&c) {
+            row.values.get(c - 1).copied()
+        } else if c > self.layout.reasons {
+            self.refs
+                .get(c - self.layout.reasons - 1)
+                .and_then(|&r| row.output(r))
+        } else {
+            None
+        };
+        v.filter(|v| v.is_finite()).map(|v| v + 0.0)
+    }
+
+    /// Count `row` into `part` (rows in file order).
+    pub(crate) fn add(&self, part: &mut Part, row: &Row) {
+        let mut pos = vec![0usize; self.layout.radix.len()];
+        grid_positions(&self.layout.radix, row.index, &mut pos);
+        // The reasons cell as the CSV reader returns it (`write_row` turns line breaks into
+        // spaces; its quoting reads back as the text).
+        let reasons = row.reasons.join("; ").replace(['\n', '\r'], " ");
+        part.add(
+            &self.layout,
+            row.index,
+            &pos,
+            row.status.name().as_bytes(),
+            &reasons,
+            |c| self.cell(row, c),
+            None,
+        );
+    }
+
+    /// A merger for the parts of this run's rows.
+    pub(crate) fn merger(&self) -> Merger {
+        Merger::new(&self.layout.radix)
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::evaluate::Status;
     use crate::grid::Grid;
     use crate::output::csv as out_csv;
 
@@ -581,5 +725,59 @@ mod tests {
         );
         assert_eq!(c.failures, a.failures);
         assert_eq!(c.per_axis, a.per_axis);
+    }
+
+    /// The scan a run builds from its rows in memory is the scan of the file it writes, bit
+    /// for bit, however the rows are cut into parts: ok, infeasible and rejected rows (a
+    /// constraint between the designs' RMS errors), two objectives of which one is a metric.
+    #[test]
+    fn rows_in_memory_scan_as_the_written_file() {
+        let g = Grid::parse(
+            "[design]\nlead_mm = [0.5, 1.0, 2.0, 3.0]\nshaft_mm = [2.5, 3.0, 6.0]\n\
+             lever_mm = [20.0, 23.33]\n[[constraint]]\noutput = \"rms_error_deg\"\nmax = 3.0\n",
+            Path::new("s.toml"),
+        )
+        .unwrap();
+        let rows = crate::run::evaluate_range(&g, 0..g.len(), 1).unwrap();
+        let mut text = out_csv::header_line(g.schema());
+        for r in &rows {
+            out_csv::write_row(g.schema(), r, &mut text);
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("designs.csv");
+        std::fs::write(&p, &text).unwrap();
+        let file = scan(&p, &Space::of_grid(&g), 2).unwrap();
+        for status in [Status::Ok, Status::Infeasible, Status::Rejected] {
+            assert!(
+                rows.iter().any(|r| r.status == status),
+                "the test grid must have {status:?} designs"
+            );
+        }
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        let rej = |s: &Scan| {
+            s.rejected
+                .iter()
+                .map(|&(i, k, x, y)| (i, k, x.to_bits(), y.to_bits()))
+                .collect::<Vec<_>>()
+        };
+        for part_rows in [1, 5, rows.len()] {
+            let rs = RowScan::new(&g).unwrap();
+            let mut m = rs.merger();
+            for chunk in rows.chunks(part_rows) {
+                let mut part = rs.part();
+                for r in chunk {
+                    rs.add(&mut part, r);
+                }
+                m.push(part);
+            }
+            let mem = m.finish();
+            assert_eq!(mem.rows, file.rows);
+            assert_eq!(mem.per_axis, file.per_axis);
+            assert_eq!(mem.ok_index, file.ok_index);
+            assert_eq!(bits(&mem.ok_objectives), bits(&file.ok_objectives));
+            assert_eq!(mem.failures, file.failures);
+            assert_eq!(rej(&mem), rej(&file));
+            assert!(!mem.rejected.is_empty());
+        }
     }
 }

@@ -14,6 +14,7 @@ use crate::grid::Grid;
 use crate::output::{self, Counts, PlotData, Summary, csv as out_csv};
 use crate::outputs::OutputRef;
 use crate::pareto;
+use crate::report::scan::{Part, RowScan};
 use crate::schema::Direction;
 use rayon::prelude::*;
 use std::io::Write;
@@ -215,6 +216,8 @@ struct ChunkOut {
     front: Vec<FrontEntry>,
     cloud: Vec<(u64, f64, f64)>,
     prototype: Option<(f64, f64)>,
+    /// The report's count of these rows (when the run builds it, [`Ctx::scan`]).
+    scan: Option<Part>,
 }
 
 struct Ctx<'g> {
@@ -225,6 +228,9 @@ struct Ctx<'g> {
     stride: u64,
     prototype: Option<u64>,
     designs_csv: bool,
+    /// Set when this run's report will read every row of `designs.csv` from this run:
+    /// the report's pass over the file is then made here, from the rows in memory.
+    scan: Option<RowScan>,
 }
 
 impl Ctx<'_> {
@@ -240,6 +246,7 @@ impl Ctx<'_> {
             front: Vec::new(),
             cloud: Vec::new(),
             prototype: None,
+            scan: self.scan.as_ref().map(RowScan::part),
         };
         let designs = r.map(|i| Candidate::of_grid(self.grid, i)).collect();
         for row in self.ev.evaluate_batch(designs) {
@@ -250,6 +257,9 @@ impl Ctx<'_> {
             }
             if self.designs_csv {
                 out_csv::write_row(self.grid.schema(), &row, &mut out.bytes);
+            }
+            if let (Some(s), Some(p)) = (&self.scan, out.scan.as_mut()) {
+                s.add(p, &row);
             }
             if let Some((rx, ry)) = self.plot_refs {
                 let xy = || Some((row.output(rx)?, row.output(ry)?));
@@ -456,7 +466,13 @@ pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
         stride: cloud_stride(grid.len()),
         prototype: grid.prototype_index(),
         designs_csv,
+        // A resumed run's designs.csv holds rows of an earlier process: the report reads it.
+        // (RowScan::new fails only where the file's scan would fail too, with the reason.)
+        scan: (designs_csv && opts.report && opts.shard.is_none() && checkpoint.is_none())
+            .then(|| RowScan::new(grid).ok())
+            .flatten(),
     };
+    let mut scanned = ctx.scan.as_ref().map(RowScan::merger);
 
     let designs_path = dir.join(output::DESIGNS_CSV);
     let mut designs_bytes: u64 = 0;
@@ -546,6 +562,9 @@ pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
                 }
                 summary.counts.merge(&o.counts);
                 summary.simulated += o.simulated;
+                if let (Some(m), Some(p)) = (scanned.as_mut(), o.scan) {
+                    m.push(p);
+                }
                 candidates.extend(o.front);
                 plot.cloud.extend(o.cloud);
                 if o.prototype.is_some() {
@@ -696,7 +715,10 @@ pub fn run(grid: &Grid, opts: &RunOptions) -> Result<Summary, ExploreError> {
             grid: None,
             threads,
         };
-        crate::report::write_for(dir, grid, &o)
+        match scanned {
+            Some(m) => crate::report::write_for_scanned(dir, grid, &o, m.finish()),
+            None => crate::report::write_for(dir, grid, &o),
+        }
     });
     finish(dir, summary, files, report, interrupted, threads, t0, count)
 }
