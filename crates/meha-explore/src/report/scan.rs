@@ -11,8 +11,8 @@
 //! scan also keeps every `ok` design's values and generation (its budget is small).
 //!
 //! A grid run that writes every row of its `designs.csv` itself (not resumed, not a shard)
-//! makes the same scan from the rows in memory as it writes them ([`RowScan`]: the same
-//! per-row count, [`Part::add`], fed the values the written cells read back as), so its report
+//! makes the same scan from the rows in memory as it writes them (`RowScan`: the same
+//! per-row count, `Part::add`, fed the values the written cells read back as), so its report
 //! does not read the 1.3 GB back; `meha-explore report DIR` and merges read the file.
 
 use super::space::{Positions, Space};
