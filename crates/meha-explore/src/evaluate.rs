@@ -410,8 +410,8 @@ impl<'s> Evaluator<'s> {
                             format!(
                                 "{} = {} (must be {op} {})",
                                 v.quantity,
-                                short(v.value),
-                                short(v.limit)
+                                Short(v.value),
+                                Short(v.limit)
                             )
                         })
                         .collect()
@@ -567,12 +567,12 @@ impl<'s> Evaluator<'s> {
                         if let Some(lo) = c.min
                             && v < lo
                         {
-                            failed.push(format!("{name} = {} (must be >= {lo})", short(v)));
+                            failed.push(format!("{name} = {} (must be >= {lo})", Short(v)));
                         }
                         if let Some(hi) = c.max
                             && v > hi
                         {
-                            failed.push(format!("{name} = {} (must be <= {hi})", short(v)));
+                            failed.push(format!("{name} = {} (must be <= {hi})", Short(v)));
                         }
                     }
                 }
@@ -702,11 +702,75 @@ pub fn finite_text(s: &str) -> String {
 
 /// A value in a reason: 6 significant digits, `undefined` when not finite.
 pub fn short(v: f64) -> String {
-    if v.is_finite() {
-        let r: f64 = format!("{v:.5e}").parse().unwrap_or(v);
-        format!("{r}")
-    } else {
-        "undefined".to_owned()
+    Short(v).to_string()
+}
+
+/// [`short`] as a `Display` that writes into the reason's own text: `v` rounded to 6
+/// significant digits (`{v:.5e}`, exact decimal rounding) and written as `{}` writes the `f64`
+/// nearest to that decimal, i.e. the decimal itself (a decimal of at most 6 digits is the
+/// shortest text of its nearest `f64`: any shorter one is ≥ 1e-6 away, far beyond half an
+/// ulp), in plain notation without trailing zeros. So the digits are respelled here instead
+/// of parsed and formatted again (two strings and ≈ 900 instructions per value; a grid's
+/// infeasible designs write two values per violated limit). Outside 1e-300…1e300 (where the
+/// argument's margin shrinks) the value is parsed and formatted as before.
+pub struct Short(pub f64);
+
+impl std::fmt::Display for Short {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        use std::io::Write as _;
+        let v = self.0;
+        if !v.is_finite() {
+            return f.write_str("undefined");
+        }
+        if !(1e-300..1e300).contains(&v.abs()) {
+            let r: f64 = format!("{v:.5e}").parse().unwrap_or(v);
+            return write!(f, "{r}");
+        }
+        let mut buf = [0u8; 32];
+        let mut c = std::io::Cursor::new(&mut buf[..]);
+        write!(c, "{v:.5e}").map_err(|_| std::fmt::Error)?;
+        let n = c.position() as usize;
+        // `[-]d.dddddeX`: the sign, six digits and the exponent.
+        let text = &buf[..n];
+        let (neg, text) = match text.split_first() {
+            Some((b'-', rest)) => (true, rest),
+            _ => (false, text),
+        };
+        let e = text
+            .iter()
+            .position(|&b| b == b'e')
+            .ok_or(std::fmt::Error)?;
+        let exp: i32 = std::str::from_utf8(&text[e + 1..])
+            .ok()
+            .and_then(|x| x.parse().ok())
+            .ok_or(std::fmt::Error)?;
+        let mut digits = [0u8; 6];
+        digits[0] = text[0];
+        digits[1..].copy_from_slice(&text[2..7]);
+        let len = digits.iter().rposition(|&d| d != b'0').map_or(1, |i| i + 1);
+        let digits = std::str::from_utf8(&digits[..len]).map_err(|_| std::fmt::Error)?;
+        let zeros = |f: &mut std::fmt::Formatter<'_>, k: usize| -> std::fmt::Result {
+            (0..k).try_for_each(|_| f.write_str("0"))
+        };
+        // `{}` of -0.0 is `-0`, but a nonzero value never rounds to zero here.
+        if neg {
+            f.write_str("-")?;
+        }
+        if exp >= 0 {
+            let int = exp as usize + 1;
+            if len <= int {
+                f.write_str(digits)?;
+                zeros(f, int - len)
+            } else {
+                f.write_str(&digits[..int])?;
+                f.write_str(".")?;
+                f.write_str(&digits[int..])
+            }
+        } else {
+            f.write_str("0.")?;
+            zeros(f, (-exp - 1) as usize)?;
+            f.write_str(digits)
+        }
     }
 }
 
@@ -838,5 +902,54 @@ mod tests {
         let a_aa = OutputRef::resolve("active_active_amplitude_ratio", g.modes()).unwrap();
         assert!(row.output(amp).unwrap() <= row.output(a_aa).unwrap());
         assert!(evaluate(&g, 1).is_err());
+    }
+
+    /// `Short` writes what the old two-string form wrote (`{v:.5e}` parsed, then `{}`), on
+    /// random bit patterns, every decade from 1e-12 to 1e12, integers, values at the
+    /// 6-digit rounding's edges (…5 exactly and one ulp either side, 999 999.5) and zeros.
+    #[test]
+    fn short_is_the_rounded_value_written_plainly() {
+        use rand_chacha::rand_core::{RngCore, SeedableRng};
+        let old = |v: f64| -> String {
+            if v.is_finite() {
+                let r: f64 = format!("{v:.5e}").parse().unwrap_or(v);
+                format!("{r}")
+            } else {
+                "undefined".to_owned()
+            }
+        };
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(6);
+        let mut values = vec![
+            0.0,
+            -0.0,
+            f64::NAN,
+            f64::INFINITY,
+            1200.0,
+            2367.5,
+            42_362_700.0,
+            999_999.5,
+            9.999995,
+            -9.999_995e-3,
+            1e-300,
+            1e300,
+            f64::MAX,
+            5e-324,
+        ];
+        for _ in 0..100_000 {
+            values.push(f64::from_bits(rng.next_u64()));
+            let decade = (rng.next_u64() % 25) as i32 - 12;
+            let m = 1.0 + (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64 * 9.0;
+            let v = m * 10f64.powi(decade);
+            values.push(if rng.next_u64() % 2 == 0 { v } else { -v });
+            let i = (rng.next_u64() >> (10 + rng.next_u64() % 54)) as f64;
+            values.push(i);
+            // A 7-digit decimal ending in 5: the rounding's tie, and its neighbours.
+            let t = ((rng.next_u64() % 9_000_000 + 1_000_000) / 10 * 10 + 5) as f64
+                * 10f64.powi(decade - 6);
+            values.extend([t, t.next_up(), t.next_down()]);
+        }
+        for v in values {
+            assert_eq!(Short(v).to_string(), old(v), "{:#x}", v.to_bits());
+        }
     }
 }

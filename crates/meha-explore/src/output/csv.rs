@@ -52,13 +52,56 @@ fn num(out: &mut Vec<u8>, v: Option<f64>) {
 /// k − 3 of them significant when |v| ≥ 1e-4, so it needs k ≤ 21. Values with at most 22
 /// fractional bits (v·2²² an integer: grid values such as 2.25, counts, 0) therefore go through
 /// `{:?}` itself, every other one through ryu (unit test `debug_form_is_debug`).
+///
+/// Three more classes skip `fmt` (≈ 750 instructions a number against ryu's ≈ 300; they were
+/// ≈ 10 % of a grid's cells: integers, grid values, the sizing's small flows and inertias):
+/// - integers below 1e15 (most fractional-bit values: 0, counts, limits): `{:?}` writes the
+///   integer and `.0`, so itoa does.
+/// - 0 < |v| < 1e-4 with more than 26 fractional bits: there, `v` = N/2^k has at least
+///   k − ⌊k log₁₀2⌋ ≥ 19 significant digits in its exact expansion for k ≥ 27, so no tie
+///   (which needs at most 18). Below 1e-5 ryu writes `{:?}`'s exponent form (`1.5e-6`,
+///   `1e-7`); in [1e-5, 1e-4) it writes `0.0000ddd`, which is respelled `d.dde-5`.
 fn debug_form(out: &mut Vec<u8>, v: f64) {
     let a = v.abs();
-    if (1e-4..1e16).contains(&a) && (a * 4_194_304.0).fract() != 0.0 {
-        out.extend_from_slice(ryu::Buffer::new().format_finite(v).as_bytes());
-    } else {
-        let _ = write!(out, "{v:?}");
+    if (1e-4..1e16).contains(&a) {
+        if (a * 4_194_304.0).fract() != 0.0 {
+            out.extend_from_slice(ryu::Buffer::new().format_finite(v).as_bytes());
+            return;
+        }
+        if a < 1e15 && a.fract() == 0.0 {
+            out.extend_from_slice(itoa::Buffer::new().format(v as i64).as_bytes());
+            out.extend_from_slice(b".0");
+            return;
+        }
+    } else if a > 0.0 && a < 1e-4 && (a * 67_108_864.0).fract() != 0.0 {
+        let mut buf = ryu::Buffer::new();
+        let s = buf.format_finite(v).as_bytes();
+        if a < 1e-5 {
+            out.extend_from_slice(s);
+        } else {
+            // `[-]0.0000ddd` → `[-]d.dde-5`.
+            let (sign, digits) = match s.split_first() {
+                Some((b'-', rest)) => (&s[..1], &rest[6..]),
+                _ => (&s[..0], &s[6..]),
+            };
+            out.extend_from_slice(sign);
+            out.push(digits[0]);
+            if digits.len() > 1 {
+                out.push(b'.');
+                out.extend_from_slice(&digits[1..]);
+            }
+            out.extend_from_slice(b"e-5");
+        }
+        return;
+    } else if a == 0.0 {
+        out.extend_from_slice(if v.is_sign_negative() {
+            b"-0.0"
+        } else {
+            b"0.0"
+        });
+        return;
     }
+    let _ = write!(out, "{v:?}");
 }
 
 /// Append one row (newline-terminated) to `out`.
@@ -207,6 +250,7 @@ mod tests {
     /// `debug_form` writes byte for byte what `{:?}` writes (the CSV's documented form) on
     /// random bit patterns (every exponent), random values in every decade from 1e-8 to 1e18,
     /// short binary fractions N/2^k (k ≤ 40: the ties, and the fractional-bit rule's edge),
+    /// integers to ±1e16, values below 1e-4 of 14–40 fractional bits (the 26-bit rule's edge),
     /// the edges of the range handed to ryu and the tie found when it was written.
     #[test]
     fn debug_form_is_debug() {
@@ -226,7 +270,7 @@ mod tests {
             9_007_199_254_740_993.0,
             f64::from_bits(0x42d2_faf4_efed_f688), // 83476241954778.125 exactly: a tie
         ];
-        for e in [1e-4_f64, 1e16] {
+        for e in [1e-5_f64, 1e-4, 1e15, 1e16] {
             values.extend([e.next_down(), e.next_up(), -e.next_down(), -e]);
         }
         for _ in 0..100_000 {
@@ -239,6 +283,14 @@ mod tests {
             let k = (rng.next_u64() % 41) as i32;
             let n = (rng.next_u64() >> (11 + rng.next_u64() % 40)) as f64;
             values.push(n * 2f64.powi(-k));
+            // Integers to ±1e16, and small values N/2^k below 1e-4 with k up to 40 (the
+            // itoa and the small-value classes, and the 26-bit rule's edge).
+            let i = (rng.next_u64() >> (10 + rng.next_u64() % 54)) as f64;
+            values.push(if rng.next_u64() % 2 == 0 { i } else { -i });
+            let k = 14 + (rng.next_u64() % 27) as i32;
+            let n = (rng.next_u64() >> (64 - (k - 13).min(53))) as f64;
+            values.push(n * 2f64.powi(-k));
+            values.push(-(n + 1.0) * 2f64.powi(-k - 1));
         }
         let mut out = Vec::new();
         for v in values.into_iter().filter(|v| v.is_finite()) {
