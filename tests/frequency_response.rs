@@ -715,6 +715,7 @@ fn scouts_study() {
         coarsen: env_or("COARSE4", s4.coarsen),
         safety: env_or("SAFETY4", s4.safety),
         bracket: env_or("BRACKET4", s4.bracket),
+        shift: env_or("SHIFT4", s4.shift),
     };
     let large = response::Scouts {
         transient_s: env_or("TR20", s20.transient_s),
@@ -722,6 +723,7 @@ fn scouts_study() {
         coarsen: env_or("COARSE20", s20.coarsen),
         safety: env_or("SAFETY20", s20.safety),
         bracket: env_or("BRACKET20", s20.bracket),
+        shift: env_or("SHIFT20", s20.shift),
     };
     let scouts = |a: f64| {
         if (a - 20.0).abs() < 1e-9 {
@@ -795,7 +797,7 @@ fn scouts_study() {
     );
     for (k, name) in ["±4°", "±20°"].iter().enumerate() {
         let (mut runs, mut steps, mut n) = ([0usize; 2], [0usize; 2], 0usize);
-        let (mut scouts, mut hist) = (0usize, [0usize; 12]);
+        let (mut scouts, mut hist, mut shist) = (0usize, [0usize; 12], [0usize; 12]);
         let mut d = Vec::new();
         let mut status = 0;
         for (b, s) in base.iter().zip(&new) {
@@ -816,6 +818,7 @@ fn scouts_study() {
             n += 1;
             scouts += s.scouts;
             hist[(s.runs - s.scouts).min(11)] += 1;
+            shist[s.scouts.min(11)] += 1;
             for (i, r) in [b, s].iter().enumerate() {
                 runs[i] += r.runs;
                 steps[i] += r.steps;
@@ -840,7 +843,7 @@ fn scouts_study() {
         eprintln!(
             "{name}: {n} searches; runs {:.2} → {:.2}, plant steps {:.0} → {:.0} ({:+.1} %); \
              bandwidth change median {:.3} %, p99 {:.3} %, max {:.3} %; {status} changed floor/ceiling; \
-             {:.2} scouts per search, definition runs {}",
+             {:.2} scouts per search ({}), definition runs {}",
             per(runs[0]),
             per(runs[1]),
             per(steps[0]),
@@ -850,6 +853,13 @@ fn scouts_study() {
             q(0.99),
             q(1.0),
             per(scouts),
+            shist
+                .iter()
+                .enumerate()
+                .filter(|x| *x.1 > 0)
+                .map(|(r, c)| format!("{r}: {:.1} %", 100.0 * *c as f64 / n as f64))
+                .collect::<Vec<_>>()
+                .join(", "),
             hist.iter()
                 .enumerate()
                 .filter(|x| *x.1 > 0)

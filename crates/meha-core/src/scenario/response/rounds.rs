@@ -15,8 +15,9 @@ use crate::scenario::run::{Probe, TRANSIENT_S};
 /// that locate the crossing before any definition run is spent. A scouted search brackets
 /// the crossing with scouts (the rules of an unscouted search) until their bracket is within
 /// [`Scouts::bracket`], then places two definition runs straddling the scouts' predicted
-/// crossing at ±0.45 % of the final bracket's width; from there on only definition runs
-/// count: a scout is never an end of the final bracket and never enters its interpolation.
+/// crossing (moved by [`Scouts::shift`]) at ±0.45 % of the final bracket's width; from there
+/// on only definition runs count: a scout is never an end of the final bracket and never
+/// enters its interpolation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Scouts {
     /// Cold transient of a scout run before its scored period (s).
@@ -31,6 +32,9 @@ pub struct Scouts {
     pub safety: f64,
     /// The scouting ends once its bracket is within this (hi/lo, –, ≥ [`BRACKET`]).
     pub bracket: f64,
+    /// Where the two definition runs straddle, relative to the scouts' predicted crossing
+    /// (ln f, –): minus the scouts' typical bias (0: at their crossing).
+    pub shift: f64,
 }
 
 impl Scouts {
@@ -61,26 +65,31 @@ pub const SCOUT_BASE_STEPS: SineSteps = SineSteps {
 pub const MAX_SCOUTS: usize = 10;
 
 /// The scouts of the small-signal (±4°) searches (issue 16; docs/MODEL.md, "How the search
-/// steps"): the definition's 0.2 s transient, steps 3× [`SCOUT_BASE_STEPS`] (window and
-/// transient 6e-4 s; tuned as 5× the 1.33e-4 / 1e-4 s steps before, re-checked on the 2e-4 s
-/// ones) bounded by 3× its stability fractions (window ≤ 0.3 ×, transient
-/// ≤ 0.45 × the limit), scouting to a 3 % bracket: a scout costs ≈ a fifth of a definition
-/// run, and the pair straddling its crossing closes the bracket in 91 % of the tuning cut's
-/// searches (90 % on the 2e-4 s steps). There −40.5 % plant steps per ±4° search
-/// (13 000 → 7 733; on the 2e-4 s steps −29.4 %, 7 079 → 4 996 on every 5th of the cut).
-/// A 0.1 s transient instead puts the crossing 0.28 % high (median; p10 0.81 %), so its
-/// pairs miss a third of the time.
+/// steps"): steps 3× [`SCOUT_BASE_STEPS`] (window and transient 6e-4 s; tuned as 5× the
+/// 1.33e-4 / 1e-4 s steps before, re-checked on the 2e-4 s ones) bounded by 3× its
+/// stability fractions (window ≤ 0.3 ×, transient ≤ 0.45 × the limit), scouting to a 3 %
+/// bracket. Since round nine a cold transient of 0.12 s (the definition's 0.2 s before), the
+/// pair straddling the scouts' crossing moved down by their bias, 0.2 % (`shift`): with the
+/// shorter transient the scouts put the crossing high (bandwidth / scouts' crossing − 1:
+/// median −0.15 %, p10 −0.71 %, p90 +0.16 % on the tuning cut; at 0.2 s +0.01 / −0.34 /
+/// +0.19 %). On the whole tuning cut (8 876 searches) 4 355 → 3 854 plant steps per search
+/// (−11.5 %; unscouted 5 587), the pair closing 84 % (89 % before); on the bench's spread
+/// 5 238 → 4 807 (−8.2 %). A 0.15 s transient (shift −0.17 %): 3 977 / 4 837; 0.1 s
+/// (−0.2 %): 3 928, its pair closing 72 %.
 pub const SMALL_SIGNAL_SCOUTS: Scouts = Scouts {
-    transient_s: 0.2,
+    transient_s: 0.12,
     base: SCOUT_BASE_STEPS,
     coarsen: 3.0,
     safety: 3.0,
     bracket: 1.03,
+    shift: -0.002,
 };
 
 /// The scouts of the large-signal (±20°) searches (issue 16; docs/MODEL.md, "How the search
 /// steps"): the definition's 0.2 s transient (a 0.1 or 0.15 s one misses the settling
-/// ±20° runs' crossing: its pair closes ≤ 15 % of the searches), steps 5×
+/// ±20° runs' crossing: its pair closes ≤ 15 % of the searches; in round nine 0.15 s
+/// shifted by −1 % 5 151 plant steps per search, 0.17 s by −0.4 % 4 917, against 4 582),
+/// no shift (±0.2 %: 4 638 / 4 698), steps 5×
 /// [`SCOUT_BASE_STEPS`] (window and transient 1e-3 s; tuned as 8× the 2e-4 / 1e-4 s steps
 /// before, re-checked on the 2e-4 / 2e-4 s ones) bounded by 3× its stability fractions, scouting to a 6 %
 /// bracket. On the tuning cut −40.7 % plant steps per ±20° search (13 465 → 7 985; on the
@@ -91,6 +100,7 @@ pub const LARGE_SIGNAL_SCOUTS: Scouts = Scouts {
     coarsen: 5.0,
     safety: 3.0,
     bracket: 1.06,
+    shift: 0.0,
 };
 
 /// The scouts of a bandwidth search at ±`amplitude_deg`: [`LARGE_SIGNAL_SCOUTS`] at ±20°,
@@ -139,6 +149,8 @@ struct Entry {
     phase: Phase,
     /// ln of [`Scouts::bracket`].
     scout_bracket: f64,
+    /// [`Scouts::shift`].
+    shift: f64,
     /// The first guess (Hz, between floor and ceiling).
     guess: f64,
     /// The definition runs of the pair (phase [`Phase::Pair`]).
@@ -212,6 +224,7 @@ impl Entry {
                     self.phase = Phase::Pair;
                     let half = 0.45 * BRACKET.ln();
                     let n = out.len();
+                    let x = x + self.shift;
                     for y in [x - half, x + half] {
                         let f = y.exp().clamp(floor, ceiling);
                         if out[n..].iter().all(|&(g, _)| g.to_bits() != f.to_bits()) {
@@ -353,6 +366,7 @@ pub fn search_many_traced(
                 Phase::Definition
             },
             scout_bracket: scouted(j).map_or(0.0, |s| s.bracket.max(BRACKET).ln()),
+            shift: scouted(j).map_or(0.0, |s| s.shift),
             guess: j
                 .guess_hz
                 .clamp(FLOOR_FRACTION * j.spec.requirement.frequency_hz, CEILING_HZ),
@@ -523,6 +537,7 @@ mod tests {
                 scout: None,
                 phase: Phase::Pair,
                 scout_bracket: 1.03f64.ln(),
+                shift: 0.0,
                 guess: 10.0,
                 pair: pair.to_vec(),
                 scout_slope: Some(slope),
@@ -540,5 +555,42 @@ mod tests {
         // A bracketing pair needs no step.
         let e = entry([point(10.0, 3.0, 0.1), point(10.09, 3.0, -0.1)], -20.0);
         assert!(e.beyond_pair().is_none());
+    }
+
+    /// Once the scouts' bracket is within [`Scouts::bracket`], the search leaves scouting
+    /// with two definition runs at the scouts' predicted crossing moved by [`Scouts::shift`],
+    /// ±0.45 % of the final bracket's width (round nine: the shorter scouts' bias corrected);
+    /// with no shift, at the crossing itself. Tolerance 1e-12 relative (a few roundings).
+    #[test]
+    fn the_pair_straddles_the_scouts_crossing_moved_by_their_shift() {
+        // Scouts at 10 and 10.25 Hz (2.5 %, within the 3 % bracket), margins 0.2 and −0.3.
+        let scouts = search(&[point(10.0, 3.0, 0.2), point(10.25, 3.0, -0.3)]);
+        let x = scouts.predict(scouts.lo.unwrap(), scouts.hi.unwrap()).0;
+        let half = 0.45 * BRACKET.ln();
+        for shift in [0.0, SMALL_SIGNAL_SCOUTS.shift] {
+            let mut e = Entry {
+                def: search(&[]),
+                scout: Some(scouts.clone()),
+                phase: Phase::Scouting,
+                scout_bracket: 1.03f64.ln(),
+                shift,
+                guess: 10.0,
+                pair: Vec::new(),
+                scout_slope: None,
+                trace: Vec::new(),
+            };
+            let mut out = Vec::new();
+            e.propose(&mut Vec::new(), &mut out);
+            assert_eq!(e.phase, Phase::Pair);
+            assert_eq!(out.len(), 2, "{out:?}");
+            for ((f, scout), want) in out.iter().zip([x + shift - half, x + shift + half]) {
+                assert!(!scout);
+                assert!(
+                    (f / want.exp() - 1.0).abs() < 1e-12,
+                    "{f} vs {}",
+                    want.exp()
+                );
+            }
+        }
     }
 }
