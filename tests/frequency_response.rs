@@ -716,6 +716,10 @@ fn scouts_study() {
         safety: env_or("SAFETY4", s4.safety),
         bracket: env_or("BRACKET4", s4.bracket),
         shift: env_or("SHIFT4", s4.shift),
+        step: std::env::var("STEP4")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .or(s4.step),
     };
     let large = response::Scouts {
         transient_s: env_or("TR20", s20.transient_s),
@@ -724,6 +728,10 @@ fn scouts_study() {
         safety: env_or("SAFETY20", s20.safety),
         bracket: env_or("BRACKET20", s20.bracket),
         shift: env_or("SHIFT20", s20.shift),
+        step: std::env::var("STEP20")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .or(s20.step),
     };
     let scouts = |a: f64| {
         if (a - 20.0).abs() < 1e-9 {
@@ -875,7 +883,8 @@ fn scouts_study() {
 /// steps (the scouts never become an end), lo meets and hi fails, hi/lo ≤ 1.01, the
 /// bandwidth inside; the scouts ran first, each cheaper than any definition run of its
 /// search (coarser steps), and `runs`, `scouts` and `steps` count every run, scouts
-/// included. On the prototype and the spread's settling design, both modes, ±4° and ±20°.
+/// included; at ±4° the second scout is the scouts' own first step ([`response::Scouts::step`])
+/// from the guess. On the prototype and the spread's settling design, both modes, ±4° and ±20°.
 /// Exact checks (counts and frequencies compared bit for bit).
 #[test]
 fn scouted_searches_end_on_definition_runs_and_count_their_scouts() {
@@ -922,6 +931,15 @@ fn scouted_searches_end_on_definition_runs_and_count_their_scouts() {
             "{what}"
         );
         assert!(r.scouts > 0 && trace[0].scout, "{what}");
+        if let Some(step) = response::search_scouts(j.amplitude_deg).and_then(|s| s.step) {
+            // The scouts' own first step from the guess (round nine: ×1.03 at ±4°, their
+            // bracket), up or down; 1e-12: ln and exp of the factor.
+            let r = (trace[1].frequency_hz / trace[0].frequency_hz).ln().abs();
+            assert!(
+                trace[1].scout && (r / step.ln() - 1.0).abs() < 1e-12,
+                "{what}"
+            );
+        }
         let (scouts, defs): (Vec<&response::SearchRun>, Vec<_>) =
             trace.iter().partition(|t| t.scout);
         let cheapest_def = defs.iter().map(|t| t.steps).min().unwrap();

@@ -35,6 +35,9 @@ pub struct Scouts {
     /// Where the two definition runs straddle, relative to the scouts' predicted crossing
     /// (ln f, –): minus the scouts' typical bias (0: at their crossing).
     pub shift: f64,
+    /// Step factor of the scouts' bracketing after their first point (–, > 1; `None`: the
+    /// job's own, [`SearchJob::step`]). Without a typical slope the first outward step.
+    pub step: Option<f64>,
 }
 
 impl Scouts {
@@ -75,7 +78,11 @@ pub const MAX_SCOUTS: usize = 10;
 /// +0.19 %). On the whole tuning cut (8 876 searches) 4 355 → 3 854 plant steps per search
 /// (−11.5 %; unscouted 5 587), the pair closing 84 % (89 % before); on the bench's spread
 /// 5 238 → 4 807 (−8.2 %). A 0.15 s transient (shift −0.17 %): 3 977 / 4 837; 0.1 s
-/// (−0.2 %): 3 928, its pair closing 72 %.
+/// (−0.2 %): 3 928, its pair closing 72 %. And the scouts' first step from the guess the
+/// size of their bracket, ×1.03 (`step`; the definition's [`super::GUESS_STEP`] ×1.1
+/// before): a guess within 3 % below or above the crossing is bracketed by the second
+/// scout; 3 854 → 3 652 on the cut (−5.2 %; 3.38 scouts per search against 3.88), 4 807 →
+/// 4 741 on the spread (×1.02: 3 746 / 4 845, ×1.05: 3 851, ×1.15: 4 058).
 pub const SMALL_SIGNAL_SCOUTS: Scouts = Scouts {
     transient_s: 0.12,
     base: SCOUT_BASE_STEPS,
@@ -83,6 +90,7 @@ pub const SMALL_SIGNAL_SCOUTS: Scouts = Scouts {
     safety: 3.0,
     bracket: 1.03,
     shift: -0.002,
+    step: Some(1.03),
 };
 
 /// The scouts of the large-signal (±20°) searches (issue 16; docs/MODEL.md, "How the search
@@ -101,6 +109,7 @@ pub const LARGE_SIGNAL_SCOUTS: Scouts = Scouts {
     safety: 3.0,
     bracket: 1.06,
     shift: 0.0,
+    step: None,
 };
 
 /// The scouts of a bandwidth search at ±`amplitude_deg`: [`LARGE_SIGNAL_SCOUTS`] at ±20°,
@@ -359,7 +368,13 @@ pub fn search_many_traced(
         .iter()
         .map(|j| Entry {
             def: new_search(j),
-            scout: scouted(j).map(|_| new_search(j)),
+            scout: scouted(j).map(|s| {
+                let mut sc = new_search(j);
+                if let Some(step) = s.step {
+                    sc.step = step.max(1.0 + 1e-3);
+                }
+                sc
+            }),
             phase: if scouted(j).is_some() {
                 Phase::Scouting
             } else {
