@@ -715,6 +715,11 @@ fn scouts_study() {
         coarsen: env_or("COARSE4", s4.coarsen),
         safety: env_or("SAFETY4", s4.safety),
         bracket: env_or("BRACKET4", s4.bracket),
+        shift: env_or("SHIFT4", s4.shift),
+        step: std::env::var("STEP4")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .or(s4.step),
     };
     let large = response::Scouts {
         transient_s: env_or("TR20", s20.transient_s),
@@ -722,6 +727,11 @@ fn scouts_study() {
         coarsen: env_or("COARSE20", s20.coarsen),
         safety: env_or("SAFETY20", s20.safety),
         bracket: env_or("BRACKET20", s20.bracket),
+        shift: env_or("SHIFT20", s20.shift),
+        step: std::env::var("STEP20")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .or(s20.step),
     };
     let scouts = |a: f64| {
         if (a - 20.0).abs() < 1e-9 {
@@ -795,7 +805,7 @@ fn scouts_study() {
     );
     for (k, name) in ["±4°", "±20°"].iter().enumerate() {
         let (mut runs, mut steps, mut n) = ([0usize; 2], [0usize; 2], 0usize);
-        let (mut scouts, mut hist) = (0usize, [0usize; 12]);
+        let (mut scouts, mut hist, mut shist) = (0usize, [0usize; 12], [0usize; 12]);
         let mut d = Vec::new();
         let mut status = 0;
         for (b, s) in base.iter().zip(&new) {
@@ -816,6 +826,7 @@ fn scouts_study() {
             n += 1;
             scouts += s.scouts;
             hist[(s.runs - s.scouts).min(11)] += 1;
+            shist[s.scouts.min(11)] += 1;
             for (i, r) in [b, s].iter().enumerate() {
                 runs[i] += r.runs;
                 steps[i] += r.steps;
@@ -840,7 +851,7 @@ fn scouts_study() {
         eprintln!(
             "{name}: {n} searches; runs {:.2} → {:.2}, plant steps {:.0} → {:.0} ({:+.1} %); \
              bandwidth change median {:.3} %, p99 {:.3} %, max {:.3} %; {status} changed floor/ceiling; \
-             {:.2} scouts per search, definition runs {}",
+             {:.2} scouts per search ({}), definition runs {}",
             per(runs[0]),
             per(runs[1]),
             per(steps[0]),
@@ -850,6 +861,13 @@ fn scouts_study() {
             q(0.99),
             q(1.0),
             per(scouts),
+            shist
+                .iter()
+                .enumerate()
+                .filter(|x| *x.1 > 0)
+                .map(|(r, c)| format!("{r}: {:.1} %", 100.0 * *c as f64 / n as f64))
+                .collect::<Vec<_>>()
+                .join(", "),
             hist.iter()
                 .enumerate()
                 .filter(|x| *x.1 > 0)
@@ -865,7 +883,8 @@ fn scouts_study() {
 /// steps (the scouts never become an end), lo meets and hi fails, hi/lo ≤ 1.01, the
 /// bandwidth inside; the scouts ran first, each cheaper than any definition run of its
 /// search (coarser steps), and `runs`, `scouts` and `steps` count every run, scouts
-/// included. On the prototype and the spread's settling design, both modes, ±4° and ±20°.
+/// included; at ±4° the second scout is the scouts' own first step ([`response::Scouts::step`])
+/// from the guess. On the prototype and the spread's settling design, both modes, ±4° and ±20°.
 /// Exact checks (counts and frequencies compared bit for bit).
 #[test]
 fn scouted_searches_end_on_definition_runs_and_count_their_scouts() {
@@ -912,6 +931,15 @@ fn scouted_searches_end_on_definition_runs_and_count_their_scouts() {
             "{what}"
         );
         assert!(r.scouts > 0 && trace[0].scout, "{what}");
+        if let Some(step) = response::search_scouts(j.amplitude_deg).and_then(|s| s.step) {
+            // The scouts' own first step from the guess (round nine: ×1.03 at ±4°, their
+            // bracket), up or down; 1e-12: ln and exp of the factor.
+            let r = (trace[1].frequency_hz / trace[0].frequency_hz).ln().abs();
+            assert!(
+                trace[1].scout && (r / step.ln() - 1.0).abs() < 1e-12,
+                "{what}"
+            );
+        }
         let (scouts, defs): (Vec<&response::SearchRun>, Vec<_>) =
             trace.iter().partition(|t| t.scout);
         let cheapest_def = defs.iter().map(|t| t.steps).min().unwrap();
