@@ -9,13 +9,14 @@
 
 use super::command::{Scenario, SineStart};
 use super::metrics::Metrics;
+use super::accumulate_phasor::Phasors;
 use super::run::{Acc, Run, Sim};
 use super::tracking_run;
 use crate::error::SimError;
 use crate::lanes::{Pack, Portable, Real};
 use crate::params::{Mode, Spec};
 use crate::plant::step::{Checks, advance_kicked};
-use crate::plant::{Plant, State};
+use crate::plant::{Plant, State, StepOut};
 use crate::sizing::Sizing;
 use std::collections::BTreeMap;
 
@@ -85,8 +86,57 @@ pub(super) fn simulate_sims(
     prepared: Vec<Result<Sim<'_>, SimError>>,
     kernel: LaneKernel,
 ) -> Vec<Result<(Metrics, State), SimError>> {
-    let mut out: Vec<Option<Result<(Metrics, State), SimError>>> = vec![None; prepared.len()];
-    let mut sims: Vec<Option<Sim<'_>>> = Vec::with_capacity(prepared.len());
+    run_grouped::<Full, _>(
+        prepared,
+        kernel,
+        |mut sim, acc, s| {
+            sim.acc = acc;
+            sim.s = s;
+            sim.k = sim.n_steps;
+            (sim.finish(), s)
+        },
+        Sim::run_to_end,
+    )
+}
+
+/// Amplitude ratio (–) and lag (deg) of a sine run: `Metrics::amplitude_ratio` and
+/// `Metrics::phase_lag_deg`, all a bandwidth search reads of it.
+pub(super) type GainLag = (f64, f64);
+
+/// [`simulate_sims`] for the sine runs of a bandwidth search (issue 16, round ten): of each
+/// run only its amplitude ratio and lag (and the state after its last step), bitwise those
+/// [`simulate_sims`] reports, or its error, the same error. The lanes accumulate the
+/// phasors alone ([`Phasors`]), none of the metrics a search never reads; a run the lanes
+/// do not take runs the scalar [`Sim::run_to_end`] and reports its metrics' ratio and lag.
+pub(super) fn simulate_sims_gain_lag(
+    prepared: Vec<Result<Sim<'_>, SimError>>,
+    kernel: LaneKernel,
+) -> Vec<Result<(GainLag, State), SimError>> {
+    run_grouped::<PhasorsOnly, _>(
+        prepared,
+        kernel,
+        |_, phasors, s| (phasors.gain_and_lag(), s),
+        |sim| {
+            sim.run_to_end().map(|(m, s)| {
+                let ratio = m.amplitude_ratio.expect("a sine run has an amplitude ratio");
+                let lag = m.phase_lag_deg.expect("a sine run has a lag");
+                ((ratio, lag), s)
+            })
+        },
+    )
+}
+
+/// The grouping of [`simulate_sims`] with the accumulation `M`: the runs the lanes take, in
+/// groups, each lane's accumulators and end state turned into its result by `lanes`; the
+/// others by `alone`.
+fn run_grouped<'r, M: Metering, T>(
+    prepared: Vec<Result<Sim<'r>, SimError>>,
+    kernel: LaneKernel,
+    lanes: impl Fn(Sim<'r>, M::One, State) -> T,
+    alone: impl Fn(Sim<'r>) -> Result<T, SimError>,
+) -> Vec<Result<T, SimError>> {
+    let mut out: Vec<Option<Result<T, SimError>>> = Vec::with_capacity(prepared.len());
+    let mut sims: Vec<Option<Sim<'r>>> = Vec::with_capacity(prepared.len());
     // (transient steps, window start) → (run length, job) of the jobs that share them.
     let mut groups: BTreeMap<(usize, usize), Vec<(usize, usize)>> = BTreeMap::new();
     for (j, prepared) in prepared.into_iter().enumerate() {
@@ -99,14 +149,22 @@ pub(super) fn simulate_sims(
                         .push((sim.n_steps, j));
                 }
                 sims.push(Some(sim));
+                out.push(None);
             }
             Err(e) => {
-                out[j] = Some(Err(e));
+                out.push(Some(Err(e)));
                 sims.push(None);
             }
         }
     }
     let kernel = kernel.resolve();
+    let finish = |group: &[(usize, usize)],
+                  lanes_of: Vec<Sim<'r>>,
+                  out: &mut Vec<Option<Result<T, SimError>>>| {
+        for (&(_, j), (sim, r)) in group.iter().zip(kernel.run::<M>(lanes_of)) {
+            out[j] = Some(r.map(|(acc, s)| lanes(sim, acc, s)));
+        }
+    };
     for members in groups.values_mut() {
         // Similar lengths side by side: the lanes of a group idle least.
         members.sort_unstable();
@@ -119,33 +177,29 @@ pub(super) fn simulate_sims(
                 4
             };
             let (group, tail) = rest.split_at(width);
-            let lanes: Vec<Sim<'_>> = group
+            let lanes_of: Vec<Sim<'r>> = group
                 .iter()
                 .map(|&(_, j)| sims[j].take().expect("each job is taken once"))
                 .collect();
-            for (&(_, j), r) in group.iter().zip(kernel.run(lanes)) {
-                out[j] = Some(r);
-            }
+            finish(group, lanes_of, &mut out);
             rest = tail;
         }
         if rest.len() >= MIN_PADDED {
             // Two or three runs left: one group of four with copies of the last run in the
             // empty lanes (their results are dropped) costs less than running them one by
             // one.
-            let mut lanes: Vec<Sim<'_>> = rest
+            let mut lanes_of: Vec<Sim<'r>> = rest
                 .iter()
                 .map(|&(_, j)| sims[j].take().expect("each job is taken once"))
                 .collect();
-            let pad = lanes.last().expect("at least two runs").clone();
-            lanes.resize(4, pad);
-            for (&(_, j), r) in rest.iter().zip(kernel.run(lanes)) {
-                out[j] = Some(r);
-            }
+            let pad = lanes_of.last().expect("at least two runs").clone();
+            lanes_of.resize(4, pad);
+            finish(rest, lanes_of, &mut out);
         }
     }
     for (j, sim) in sims.into_iter().enumerate() {
         if let Some(sim) = sim {
-            out[j] = Some(sim.run_to_end());
+            out[j] = Some(alone(sim));
         }
     }
     out.into_iter()
@@ -233,40 +287,158 @@ impl Kernel {
         }
     }
 
-    /// Run `sims` (4 or, with AVX-512, 8 of them) in lockstep. The loop is compiled with the
-    /// kernel's instruction set enabled (pulp's `vectorize`), which is why everything it calls
-    /// is `#[inline(always)]`.
-    fn run(self, sims: Vec<Sim<'_>>) -> Vec<Result<(Metrics, State), SimError>> {
+    /// Run `sims` (4 or, with AVX-512, 8 of them) in lockstep, accumulating `M`: each run
+    /// with its lane's accumulators and state after its last step, or its error. The loop is
+    /// compiled with the kernel's instruction set enabled (pulp's `vectorize`), which is why
+    /// everything it calls is `#[inline(always)]`; the runs are moved into the closures, so
+    /// that each is `FnOnce` only and `vectorize` calls its `#[inline(always)]` body itself
+    /// (a closure that only borrows is `Fn`, called through a `call_once` shim that LLVM did
+    /// not inline: the whole loop ran outside AVX, every intrinsic a call, 7× the
+    /// instructions).
+    fn run<'r, M: Metering>(
+        self,
+        sims: Vec<Sim<'r>>,
+    ) -> Vec<(Sim<'r>, Result<(M::One, State), SimError>)> {
         match self {
             #[cfg(target_arch = "x86_64")]
             Kernel::Avx512(a512, a2) => {
                 if sims.len() == 8 {
                     a512.0.vectorize(
                         #[inline(always)]
-                        move || lockstep(a512, sims),
+                        move || lockstep::<_, M>(a512, sims),
                     )
                 } else {
                     a2.0.vectorize(
                         #[inline(always)]
-                        move || lockstep(a2, sims),
+                        move || lockstep::<_, M>(a2, sims),
                     )
                 }
             }
             #[cfg(target_arch = "x86_64")]
             Kernel::Avx2(a2) => a2.0.vectorize(
                 #[inline(always)]
-                move || lockstep(a2, sims),
+                move || lockstep::<_, M>(a2, sims),
             ),
-            Kernel::Portable => lockstep(Portable, sims),
+            Kernel::Portable => lockstep::<_, M>(Portable, sims),
         }
     }
 }
 
+/// What the lanes accumulate per step, for lanes of any kind: [`Full`] — every metric of
+/// the run ([`Acc`]) — or [`PhasorsOnly`] — the phasors a bandwidth search reads
+/// ([`Phasors`]; issue 16, round ten).
+trait Metering {
+    /// The accumulators for lanes `R`.
+    type At<R: Real>: Meter<R, One = Self::One>;
+    /// One lane's accumulators.
+    type One;
+}
+
+/// Every metric of the run ([`Acc`]).
+struct Full;
+
+impl Metering for Full {
+    type At<R: Real> = Acc<R>;
+    type One = Acc;
+}
+
+/// The phasors of output and command only ([`Phasors`]).
+struct PhasorsOnly;
+
+impl Metering for PhasorsOnly {
+    type At<R: Real> = Phasors<R>;
+    type One = Phasors;
+}
+
+/// Accumulators the lockstep loop adds every step to.
+trait Meter<R: Real>: Copy {
+    /// One lane's accumulators.
+    type One;
+    /// Empty accumulators (of the lane kind of `like`).
+    fn empty(like: R) -> Self;
+    /// Add a step (`in_window`: of the scored window) with what `Acc::sample` takes.
+    #[allow(clippy::too_many_arguments)]
+    fn add(
+        &mut self,
+        in_window: bool,
+        y: R,
+        y_cmd: R,
+        c1: R,
+        s1: R,
+        s: &State<R>,
+        out: &StepOut<R>,
+        dt: R,
+    );
+    /// Lane `i` (lanes of kind `K`).
+    fn lane<K: Pack<L = R>>(&self, i: usize) -> Self::One;
+}
+
+impl<R: Real> Meter<R> for Acc<R> {
+    type One = Acc;
+    #[inline(always)]
+    fn empty(like: R) -> Self {
+        Acc::new(like)
+    }
+    #[inline(always)]
+    fn add(
+        &mut self,
+        in_window: bool,
+        y: R,
+        y_cmd: R,
+        c1: R,
+        s1: R,
+        s: &State<R>,
+        out: &StepOut<R>,
+        dt: R,
+    ) {
+        self.sample_input(out);
+        if in_window {
+            self.sample(y, y_cmd, c1, s1, s, out, dt);
+        }
+    }
+    #[inline(always)]
+    fn lane<K: Pack<L = R>>(&self, i: usize) -> Acc {
+        Acc::lane::<K>(self, i)
+    }
+}
+
+impl<R: Real> Meter<R> for Phasors<R> {
+    type One = Phasors;
+    #[inline(always)]
+    fn empty(like: R) -> Self {
+        Phasors::new(like)
+    }
+    #[inline(always)]
+    fn add(
+        &mut self,
+        in_window: bool,
+        y: R,
+        y_cmd: R,
+        c1: R,
+        s1: R,
+        _s: &State<R>,
+        _out: &StepOut<R>,
+        _dt: R,
+    ) {
+        if in_window {
+            self.sample(y, y_cmd, c1, s1);
+        }
+    }
+    #[inline(always)]
+    fn lane<K: Pack<L = R>>(&self, i: usize) -> Phasors {
+        Phasors::lane::<K>(self, i)
+    }
+}
+
 /// The lockstep loop for lanes of kind `k`: `Sim::advance` for a crest-started sine in
-/// degrees, with `f64` replaced by lanes.
+/// degrees, with `f64` replaced by lanes, accumulating `M`; each lane's accumulators and state
+/// after its last step, or its error, beside its run.
 #[allow(clippy::inline_always)]
 #[inline(always)]
-fn lockstep<K: Pack>(k: K, sims: Vec<Sim<'_>>) -> Vec<Result<(Metrics, State), SimError>> {
+fn lockstep<'r, K: Pack, M: Metering>(
+    k: K,
+    sims: Vec<Sim<'r>>,
+) -> Vec<(Sim<'r>, Result<(M::One, State), SimError>)> {
     debug_assert_eq!(sims.len(), K::N);
     let r: Vec<&Sim<'_>> = sims.iter().collect();
     let plant = Plant::lanes(k, &r.iter().map(|s| &s.plant).collect::<Vec<_>>());
@@ -294,11 +466,11 @@ fn lockstep<K: Pack>(k: K, sims: Vec<Sim<'_>>) -> Vec<Result<(Metrics, State), S
     let rad = dt.lit(RAD_PER_DEG);
     let deg = dt.lit(DEG_PER_RAD);
 
-    let mut acc = Acc::new(dt);
+    let mut acc = M::At::<K::L>::empty(dt);
     let mut errors: Vec<Option<SimError>> = vec![None; K::N];
     let mut alive = dt.lit_mask(true);
     // Each lane's accumulators and state at its own last step.
-    let mut finished: Vec<Option<(Acc, State)>> = vec![None; K::N];
+    let mut finished: Vec<Option<(M::One, State)>> = (0..K::N).map(|_| None).collect();
     let mut next_end = ends.iter().copied().min().unwrap_or(0);
 
     for k_step in 0..n_steps {
@@ -334,12 +506,9 @@ fn lockstep<K: Pack>(k: K, sims: Vec<Sim<'_>>) -> Vec<Result<(Metrics, State), S
         es = s1;
         let a_cmd = amplitude * c1;
         theta_cmd = plant.motor_angle(a_cmd * rad);
-        acc.sample_input(&out);
-        if k_step + 1 > w0 {
-            acc.sample(s.delta * deg, a_cmd, c1, s1, &s, &out, dt);
-        }
+        acc.add(k_step + 1 > w0, s.delta * deg, a_cmd, c1, s1, &s, &out, dt);
         if k_step + 1 == next_end {
-            alive = read_out(k, k_step + 1, &ends, &acc, &s, alive, &mut finished);
+            alive = read_out::<K, M>(k_step + 1, &ends, &acc, &s, alive, &mut finished, k);
             next_end = ends
                 .iter()
                 .copied()
@@ -352,15 +521,12 @@ fn lockstep<K: Pack>(k: K, sims: Vec<Sim<'_>>) -> Vec<Result<(Metrics, State), S
     sims.into_iter()
         .zip(errors)
         .zip(finished)
-        .map(|((mut sim, error), done)| {
-            if let Some(e) = error {
-                return Err(e);
-            }
-            let (acc, s) = done.expect("a lane without error ran to its end");
-            sim.acc = acc;
-            sim.s = s;
-            sim.k = sim.n_steps;
-            Ok((sim.finish(), s))
+        .map(|((sim, error), done)| {
+            let r = match error {
+                Some(e) => Err(e),
+                None => Ok(done.expect("a lane without error ran to its end")),
+            };
+            (sim, r)
         })
         .collect()
 }
@@ -370,14 +536,14 @@ fn lockstep<K: Pack>(k: K, sims: Vec<Sim<'_>>) -> Vec<Result<(Metrics, State), S
 /// compute while the longer lanes finish is ignored. Returns the new alive mask.
 #[allow(clippy::inline_always)]
 #[inline(always)]
-fn read_out<K: Pack>(
-    kind: K,
+fn read_out<K: Pack, M: Metering>(
     k: usize,
     ends: &[usize],
-    acc: &Acc<K::L>,
+    acc: &M::At<K::L>,
     s: &State<K::L>,
     alive: <K::L as Real>::Mask,
-    finished: &mut [Option<(Acc, State)>],
+    finished: &mut [Option<(M::One, State)>],
+    kind: K,
 ) -> <K::L as Real>::Mask {
     let mut keep = [true; crate::lanes::MAX_LANES];
     for (i, &end) in ends.iter().enumerate() {
@@ -434,6 +600,75 @@ mod tests {
     use super::*;
     use crate::scenario::command::CommandUnit;
     use crate::scenario::simulate;
+
+    /// The phasors-only lanes of a bandwidth search (issue 16, round ten) report bitwise the
+    /// amplitude ratio and lag, end state and error of the full accumulation, for 1–7 runs
+    /// (full groups, padded groups and a run alone, which takes the scalar path), at ±4°,
+    /// ±20° and ±75° (lever out of its fitted range: every such run diverges, in lanes and
+    /// alone). Bitwise: the phasors are the same operations in the same order, and nothing
+    /// else a run computes depends on the accumulators.
+    #[test]
+    fn phasor_lanes_give_the_full_runs_gain_lag_and_errors_bitwise() {
+        let spec = Spec::prototype();
+        let sizing = crate::size(&spec).unwrap();
+        let cases: Vec<(f64, f64)> = [4.0, 20.0, 75.0]
+            .iter()
+            .flat_map(|&a| [2.0, 3.0, 5.0, 7.5, 10.0, 14.0, 9.0].map(|f| (a, f)))
+            .collect();
+        let runs: Vec<Run> = cases
+            .iter()
+            .map(|&(amplitude, frequency_hz)| {
+                Run::new(
+                    Scenario::Sine {
+                        amplitude,
+                        unit: CommandUnit::Deg,
+                        frequency_hz,
+                        duration_s: None,
+                        start: SineStart::Crest,
+                    },
+                    Mode::ActiveActive,
+                )
+            })
+            .collect();
+        let mut diverged = 0;
+        for chunk in runs.chunks(7) {
+            for n in 1..=chunk.len() {
+                let prepared =
+                    || -> Vec<Result<Sim<'_>, SimError>> {
+                        chunk[..n]
+                            .iter()
+                            .map(|r| Sim::new(&spec, &sizing, r, true))
+                            .collect()
+                    };
+                let full = simulate_sims(prepared(), LaneKernel::Auto);
+                let light = simulate_sims_gain_lag(prepared(), LaneKernel::Auto);
+                for (i, (f, l)) in full.iter().zip(&light).enumerate() {
+                    match (f, l) {
+                        (Ok((m, sf)), Ok(((ratio, lag), sl))) => {
+                            assert_eq!(
+                                m.amplitude_ratio.map(f64::to_bits),
+                                Some(ratio.to_bits()),
+                                "{n} runs, run {i}"
+                            );
+                            assert_eq!(
+                                m.phase_lag_deg.map(f64::to_bits),
+                                Some(lag.to_bits()),
+                                "{n} runs, run {i}"
+                            );
+                            assert_eq!(format!("{sf:?}"), format!("{sl:?}"), "{n} runs, run {i}");
+                        }
+                        (Err(a), Err(b)) => {
+                            assert_eq!(a.to_string(), b.to_string(), "{n} runs, run {i}");
+                            diverged += 1;
+                        }
+                        _ => panic!("{n} runs, run {i}: {f:?} against {l:?}"),
+                    }
+                }
+            }
+        }
+        // The ±75° runs: every one of the 28 (1 + 2 + … + 7) diverges.
+        assert_eq!(diverged, 28);
+    }
 
     /// Two or three runs of one schedule go through one group of four lanes, the empty lanes
     /// filled with copies ([`MIN_PADDED`]); one run alone. Every result bitwise the scalar

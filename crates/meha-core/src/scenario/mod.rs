@@ -7,6 +7,7 @@
 //!   in lockstep lanes, and [`simulate_many`] for any runs ([`batch`]).
 
 mod accumulate;
+mod accumulate_phasor;
 pub mod batch;
 pub mod command;
 pub mod gains;

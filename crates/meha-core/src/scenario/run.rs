@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 pub(super) use super::accumulate::{Acc, StepAcc};
+use super::accumulate_phasor::gain_and_lag;
 pub(crate) use super::gains::AUTO_LEVER_RANGE;
 pub use super::gains::{GainsChoice, auto_gains, resolve_gains, resolve_gains_sharing};
 pub use super::steps::{
@@ -907,15 +908,8 @@ impl<'r> Sim<'r> {
             ..Metrics::default()
         };
         if period > 0.0 {
-            let ay = acc.yr.hypot(acc.yi);
-            let ac = acc.cr.hypot(acc.ci);
-            m.amplitude_ratio = Some(if ac > 0.0 { ay / ac } else { 0.0 });
-            let mut lag = (acc.ci.atan2(acc.cr) - acc.yi.atan2(acc.yr)).to_degrees();
-            if lag > 180.0 {
-                lag -= 360.0;
-            } else if lag <= -180.0 {
-                lag += 360.0;
-            }
+            let (ratio, lag) = gain_and_lag(acc.yr, acc.yi, acc.cr, acc.ci);
+            m.amplitude_ratio = Some(ratio);
             m.phase_lag_deg = Some(lag);
             m.energy_per_period_j = Some(
                 acc.energy

@@ -5,7 +5,7 @@
 //! search are [`super::search`]'s.
 
 use super::search::{MAX_ROUNDS, MAX_STEP_UP, Search, SearchJob, SearchResult, secant_beyond};
-use super::sine::{SineJob, SineSteps, point_of, sine_jobs_probed};
+use super::sine::{SineJob, SineSteps, sine_points_probed};
 use super::{BRACKET, CEILING_HZ, FLOOR_FRACTION, ResponsePoint};
 use crate::error::SimError;
 use crate::scenario::run::{Probe, TRANSIENT_S};
@@ -459,7 +459,9 @@ pub fn search_many_traced(
             .collect();
         let mut batch_probes: Vec<Option<Probe>> =
             pending.iter().map(|&(i, _, _)| probes[i]).collect();
-        let (results, counts) = sine_jobs_probed(&batch, &mut batch_probes);
+        // Of each run only its point (issue 16, round ten: the lanes accumulate the phasors
+        // alone, the point's bits).
+        let (results, counts) = sine_points_probed(&batch, &mut batch_probes);
         for (&(i, _, _), p) in pending.iter().zip(batch_probes) {
             probes[i] = probes[i].or(p);
         }
@@ -472,7 +474,7 @@ pub fn search_many_traced(
             e.def.steps += n;
             e.def.scouts += usize::from(scout);
             let point = match r {
-                Ok((m, _)) => point_of(f, &m),
+                Ok(p) => p,
                 // A sine that diverges (lever out of range, pressure, speed) does not meet
                 // the criterion at that frequency.
                 Err(SimError::Diverged { .. }) => ResponsePoint {

@@ -255,23 +255,8 @@ pub(super) fn sine_jobs_probed(
     jobs: &[SineJob<'_>],
     probes: &mut [Option<Probe>],
 ) -> (Vec<SineResult>, Vec<usize>) {
-    assert_eq!(jobs.len(), probes.len(), "one probe slot per job");
     let runs: Vec<Run> = jobs.iter().map(SineJob::run).collect();
-    let sims: Vec<_> = jobs
-        .iter()
-        .zip(&runs)
-        .zip(probes.iter_mut())
-        .map(|((j, r), p)| {
-            j.prepare_with(r, p.as_ref()).map(|(sim, probe)| {
-                *p = Some(probe);
-                sim
-            })
-        })
-        .collect();
-    let steps: Vec<usize> = sims
-        .iter()
-        .map(|s| s.as_ref().map_or(0, |s| s.n_steps))
-        .collect();
+    let (sims, steps) = prepare_probed(jobs, &runs, probes);
     let phases: Vec<(f64, f64)> = sims
         .iter()
         .map(|s| {
@@ -290,6 +275,58 @@ pub(super) fn sine_jobs_probed(
         })
         .collect();
     (out, steps)
+}
+
+/// [`sine_jobs_probed`] reporting of each run only its response point (what a bandwidth
+/// search reads, [`point_of`] of its metrics; issue 16, round ten): bitwise that point, and
+/// for a run that fails the same error. Its lanes accumulate the phasors alone
+/// (`scenario::batch::simulate_sims_gain_lag`).
+pub(super) fn sine_points_probed(
+    jobs: &[SineJob<'_>],
+    probes: &mut [Option<Probe>],
+) -> (Vec<Result<ResponsePoint, SimError>>, Vec<usize>) {
+    let runs: Vec<Run> = jobs.iter().map(SineJob::run).collect();
+    let (sims, steps) = prepare_probed(jobs, &runs, probes);
+    let out =
+        crate::scenario::batch::simulate_sims_gain_lag(sims, crate::scenario::LaneKernel::Auto)
+            .into_iter()
+            .zip(jobs)
+            .map(|(r, j)| {
+                r.map(|((amplitude_ratio, phase_lag_deg), _)| ResponsePoint {
+                    frequency_hz: j.frequency_hz,
+                    amplitude_ratio,
+                    phase_lag_deg,
+                })
+            })
+            .collect();
+    (out, steps)
+}
+
+/// The runs of `jobs` (`runs[i]` = `jobs[i].run()`) prepared with their probes as
+/// [`sine_jobs_probed`] documents, and each one's plant steps (0 where it could not be
+/// prepared).
+fn prepare_probed<'r>(
+    jobs: &[SineJob<'_>],
+    runs: &'r [Run],
+    probes: &mut [Option<Probe>],
+) -> (Vec<Result<Sim<'r>, SimError>>, Vec<usize>) {
+    assert_eq!(jobs.len(), probes.len(), "one probe slot per job");
+    let sims: Vec<_> = jobs
+        .iter()
+        .zip(runs)
+        .zip(probes.iter_mut())
+        .map(|((j, r), p)| {
+            j.prepare_with(r, p.as_ref()).map(|(sim, probe)| {
+                *p = Some(probe);
+                sim
+            })
+        })
+        .collect();
+    let steps: Vec<usize> = sims
+        .iter()
+        .map(|s| s.as_ref().map_or(0, |s| s.n_steps))
+        .collect();
+    (sims, steps)
 }
 
 /// One [`SineJob`] on the scalar path (the reference the lanes of [`sine_jobs`] equal).
