@@ -473,48 +473,52 @@ fn lockstep<'r, K: Pack, M: Metering>(
     let mut finished: Vec<Option<(M::One, State)>> = (0..K::N).map(|_| None).collect();
     let mut next_end = ends.iter().copied().min().unwrap_or(0);
 
-    for k_step in 0..n_steps {
-        let (p, rc, rs) = if k_step < n_tr {
-            (&plant_tr, tr_c, tr_s)
-        } else {
-            (&plant, rot_c, rot_s)
-        };
-        // One pointer for the step's plant: without the barrier the optimiser selects every
-        // field's address between the two plants (lea, lea, cmov per use, ≈ 10 % of a step).
-        let p = std::hint::black_box(p);
-        let kick = if k_step == 0 {
-            first_kick * p.dt
-        } else if k_step == n_tr {
-            half * (plant_tr.dt + plant.dt)
-        } else {
-            p.dt
-        };
-        let t0 = s.t;
-        let (out, checks) = advance_kicked(p, &mut s, theta_cmd, kick);
-        let failed = checks.failed() & alive;
-        if K::L::any(failed) {
-            record_failures(k, failed, &checks, t0, &mut s, &init, &mut errors);
-            alive = alive & !failed;
-            if !K::L::any(alive) {
-                break;
+    // The schedule's two segments, each with its plant and command rotation: the transient
+    // (steps 0..n_tr at its step) and the window. Within a segment the plant is invariant, one
+    // pointer (issue 16, round ten: before, one loop selected the plant every step behind a
+    // `black_box`, without which the optimiser selected every field's address between the
+    // two plants — lea, lea, cmov per use, ≈ 10 % of a step).
+    let split = n_tr.min(n_steps);
+    let segments = [
+        (0..split, &plant_tr, tr_c, tr_s),
+        (split..n_steps, &plant, rot_c, rot_s),
+    ];
+    'run: for (steps, p, rc, rs) in segments {
+        for k_step in steps {
+            let kick = if k_step == 0 {
+                first_kick * p.dt
+            } else if k_step == n_tr {
+                half * (plant_tr.dt + plant.dt)
+            } else {
+                p.dt
+            };
+            let t0 = s.t;
+            let (out, checks) = advance_kicked(p, &mut s, theta_cmd, kick);
+            let failed = checks.failed() & alive;
+            if K::L::any(failed) {
+                record_failures(k, failed, &checks, t0, &mut s, &init, &mut errors);
+                alive = alive & !failed;
+                if !K::L::any(alive) {
+                    break 'run;
+                }
             }
-        }
-        // Advance the command to t_{k+1}.
-        let c1 = ec * rc - es * rs;
-        let s1 = es * rc + ec * rs;
-        ec = c1;
-        es = s1;
-        let a_cmd = amplitude * c1;
-        theta_cmd = plant.motor_angle(a_cmd * rad);
-        acc.add(k_step + 1 > w0, s.delta * deg, a_cmd, c1, s1, &s, &out, dt);
-        if k_step + 1 == next_end {
-            alive = read_out::<K, M>(k_step + 1, &ends, &acc, &s, alive, &mut finished, k);
-            next_end = ends
-                .iter()
-                .copied()
-                .filter(|&e| e > k_step + 1)
-                .min()
-                .unwrap_or(0);
+            // Advance the command to t_{k+1}.
+            let c1 = ec * rc - es * rs;
+            let s1 = es * rc + ec * rs;
+            ec = c1;
+            es = s1;
+            let a_cmd = amplitude * c1;
+            theta_cmd = plant.motor_angle(a_cmd * rad);
+            acc.add(k_step + 1 > w0, s.delta * deg, a_cmd, c1, s1, &s, &out, dt);
+            if k_step + 1 == next_end {
+                alive = read_out::<K, M>(k_step + 1, &ends, &acc, &s, alive, &mut finished, k);
+                next_end = ends
+                    .iter()
+                    .copied()
+                    .filter(|&e| e > k_step + 1)
+                    .min()
+                    .unwrap_or(0);
+            }
         }
     }
 
