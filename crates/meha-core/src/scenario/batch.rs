@@ -6,10 +6,11 @@
 //! [`simulate`](super::simulate) returns for it (`tests/lanes.rs`): the lanes run the same
 //! generic plant step, the same command and the same metric accumulation, lane by lane;
 //! lanes whose runs are shorter finish early and are read out at their own last step.
+#![allow(clippy::inline_always)] // the lane kernels get AVX only where they are inlined
 
+use super::accumulate_phasor::Phasors;
 use super::command::{Scenario, SineStart};
 use super::metrics::Metrics;
-use super::accumulate_phasor::Phasors;
 use super::run::{Acc, Run, Sim};
 use super::tracking_run;
 use crate::error::SimError;
@@ -118,7 +119,9 @@ pub(super) fn simulate_sims_gain_lag(
         |_, phasors, s| (phasors.gain_and_lag(), s),
         |sim| {
             sim.run_to_end().map(|(m, s)| {
-                let ratio = m.amplitude_ratio.expect("a sine run has an amplitude ratio");
+                let ratio = m
+                    .amplitude_ratio
+                    .expect("a sine run has an amplitude ratio");
                 let lag = m.phase_lag_deg.expect("a sine run has a lag");
                 ((ratio, lag), s)
             })
@@ -295,10 +298,7 @@ impl Kernel {
     /// (a closure that only borrows is `Fn`, called through a `call_once` shim that LLVM did
     /// not inline: the whole loop ran outside AVX, every intrinsic a call, 7× the
     /// instructions).
-    fn run<'r, M: Metering>(
-        self,
-        sims: Vec<Sim<'r>>,
-    ) -> Vec<(Sim<'r>, Result<(M::One, State), SimError>)> {
+    fn run<M: Metering>(self, sims: Vec<Sim<'_>>) -> Vec<Ran<'_, M::One>> {
         match self {
             #[cfg(target_arch = "x86_64")]
             Kernel::Avx512(a512, a2) => {
@@ -323,6 +323,10 @@ impl Kernel {
         }
     }
 }
+
+/// A run the lanes ran, with its lane's accumulators `T` and state after its last step, or its
+/// error.
+type Ran<'r, T> = (Sim<'r>, Result<(T, State), SimError>);
 
 /// What the lanes accumulate per step, for lanes of any kind: [`Full`] — every metric of
 /// the run ([`Acc`]) — or [`PhasorsOnly`] — the phasors a bandwidth search reads
@@ -435,10 +439,7 @@ impl<R: Real> Meter<R> for Phasors<R> {
 /// after its last step, or its error, beside its run.
 #[allow(clippy::inline_always)]
 #[inline(always)]
-fn lockstep<'r, K: Pack, M: Metering>(
-    k: K,
-    sims: Vec<Sim<'r>>,
-) -> Vec<(Sim<'r>, Result<(M::One, State), SimError>)> {
+fn lockstep<K: Pack, M: Metering>(k: K, sims: Vec<Sim<'_>>) -> Vec<Ran<'_, M::One>> {
     debug_assert_eq!(sims.len(), K::N);
     let r: Vec<&Sim<'_>> = sims.iter().collect();
     let plant = Plant::lanes(k, &r.iter().map(|s| &s.plant).collect::<Vec<_>>());
@@ -637,13 +638,12 @@ mod tests {
         let mut diverged = 0;
         for chunk in runs.chunks(7) {
             for n in 1..=chunk.len() {
-                let prepared =
-                    || -> Vec<Result<Sim<'_>, SimError>> {
-                        chunk[..n]
-                            .iter()
-                            .map(|r| Sim::new(&spec, &sizing, r, true))
-                            .collect()
-                    };
+                let prepared = || -> Vec<Result<Sim<'_>, SimError>> {
+                    chunk[..n]
+                        .iter()
+                        .map(|r| Sim::new(&spec, &sizing, r, true))
+                        .collect()
+                };
                 let full = simulate_sims(prepared(), LaneKernel::Auto);
                 let light = simulate_sims_gain_lag(prepared(), LaneKernel::Auto);
                 for (i, (f, l)) in full.iter().zip(&light).enumerate() {
