@@ -11,7 +11,12 @@
 /// round eight's 1 334 + 2 778 (−14 %). 1.6e-4 s also passes those studies (0.37 / 0.32 /
 /// 0.38 %), but on the twenty quick.toml designs that moved most it is 0.68 % off a 1e-5 s
 /// run (active-active peak currents; 1.2e-4 / 1.3e-4 / 1.4e-4 / 1.5e-4 s: 0.46 / 0.41 /
-/// 0.48 / 0.62 %, round eight's default 0.90 %). 1.2e-4 s in rounds seven and eight, 1e-4 s
+/// 0.48 / 0.62 %, round eight's default 0.90 %). Round ten (diagnosis, kept): what puts 1.5e-4
+/// and 1.6e-4 s over 0.5 % there is a smooth second-order error of the fast slews' peak
+/// currents (lead 2.75 mm / gear 2, active-active: −0.34 / −0.48 / −0.82 % at fixed 1.4e-4 /
+/// 1.6e-4 / 2e-4 s), not an event between samples; the Karnopp stop's corner and the reversal
+/// spike at the voltage limit scatter by up to ±0.55 % on top at any of these steps.
+/// 1.2e-4 s in rounds seven and eight, 1e-4 s
 /// in round four (transient 8e-5 s), 6.67e-5 s in round three, 5e-5 s in round one, 4e-5 s
 /// before issue 16.
 pub const DT_MAX: f64 = 1.4e-4;
