@@ -90,7 +90,7 @@ pub(super) fn simulate_sims(
     run_grouped::<Full, _>(
         prepared,
         kernel,
-        |mut sim, acc, s| {
+        |sim, acc, s| {
             sim.acc = acc;
             sim.s = s;
             sim.k = sim.n_steps;
@@ -131,40 +131,42 @@ pub(super) fn simulate_sims_gain_lag(
 
 /// The grouping of [`simulate_sims`] with the accumulation `M`: the runs the lanes take, in
 /// groups, each lane's accumulators and end state turned into its result by `lanes`; the
-/// others by `alone`.
+/// others by `alone`. The lanes read the runs where they were prepared (issue 16, round
+/// ten: a run is ≈ 2.3 kB — two plants, state, accumulators — and was moved four times on
+/// its way into a group and back, ≈ 1.4 % of `examples/quick.toml`'s instructions in
+/// `memcpy`); a padded group's empty lanes read its last run again.
 fn run_grouped<'r, M: Metering, T>(
-    prepared: Vec<Result<Sim<'r>, SimError>>,
+    mut prepared: Vec<Result<Sim<'r>, SimError>>,
     kernel: LaneKernel,
-    lanes: impl Fn(Sim<'r>, M::One, State) -> T,
+    lanes: impl Fn(&mut Sim<'r>, M::One, State) -> T,
     alone: impl Fn(Sim<'r>) -> Result<T, SimError>,
 ) -> Vec<Result<T, SimError>> {
-    let mut out: Vec<Option<Result<T, SimError>>> = Vec::with_capacity(prepared.len());
-    let mut sims: Vec<Option<Sim<'r>>> = Vec::with_capacity(prepared.len());
+    let mut out: Vec<Option<Result<T, SimError>>> = (0..prepared.len()).map(|_| None).collect();
     // (transient steps, window start) → (run length, job) of the jobs that share them.
     let mut groups: BTreeMap<(usize, usize), Vec<(usize, usize)>> = BTreeMap::new();
-    for (j, prepared) in prepared.into_iter().enumerate() {
-        match prepared {
-            Ok(sim) => {
-                if lane_ready(&sim) {
-                    groups
-                        .entry((sim.n_tr, sim.w0))
-                        .or_default()
-                        .push((sim.n_steps, j));
-                }
-                sims.push(Some(sim));
-                out.push(None);
-            }
-            Err(e) => {
-                out.push(Some(Err(e)));
-                sims.push(None);
-            }
+    for (j, prepared) in prepared.iter().enumerate() {
+        if let Ok(sim) = prepared
+            && lane_ready(sim)
+        {
+            groups
+                .entry((sim.n_tr, sim.w0))
+                .or_default()
+                .push((sim.n_steps, j));
         }
     }
     let kernel = kernel.resolve();
-    let finish = |group: &[(usize, usize)],
-                  lanes_of: Vec<Sim<'r>>,
-                  out: &mut Vec<Option<Result<T, SimError>>>| {
-        for (&(_, j), (sim, r)) in group.iter().zip(kernel.run::<M>(lanes_of)) {
+    // Run the jobs `group` in one group of lanes (`width` lanes, the last job repeated in
+    // the empty ones).
+    let mut run_group = |group: &[(usize, usize)], width: usize| {
+        let mut lanes_of: Vec<&Sim<'r>> = group
+            .iter()
+            .map(|&(_, j)| prepared[j].as_ref().expect("a grouped job is prepared"))
+            .collect();
+        let pad = *lanes_of.last().expect("at least two runs");
+        lanes_of.resize(width, pad);
+        let ran = kernel.run::<M>(lanes_of);
+        for (&(_, j), r) in group.iter().zip(ran) {
+            let sim = prepared[j].as_mut().expect("a grouped job is prepared");
             out[j] = Some(r.map(|(acc, s)| lanes(sim, acc, s)));
         }
     };
@@ -180,33 +182,22 @@ fn run_grouped<'r, M: Metering, T>(
                 4
             };
             let (group, tail) = rest.split_at(width);
-            let lanes_of: Vec<Sim<'r>> = group
-                .iter()
-                .map(|&(_, j)| sims[j].take().expect("each job is taken once"))
-                .collect();
-            finish(group, lanes_of, &mut out);
+            run_group(group, width);
             rest = tail;
         }
         if rest.len() >= MIN_PADDED {
             // Two or three runs left: one group of four with copies of the last run in the
             // empty lanes (their results are dropped) costs less than running them one by
             // one.
-            let mut lanes_of: Vec<Sim<'r>> = rest
-                .iter()
-                .map(|&(_, j)| sims[j].take().expect("each job is taken once"))
-                .collect();
-            let pad = lanes_of.last().expect("at least two runs").clone();
-            lanes_of.resize(4, pad);
-            finish(rest, lanes_of, &mut out);
-        }
-    }
-    for (j, sim) in sims.into_iter().enumerate() {
-        if let Some(sim) = sim {
-            out[j] = Some(alone(sim));
+            run_group(rest, 4);
         }
     }
     out.into_iter()
-        .map(|r| r.expect("every job has a result"))
+        .zip(prepared)
+        .map(|(r, prepared)| match r {
+            Some(r) => r,
+            None => prepared.and_then(&alone),
+        })
         .collect()
 }
 
@@ -298,7 +289,7 @@ impl Kernel {
     /// (a closure that only borrows is `Fn`, called through a `call_once` shim that LLVM did
     /// not inline: the whole loop ran outside AVX, every intrinsic a call, 7× the
     /// instructions).
-    fn run<M: Metering>(self, sims: Vec<Sim<'_>>) -> Vec<Ran<'_, M::One>> {
+    fn run<M: Metering>(self, sims: Vec<&Sim<'_>>) -> Vec<Ran<M::One>> {
         match self {
             #[cfg(target_arch = "x86_64")]
             Kernel::Avx512(a512, a2) => {
@@ -324,9 +315,9 @@ impl Kernel {
     }
 }
 
-/// A run the lanes ran, with its lane's accumulators `T` and state after its last step, or its
-/// error.
-type Ran<'r, T> = (Sim<'r>, Result<(T, State), SimError>);
+/// What the lanes give of a run: its lane's accumulators `T` and state after its last step,
+/// or its error.
+type Ran<T> = Result<(T, State), SimError>;
 
 /// What the lanes accumulate per step, for lanes of any kind: [`Full`] — every metric of
 /// the run ([`Acc`]) — or [`PhasorsOnly`] — the phasors a bandwidth search reads
@@ -439,9 +430,9 @@ impl<R: Real> Meter<R> for Phasors<R> {
 /// after its last step, or its error, beside its run.
 #[allow(clippy::inline_always)]
 #[inline(always)]
-fn lockstep<K: Pack, M: Metering>(k: K, sims: Vec<Sim<'_>>) -> Vec<Ran<'_, M::One>> {
+fn lockstep<K: Pack, M: Metering>(k: K, sims: Vec<&Sim<'_>>) -> Vec<Ran<M::One>> {
     debug_assert_eq!(sims.len(), K::N);
-    let r: Vec<&Sim<'_>> = sims.iter().collect();
+    let r: &[&Sim<'_>] = &sims;
     let plant = Plant::lanes(k, &r.iter().map(|s| &s.plant).collect::<Vec<_>>());
     let plant_tr = Plant::lanes(k, &r.iter().map(|s| &s.plant_tr).collect::<Vec<_>>());
     let init: Vec<State> = r.iter().map(|s| s.s).collect();
@@ -523,15 +514,12 @@ fn lockstep<K: Pack, M: Metering>(k: K, sims: Vec<Sim<'_>>) -> Vec<Ran<'_, M::On
         }
     }
 
-    sims.into_iter()
-        .zip(errors)
+    errors
+        .into_iter()
         .zip(finished)
-        .map(|((sim, error), done)| {
-            let r = match error {
-                Some(e) => Err(e),
-                None => Ok(done.expect("a lane without error ran to its end")),
-            };
-            (sim, r)
+        .map(|(error, done)| match error {
+            Some(e) => Err(e),
+            None => Ok(done.expect("a lane without error ran to its end")),
         })
         .collect()
 }

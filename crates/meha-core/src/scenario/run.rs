@@ -887,7 +887,7 @@ impl<'r> Sim<'r> {
     }
 
     /// The metrics of the finished run.
-    pub(super) fn finish(self) -> Metrics {
+    pub(super) fn finish(&self) -> Metrics {
         let (acc, st, s, dt, period) = (&self.acc, &self.st, &self.s, self.dt, self.period);
         let n = acc.n.max(1) as f64;
         let mut m = Metrics {
