@@ -12,7 +12,7 @@
 //!   [`super::simulate_many`] lanes across all jobs.
 
 use super::metrics::Metrics;
-use super::run::{GainsChoice, Run};
+use super::run::{GainsChoice, Probe, Run};
 use crate::error::SimError;
 use crate::params::{Mode, Spec};
 use crate::plant::linear::{DeflectionLoop, Linear, Transfer};
@@ -287,7 +287,7 @@ pub fn bandwidths_many_at(
     jobs: &[BandwidthJob<'_>],
     steps: impl Fn(f64) -> Option<SineSteps>,
 ) -> Vec<Result<Bandwidths, SimError>> {
-    bandwidths_many_known(jobs, &[], steps, search_scouts)
+    bandwidths_many_known(jobs, &[], &[], steps, search_scouts)
 }
 
 /// [`bandwidths_many_at`] with the searches at ±A scouted by `scouts(A)` (`None`: every run
@@ -297,15 +297,17 @@ pub fn bandwidths_many_scouted(
     steps: impl Fn(f64) -> Option<SineSteps>,
     scouts: impl Fn(f64) -> Option<Scouts>,
 ) -> Vec<Result<Bandwidths, SimError>> {
-    bandwidths_many_known(jobs, &[], steps, scouts)
+    bandwidths_many_known(jobs, &[], &[], steps, scouts)
 }
 
 /// [`bandwidths_many_at`], with `known[i]` job i's linear bandwidth where it was already
 /// computed ([`tracking_with_bandwidths`]: from the `auto` rule's decomposition, bitwise what
-/// [`linear_loop`] gives).
+/// [`linear_loop`] gives) and `probes[i]` its tracking run's probe where known (given to its
+/// large-signal search, `rounds::search_many_probed`).
 fn bandwidths_many_known(
     jobs: &[BandwidthJob<'_>],
     known: &[Option<LinearBandwidth>],
+    probes: &[Option<Probe>],
     steps: impl Fn(f64) -> Option<SineSteps>,
     scouts: impl Fn(f64) -> Option<Scouts>,
 ) -> Vec<Result<Bandwidths, SimError>> {
@@ -329,8 +331,17 @@ fn bandwidths_many_known(
             }
             let req = &j.spec.requirement;
             let lin_guess = LINEAR_GUESS * linear.bandwidth_hz;
-            let sat_small = saturation_hz(j.spec, j.sizing, j.mode, SMALL_SIGNAL_AMPLITUDE_DEG)?;
-            let sat_large = saturation_hz(j.spec, j.sizing, j.mode, req.amplitude_deg)?;
+            // One plant for both estimates (issue 16, round ten: the same bits as one each).
+            let plant = sine::saturation_plant(j.spec, j.sizing)?;
+            let sat_small = sine::saturation_hz_of(
+                &plant,
+                j.spec,
+                j.sizing,
+                j.mode,
+                SMALL_SIGNAL_AMPLITUDE_DEG,
+            );
+            let sat_large =
+                sine::saturation_hz_of(&plant, j.spec, j.sizing, j.mode, req.amplitude_deg);
             let small = SearchJob {
                 spec: j.spec,
                 sizing: j.sizing,
@@ -391,7 +402,13 @@ fn bandwidths_many_known(
             _ => *j,
         })
         .collect();
-    let found_large = search_many_scouted(&large, &scouts);
+    let large_probes: Vec<Option<Probe>> = slot
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| s.is_some())
+        .map(|(i, _)| probes.get(i).copied().flatten())
+        .collect();
+    let found_large = rounds::search_many_probed(&large, &scouts, large_probes);
     for (o, s) in out.iter_mut().zip(slot) {
         let (Ok(b), Some(i)) = (o.as_mut(), s) else {
             continue;
@@ -418,7 +435,7 @@ pub fn add_bandwidths(
     results: &mut [Result<Metrics, SimError>],
     nonlinear: bool,
 ) {
-    add_bandwidths_known(jobs, results, &[], nonlinear);
+    add_bandwidths_probed(jobs, results, &[], &[], nonlinear);
 }
 
 /// The explorer's standard runs with their bandwidths: bitwise [`super::tracking_many`] then
@@ -434,15 +451,27 @@ pub fn tracking_with_bandwidths(
         .map(|(spec, _, mode)| super::tracking_run(spec, *mode))
         .collect();
     let mut known = Vec::with_capacity(jobs.len());
+    // Each tracking run's probe plant and stability limit: the large-signal search's runs
+    // share its design, mode, gains and range (±A at the output) and reuse it (issue 16,
+    // round ten; `Sim::with_probe` checks that they match).
+    let mut probes = Vec::with_capacity(jobs.len());
     let sims: Vec<_> = jobs
         .iter()
         .zip(&runs)
         .map(|(&(spec, sizing, mode), run)| {
             let (gains, shared) =
                 super::run::resolve_gains_sharing(spec, sizing, mode, run.gains.as_ref())
-                    .inspect_err(|_| known.push(None))?;
+                    .inspect_err(|_| {
+                        known.push(None);
+                        probes.push(None);
+                    })?;
             known.push(shared.map(|l| linear_bandwidth(&l)));
-            super::run::Sim::with_gains(spec, sizing, run, true, gains)
+            super::run::Sim::with_probe(spec, sizing, run, true, gains, None)
+                .map(|(sim, probe)| {
+                    probes.push(Some(probe));
+                    sim
+                })
+                .inspect_err(|_| probes.push(None))
         })
         .collect();
     let mut results: Vec<Result<Metrics, SimError>> =
@@ -450,21 +479,28 @@ pub fn tracking_with_bandwidths(
             .into_iter()
             .map(|r| r.map(|(m, _)| m))
             .collect();
-    add_bandwidths_known(jobs, &mut results, &known, nonlinear);
+    add_bandwidths_probed(jobs, &mut results, &known, &probes, nonlinear);
     results
 }
 
-/// [`add_bandwidths`] with `known[i]` job i's linear bandwidth where already computed.
-fn add_bandwidths_known(
+/// [`add_bandwidths`] with `known[i]` job i's linear bandwidth where already computed and
+/// `probes[i]` its tracking run's probe where known (the large-signal search's, reused where
+/// it matches).
+fn add_bandwidths_probed(
     jobs: &[(&Spec, &Sizing, Mode)],
     results: &mut [Result<Metrics, SimError>],
     known: &[Option<LinearBandwidth>],
+    probes: &[Option<Probe>],
     nonlinear: bool,
 ) {
     let ok: Vec<usize> = (0..jobs.len()).filter(|&i| results[i].is_ok()).collect();
     let known: Vec<Option<LinearBandwidth>> = ok
         .iter()
         .map(|&i| known.get(i).copied().flatten())
+        .collect();
+    let probes: Vec<Option<Probe>> = ok
+        .iter()
+        .map(|&i| probes.get(i).copied().flatten())
         .collect();
     let metrics: Vec<Metrics> = ok
         .iter()
@@ -490,7 +526,7 @@ fn add_bandwidths_known(
             }
         })
         .collect();
-    let found = bandwidths_many_known(&bj, &known, search_steps, search_scouts);
+    let found = bandwidths_many_known(&bj, &known, &probes, search_steps, search_scouts);
     for (&i, b) in ok.iter().zip(found) {
         match b {
             Ok(b) => {

@@ -352,6 +352,33 @@ pub fn search_many_traced(
     jobs: &[SearchJob<'_>],
     scouts: impl Fn(f64) -> Option<Scouts>,
 ) -> Vec<(Result<SearchResult, SimError>, Vec<SearchRun>)> {
+    search_many_traced_probed(jobs, scouts, vec![None; jobs.len()])
+}
+
+/// [`search_many_scouted`] with `probes[i]`, where given, the probe plant and stability
+/// limit of an earlier run of search `i`'s design, mode, gains and range (the tracking run's,
+/// for the large-signal search: `response::tracking_with_bandwidths`; issue 16, round ten):
+/// reused by the search's runs where it matches them (`Sim::with_probe` compares gains,
+/// partner and range bits, else builds its own). The same bits
+/// as without: the probe is a pure function of what is compared.
+pub(super) fn search_many_probed(
+    jobs: &[SearchJob<'_>],
+    scouts: impl Fn(f64) -> Option<Scouts>,
+    probes: Vec<Option<Probe>>,
+) -> Vec<Result<SearchResult, SimError>> {
+    search_many_traced_probed(jobs, scouts, probes)
+        .into_iter()
+        .map(|(r, _)| r)
+        .collect()
+}
+
+/// [`search_many_traced`] with each search's probe where known ([`search_many_probed`]).
+fn search_many_traced_probed(
+    jobs: &[SearchJob<'_>],
+    scouts: impl Fn(f64) -> Option<Scouts>,
+    mut probes: Vec<Option<Probe>>,
+) -> Vec<(Result<SearchResult, SimError>, Vec<SearchRun>)> {
+    assert_eq!(jobs.len(), probes.len(), "one probe slot per search");
     let new_search = |j: &SearchJob<'_>| {
         Search::new(
             FLOOR_FRACTION * j.spec.requirement.frequency_hz,
@@ -419,10 +446,9 @@ pub fn search_many_traced(
             }
         }
     }
-    // Each search's probe plant and step limit, built by its first run and reused by the
-    // others (they differ only in frequency, transient and steps: `Sim::with_probe`, the
-    // same bits).
-    let mut probes: Vec<Option<Probe>> = vec![None; jobs.len()];
+    // Each search's probe plant and step limit, given or built by its first run and reused
+    // by the others (they differ only in frequency, transient and steps: `Sim::with_probe`,
+    // the same bits).
     let (mut tmp, mut next) = (Vec::new(), Vec::new());
     for _round in 0..MAX_ROUNDS {
         for (i, e) in searches.iter_mut().enumerate() {

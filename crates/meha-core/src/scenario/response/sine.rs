@@ -367,15 +367,32 @@ pub fn saturation_hz(
     mode: Mode,
     amplitude_deg: f64,
 ) -> Result<f64, SimError> {
-    let plant = Plant::new(
+    let plant = saturation_plant(spec, sizing)?;
+    Ok(saturation_hz_of(&plant, spec, sizing, mode, amplitude_deg))
+}
+
+/// The plant [`saturation_hz`] reads (any mode, any amplitude): built once for a design's
+/// two estimates (issue 16, round ten).
+pub(super) fn saturation_plant(spec: &Spec, sizing: &Sizing) -> Result<Plant, SimError> {
+    Plant::new(
         spec,
         sizing,
         Gains::default(),
         crate::scenario::run::DT_MAX,
         0.5,
-    )?;
+    )
+}
+
+/// [`saturation_hz`] with its plant ([`saturation_plant`] of `spec`, `sizing`).
+pub(super) fn saturation_hz_of(
+    plant: &Plant,
+    spec: &Spec,
+    sizing: &Sizing,
+    mode: Mode,
+    amplitude_deg: f64,
+) -> f64 {
     let partner = Partner::of(mode);
-    let ti = crate::plant::tuning::TwoInertia::of(&plant, partner);
+    let ti = crate::plant::tuning::TwoInertia::of(plant, partner);
     let (_, arm, _) = plant.lever.eval(0.0);
     let theta = arm * plant.motor_per_piston * amplitude_deg.to_radians().abs();
     let e = &plant.electrics;
@@ -394,10 +411,10 @@ pub fn saturation_hz(
     // Above √(K_g/J) (inertia and hinge cancel) the voltage only grows: bisect there.
     let (mut lo, mut hi) = ((ti.k_ground / j).sqrt().min(w_rate), w_rate);
     if volts(hi) <= budget {
-        return Ok(w_rate / (2.0 * PI));
+        return w_rate / (2.0 * PI);
     }
     if volts(lo) > budget {
-        return Ok(0.0);
+        return 0.0;
     }
     for _ in 0..60 {
         let m = 0.5 * (lo + hi);
@@ -407,7 +424,7 @@ pub fn saturation_hz(
             lo = m;
         }
     }
-    Ok(lo / (2.0 * PI))
+    lo / (2.0 * PI)
 }
 
 #[cfg(test)]
