@@ -259,6 +259,32 @@ impl<'r> Sim<'r> {
         gains: Gains,
         probe: Option<&Probe>,
     ) -> Result<(Self, Probe), SimError> {
+        Draft::new(spec, sizing, run, coarse_transient, gains, probe)
+            .map(|(draft, probe)| (draft.build(spec), probe))
+    }
+}
+
+/// A run in preparation (issue 16, round ten): a [`Sim`] whose two plants hold their steps
+/// (`dt`) but still the probe's electrics (at [`DT_MAX`]); [`Draft::build`] gives them the
+/// electrics' exact factors at their steps ([`Plant::with_step`]) once, after a bandwidth
+/// search's run has changed its start and steps ([`Draft::with_start`],
+/// [`Draft::with_steps`]) — before, each of these rebuilt the plants (up to five
+/// `with_step`s a run where two do) and moved the whole run in and out. Until then only
+/// what does not depend on the step is read of the plants (lever, motor angle, rest
+/// state, stored energy: no electrics' factor), so the bits are those of building the plants
+/// at each change.
+pub(super) struct Draft<'r>(Sim<'r>);
+
+impl<'r> Draft<'r> {
+    /// [`Sim::with_probe`] without the plants' electrics at their steps.
+    pub(super) fn new(
+        spec: &Spec,
+        sizing: &Sizing,
+        run: &'r Run,
+        coarse_transient: bool,
+        gains: Gains,
+        probe: Option<&Probe>,
+    ) -> Result<(Self, Probe), SimError> {
         let partner = Partner::of(run.mode);
         if run.fault_at_s.is_some() && run.mode != Mode::ActiveActive {
             return Err(SimError::Param(ParamError::Inconsistent {
@@ -360,7 +386,7 @@ impl<'r> Sim<'r> {
             _ => Probe::new(spec, sizing, gains, range, partner)?,
         };
         let Probe {
-            plant: probe_plant,
+            plant: ref probe_plant,
             limit,
             lambda,
             ..
@@ -394,7 +420,8 @@ impl<'r> Sim<'r> {
         if period > 0.0 {
             dt = period / (period / dt).ceil();
         }
-        let plant = probe_plant.with_step(spec, dt);
+        // The step only (the electrics at it: `Draft::build`).
+        let plant = Plant { dt, ..*probe_plant };
         if !(dt.is_finite() && dt > 0.0 && t_end / dt <= MAX_STEPS) {
             return Err(bad(
                 "dt_s",
@@ -425,7 +452,7 @@ impl<'r> Sim<'r> {
             let n_tr = (window_start_t / dt_tr).round() as usize;
             n_steps = n_tr + ((t_end - window_start_t) / dt).round() as usize;
             w0 = n_tr;
-            let plant_tr = plant.with_step(spec, dt_tr);
+            let plant_tr = Plant { dt: dt_tr, ..plant };
             let rot = ((omega_c * dt_tr).cos(), (omega_c * dt_tr).sin());
             (plant_tr, n_tr, rot)
         } else {
@@ -534,7 +561,21 @@ impl<'r> Sim<'r> {
         };
         sim.a_cmd = sim.command(0, sim.ec, sim.es);
         sim.theta_cmd = theta_of(&sim.plant, unit, inc, sim.a_cmd);
-        Ok((sim, probe))
+        Ok((Self(sim), probe))
+    }
+
+    /// The run with its plants' electrics at their steps: the window's plant from the
+    /// probe's at `plant.dt`, the transient's from it at `plant_tr.dt` (the same plant where
+    /// the steps are the same bits) — bitwise what [`Plant::with_step`] at each change gave.
+    pub(super) fn build(self, spec: &Spec) -> Sim<'r> {
+        let mut sim = self.0;
+        sim.plant = sim.plant.with_step(spec, sim.plant.dt);
+        sim.plant_tr = if sim.plant_tr.dt.to_bits() == sim.plant.dt.to_bits() {
+            sim.plant
+        } else {
+            sim.plant.with_step(spec, sim.plant_tr.dt)
+        };
+        sim
     }
 
     /// This crest-started sine with another start (bandwidth searches, docs/MODEL.md
@@ -545,50 +586,45 @@ impl<'r> Sim<'r> {
     /// command's phase at `phase` (rad; the crest is 0) instead of at rest at its crest — the
     /// warm start from an earlier run's end state. Nothing else changes (plant, steps of the
     /// window, gains). Only for crest-started sines without a fault (others: unchanged).
-    pub(super) fn with_start(
-        mut self,
-        spec: &Spec,
-        transient_s: f64,
-        start: Option<(State, f64)>,
-    ) -> Self {
+    pub(super) fn with_start(&mut self, transient_s: f64, start: Option<(State, f64)>) {
+        let s = &mut self.0;
         let sine = matches!(
-            self.run.scenario,
+            s.run.scenario,
             Scenario::Sine {
                 start: SineStart::Crest,
                 ..
             }
         );
-        if !sine || self.reference.is_some() || !(transient_s >= 0.0 && transient_s.is_finite()) {
-            return self;
+        if !sine || s.reference.is_some() || !(transient_s >= 0.0 && transient_s.is_finite()) {
+            return;
         }
-        let window = self.n_steps - self.w0;
-        let omega_c = 2.0 * PI / self.period;
-        if self.n_tr > 0 {
+        let window = s.n_steps - s.w0;
+        let omega_c = 2.0 * PI / s.period;
+        if s.n_tr > 0 {
             // Coarse transient: whole coarse steps of at most TRANSIENT_DT_FACTOR × dt.
-            let n_tr = (transient_s / (TRANSIENT_DT_FACTOR * self.dt)).ceil() as usize;
+            let n_tr = (transient_s / (TRANSIENT_DT_FACTOR * s.dt)).ceil() as usize;
             let dt_tr = if n_tr > 0 {
                 transient_s / n_tr as f64
             } else {
-                self.dt
+                s.dt
             };
-            self.plant_tr = self.plant.with_step(spec, dt_tr);
-            self.rot_tr = ((omega_c * dt_tr).cos(), (omega_c * dt_tr).sin());
-            self.n_tr = n_tr;
-            self.w0 = n_tr;
+            s.plant_tr.dt = dt_tr; // its electrics: `Draft::build`
+            s.rot_tr = ((omega_c * dt_tr).cos(), (omega_c * dt_tr).sin());
+            s.n_tr = n_tr;
+            s.w0 = n_tr;
         } else {
-            self.w0 = (transient_s / self.dt).round() as usize;
+            s.w0 = (transient_s / s.dt).round() as usize;
         }
-        self.n_steps = self.w0 + window;
+        s.n_steps = s.w0 + window;
         if let Some((state, phase)) = start {
-            self.s = State { t: 0.0, ..state };
-            self.first_kick = 1.0;
-            self.ec = phase.cos();
-            self.es = phase.sin();
-            self.a_cmd = self.command(0, self.ec, self.es);
-            self.theta_cmd = theta_of(&self.plant, self.unit, self.inc, self.a_cmd);
+            s.s = State { t: 0.0, ..state };
+            s.first_kick = 1.0;
+            s.ec = phase.cos();
+            s.es = phase.sin();
+            s.a_cmd = s.command(0, s.ec, s.es);
+            s.theta_cmd = theta_of(&s.plant, s.unit, s.inc, s.a_cmd);
         }
-        self.stored0 = self.plant.stored_energy(&self.s);
-        self
+        s.stored0 = s.plant.stored_energy(&s.s);
     }
 
     /// This default-step crest-started sine at the steps of its own (the bandwidth
@@ -600,48 +636,61 @@ impl<'r> Sim<'r> {
     /// `dt_s`) without a fault: others are returned unchanged (an explicit step is used
     /// throughout, as in every run).
     pub(super) fn with_steps(
-        mut self,
+        &mut self,
         spec: &Spec,
         window_s: f64,
         window_safety: f64,
         transient_s: f64,
         transient_safety: f64,
-    ) -> Self {
-        let own = self.run.dt_s.or(spec.simulation.dt_s).is_none()
-            && self.reference.is_none()
-            && self.period > 0.0
+    ) {
+        let s = &mut self.0;
+        let own = s.run.dt_s.or(spec.simulation.dt_s).is_none()
+            && s.reference.is_none()
+            && s.period > 0.0
             && matches!(
-                self.run.scenario,
+                s.run.scenario,
                 Scenario::Sine {
                     start: SineStart::Crest,
                     ..
                 }
             );
-        let dt = window_s.min(window_safety * self.limit);
-        let dt_tr = transient_s.min(transient_safety * self.limit);
+        let dt = window_s.min(window_safety * s.limit);
+        let dt_tr = transient_s.min(transient_safety * s.limit);
         if !(own && dt > 0.0 && dt.is_finite() && dt_tr > 0.0 && dt_tr.is_finite()) {
-            return self;
+            return;
         }
-        let window_len = (self.n_steps - self.w0) as f64 * self.dt;
-        let (_, tr) = self.transient();
-        let dt = self.period / (self.period / dt).ceil();
+        let window_len = (s.n_steps - s.w0) as f64 * s.dt;
+        let (_, tr) = s.transient();
+        let dt = s.period / (s.period / dt).ceil();
         let window = (window_len / dt).round() as usize;
         let n_tr = (tr / dt_tr).ceil() as usize;
         let dt_tr = if n_tr > 0 { tr / n_tr as f64 } else { dt };
-        let omega_c = 2.0 * PI / self.period;
-        self.plant = self.plant.with_step(spec, dt);
-        self.plant_tr = self.plant.with_step(spec, dt_tr);
-        self.dt = dt;
-        self.rot_c = (omega_c * dt).cos();
-        self.rot_s = (omega_c * dt).sin();
-        self.rot_tr = ((omega_c * dt_tr).cos(), (omega_c * dt_tr).sin());
-        self.n_tr = n_tr;
-        self.w0 = n_tr;
-        self.n_steps = n_tr + window;
-        self.stored0 = self.plant.stored_energy(&self.s);
-        self
+        let omega_c = 2.0 * PI / s.period;
+        // The steps (their electrics: `Draft::build`).
+        s.plant.dt = dt;
+        s.plant_tr.dt = dt_tr;
+        s.dt = dt;
+        s.rot_c = (omega_c * dt).cos();
+        s.rot_s = (omega_c * dt).sin();
+        s.rot_tr = ((omega_c * dt_tr).cos(), (omega_c * dt_tr).sin());
+        s.n_tr = n_tr;
+        s.w0 = n_tr;
+        s.n_steps = n_tr + window;
+        s.stored0 = s.plant.stored_energy(&s.s);
     }
 
+    /// The stability limit of the run's plant (s, [`Sim::limit`]).
+    pub(super) fn limit(&self) -> f64 {
+        self.0.limit
+    }
+
+    /// [`Sim::transient`].
+    pub(super) fn transient(&self) -> (usize, f64) {
+        self.0.transient()
+    }
+}
+
+impl<'r> Sim<'r> {
     /// The command's phase (rad, the crest 0) at the start of the run.
     pub(super) fn start_phase(&self) -> f64 {
         self.es.atan2(self.ec)
@@ -739,7 +788,7 @@ impl<'r> Sim<'r> {
     }
 
     /// [`Sim::run`] without a trace, also returning the state after the last step (where a
-    /// warm-started run of a bandwidth search starts, [`Sim::with_start`]).
+    /// warm-started run of a bandwidth search starts, [`Draft::with_start`]).
     pub(super) fn run_to_end(mut self) -> Result<(Metrics, State), SimError> {
         self.advance_to_end(None)?;
         let s = self.s;

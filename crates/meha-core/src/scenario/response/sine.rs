@@ -10,7 +10,7 @@ use crate::params::{Mode, Spec};
 use crate::plant::{Gains, Partner, Plant};
 use crate::scenario::command::{CommandUnit, Scenario, SineStart};
 use crate::scenario::metrics::Metrics;
-use crate::scenario::run::{GainsChoice, Probe, Run, Sim, resolve_gains};
+use crate::scenario::run::{Draft, GainsChoice, Probe, Run, Sim, resolve_gains};
 use crate::sizing::Sizing;
 use std::f64::consts::PI;
 
@@ -140,7 +140,7 @@ impl SineSteps {
 /// apart), so that the runs of designs with nearby limits share one schedule and advance in
 /// one group of lanes ([`crate::scenario::simulate_many`] groups runs by their transient's
 /// steps). The step only gets finer (never above the bound). Returns the largest transient
-/// step and its stability fraction to give [`Sim::with_steps`]: `steps`' own where the
+/// step and its stability fraction to give [`Draft::with_steps`]: `steps`' own where the
 /// limit does not bind, else one that makes it take the rung's count of steps.
 fn on_ladder(steps: SineSteps, limit: f64, transient: f64) -> (f64, f64) {
     let own = (steps.transient_s, steps.transient_safety);
@@ -197,29 +197,19 @@ impl SineJob<'_> {
         probe: Option<&Probe>,
     ) -> Result<(Sim<'r>, Probe), SimError> {
         let gains = resolve_gains(self.spec, self.sizing, run.mode, run.gains.as_ref())?;
-        let (sim, probe) = Sim::with_probe(self.spec, self.sizing, run, true, gains, probe)?;
-        let sim = sim.with_start(
-            self.spec,
-            self.transient_s,
-            self.start.map(|e| (e.state, e.phase)),
-        );
-        Ok((self.with_own_steps(sim), probe))
-    }
-
-    fn with_own_steps<'r>(&self, sim: Sim<'r>) -> Sim<'r> {
-        match self.steps {
-            Some(st) => {
-                let (transient_s, transient_safety) = on_ladder(st, sim.limit, sim.transient().1);
-                sim.with_steps(
-                    self.spec,
-                    st.window_s,
-                    st.window_safety,
-                    transient_s,
-                    transient_safety,
-                )
-            }
-            None => sim,
+        let (mut draft, probe) = Draft::new(self.spec, self.sizing, run, true, gains, probe)?;
+        draft.with_start(self.transient_s, self.start.map(|e| (e.state, e.phase)));
+        if let Some(st) = self.steps {
+            let (transient_s, transient_safety) = on_ladder(st, draft.limit(), draft.transient().1);
+            draft.with_steps(
+                self.spec,
+                st.window_s,
+                st.window_safety,
+                transient_s,
+                transient_safety,
+            );
         }
+        Ok((draft.build(self.spec), probe))
     }
 
     fn run(&self) -> Run {
@@ -458,7 +448,7 @@ mod tests {
         for k in 0..300 {
             let limit = 5e-4 * 4f64.powf(f64::from(k) / 300.0);
             let (step, safety) = on_ladder(st, limit, TRANSIENT_S);
-            // What `Sim::with_steps` does with them.
+            // What `Draft::with_steps` does with them.
             let dt_tr = step.min(safety * limit);
             let n = (TRANSIENT_S / dt_tr).ceil() as usize;
             let i = rungs.iter().position(|&r| r == n).expect("a rung");
