@@ -428,7 +428,9 @@ impl<R: Real> Meter<R> for Phasors<R> {
 /// The lockstep loop for lanes of kind `k`: `Sim::advance` for a crest-started sine in
 /// degrees, with `f64` replaced by lanes, accumulating `M`; each lane's accumulators and state
 /// after its last step, or its error, beside its run.
-#[allow(clippy::inline_always)]
+// The runs by value (a Vec of references), not a slice: the closure that calls this inside
+// `vectorize` must consume what it captures (`Kernel::run`).
+#[allow(clippy::inline_always, clippy::needless_pass_by_value)]
 #[inline(always)]
 fn lockstep<K: Pack, M: Metering>(k: K, sims: Vec<&Sim<'_>>) -> Vec<Ran<M::One>> {
     debug_assert_eq!(sims.len(), K::N);
@@ -437,18 +439,18 @@ fn lockstep<K: Pack, M: Metering>(k: K, sims: Vec<&Sim<'_>>) -> Vec<Ran<M::One>>
     let plant_tr = Plant::lanes(k, &r.iter().map(|s| &s.plant_tr).collect::<Vec<_>>());
     let init: Vec<State> = r.iter().map(|s| s.s).collect();
     let mut s = State::lanes(k, &init.iter().collect::<Vec<_>>());
-    let amplitude = k.gather(&r, |s| match s.run.scenario {
+    let amplitude = k.gather(r, |s| match s.run.scenario {
         Scenario::Sine { amplitude, .. } => amplitude,
         _ => 0.0,
     });
-    let (rot_c, rot_s) = (k.gather(&r, |s| s.rot_c), k.gather(&r, |s| s.rot_s));
-    let (tr_c, tr_s) = (k.gather(&r, |s| s.rot_tr.0), k.gather(&r, |s| s.rot_tr.1));
-    let dt = k.gather(&r, |s| s.dt);
+    let (rot_c, rot_s) = (k.gather(r, |s| s.rot_c), k.gather(r, |s| s.rot_s));
+    let (tr_c, tr_s) = (k.gather(r, |s| s.rot_tr.0), k.gather(r, |s| s.rot_tr.1));
+    let dt = k.gather(r, |s| s.dt);
     // The velocity update's span on the first step and at the hand-over (`Sim::kick`).
-    let first_kick = k.gather(&r, |s| s.first_kick);
+    let first_kick = k.gather(r, |s| s.first_kick);
     let half = dt.lit(0.5);
-    let (mut ec, mut es) = (k.gather(&r, |s| s.ec), k.gather(&r, |s| s.es));
-    let mut theta_cmd = k.gather(&r, |s| s.theta_cmd);
+    let (mut ec, mut es) = (k.gather(r, |s| s.ec), k.gather(r, |s| s.es));
+    let mut theta_cmd = k.gather(r, |s| s.theta_cmd);
     // Shared by the group: the transient's length and the window's start; the lengths
     // differ (sorted ascending by `simulate_many`, any order works).
     let (n_tr, w0) = (sims[0].n_tr, sims[0].w0);

@@ -392,7 +392,7 @@ impl<'r> Draft<'r> {
             ..
         } = probe;
         let lambda_fault = if run.fault_at_s.is_some() {
-            stability::step_limit(&probe_plant, Partner::Damped).1
+            stability::step_limit(probe_plant, Partner::Damped).1
         } else {
             0.0
         };
@@ -690,7 +690,7 @@ impl<'r> Draft<'r> {
     }
 }
 
-impl<'r> Sim<'r> {
+impl Sim<'_> {
     /// The command's phase (rad, the crest 0) at the start of the run.
     pub(super) fn start_phase(&self) -> f64 {
         self.es.atan2(self.ec)
