@@ -133,8 +133,9 @@ pub(super) fn simulate_sims_gain_lag(
 /// groups, each lane's accumulators and end state turned into its result by `lanes`; the
 /// others by `alone`. The lanes read the runs where they were prepared (issue 16, round
 /// ten: a run is ≈ 2.3 kB — two plants, state, accumulators — and was moved four times on
-/// its way into a group and back, ≈ 1.4 % of `examples/quick.toml`'s instructions in
-/// `memcpy`); a padded group's empty lanes read its last run again.
+/// its way into a group and back, part of the searches' 6.5 M `memcpy` instructions on
+/// `examples/quick.toml --shard 7/200`, docs/MODEL.md "Performance"); a padded group's empty
+/// lanes read its last run again.
 fn run_grouped<'r, M: Metering, T>(
     mut prepared: Vec<Result<Sim<'r>, SimError>>,
     kernel: LaneKernel,
