@@ -10,7 +10,7 @@ use crate::params::{Mode, Spec};
 use crate::plant::{Gains, Partner, Plant};
 use crate::scenario::command::{CommandUnit, Scenario, SineStart};
 use crate::scenario::metrics::Metrics;
-use crate::scenario::run::{GainsChoice, Probe, Run, Sim, resolve_gains};
+use crate::scenario::run::{Draft, GainsChoice, Probe, Run, Sim, resolve_gains};
 use crate::sizing::Sizing;
 use std::f64::consts::PI;
 
@@ -140,7 +140,7 @@ impl SineSteps {
 /// apart), so that the runs of designs with nearby limits share one schedule and advance in
 /// one group of lanes ([`crate::scenario::simulate_many`] groups runs by their transient's
 /// steps). The step only gets finer (never above the bound). Returns the largest transient
-/// step and its stability fraction to give [`Sim::with_steps`]: `steps`' own where the
+/// step and its stability fraction to give [`Draft::with_steps`]: `steps`' own where the
 /// limit does not bind, else one that makes it take the rung's count of steps.
 fn on_ladder(steps: SineSteps, limit: f64, transient: f64) -> (f64, f64) {
     let own = (steps.transient_s, steps.transient_safety);
@@ -197,29 +197,19 @@ impl SineJob<'_> {
         probe: Option<&Probe>,
     ) -> Result<(Sim<'r>, Probe), SimError> {
         let gains = resolve_gains(self.spec, self.sizing, run.mode, run.gains.as_ref())?;
-        let (sim, probe) = Sim::with_probe(self.spec, self.sizing, run, true, gains, probe)?;
-        let sim = sim.with_start(
-            self.spec,
-            self.transient_s,
-            self.start.map(|e| (e.state, e.phase)),
-        );
-        Ok((self.with_own_steps(sim), probe))
-    }
-
-    fn with_own_steps<'r>(&self, sim: Sim<'r>) -> Sim<'r> {
-        match self.steps {
-            Some(st) => {
-                let (transient_s, transient_safety) = on_ladder(st, sim.limit, sim.transient().1);
-                sim.with_steps(
-                    self.spec,
-                    st.window_s,
-                    st.window_safety,
-                    transient_s,
-                    transient_safety,
-                )
-            }
-            None => sim,
+        let (mut draft, probe) = Draft::new(self.spec, self.sizing, run, true, gains, probe)?;
+        draft.with_start(self.transient_s, self.start.map(|e| (e.state, e.phase)));
+        if let Some(st) = self.steps {
+            let (transient_s, transient_safety) = on_ladder(st, draft.limit(), draft.transient().1);
+            draft.with_steps(
+                self.spec,
+                st.window_s,
+                st.window_safety,
+                transient_s,
+                transient_safety,
+            );
         }
+        Ok((draft.build(self.spec), probe))
     }
 
     fn run(&self) -> Run {
@@ -367,15 +357,32 @@ pub fn saturation_hz(
     mode: Mode,
     amplitude_deg: f64,
 ) -> Result<f64, SimError> {
-    let plant = Plant::new(
+    let plant = saturation_plant(spec, sizing)?;
+    Ok(saturation_hz_of(&plant, spec, sizing, mode, amplitude_deg))
+}
+
+/// The plant [`saturation_hz`] reads (any mode, any amplitude): built once for a design's
+/// two estimates (issue 16, round ten).
+pub(super) fn saturation_plant(spec: &Spec, sizing: &Sizing) -> Result<Plant, SimError> {
+    Plant::new(
         spec,
         sizing,
         Gains::default(),
         crate::scenario::run::DT_MAX,
         0.5,
-    )?;
+    )
+}
+
+/// [`saturation_hz`] with its plant ([`saturation_plant`] of `spec`, `sizing`).
+pub(super) fn saturation_hz_of(
+    plant: &Plant,
+    spec: &Spec,
+    sizing: &Sizing,
+    mode: Mode,
+    amplitude_deg: f64,
+) -> f64 {
     let partner = Partner::of(mode);
-    let ti = crate::plant::tuning::TwoInertia::of(&plant, partner);
+    let ti = crate::plant::tuning::TwoInertia::of(plant, partner);
     let (_, arm, _) = plant.lever.eval(0.0);
     let theta = arm * plant.motor_per_piston * amplitude_deg.to_radians().abs();
     let e = &plant.electrics;
@@ -394,10 +401,10 @@ pub fn saturation_hz(
     // Above √(K_g/J) (inertia and hinge cancel) the voltage only grows: bisect there.
     let (mut lo, mut hi) = ((ti.k_ground / j).sqrt().min(w_rate), w_rate);
     if volts(hi) <= budget {
-        return Ok(w_rate / (2.0 * PI));
+        return w_rate / (2.0 * PI);
     }
     if volts(lo) > budget {
-        return Ok(0.0);
+        return 0.0;
     }
     for _ in 0..60 {
         let m = 0.5 * (lo + hi);
@@ -407,7 +414,7 @@ pub fn saturation_hz(
             lo = m;
         }
     }
-    Ok(lo / (2.0 * PI))
+    lo / (2.0 * PI)
 }
 
 #[cfg(test)]
@@ -441,7 +448,7 @@ mod tests {
         for k in 0..300 {
             let limit = 5e-4 * 4f64.powf(f64::from(k) / 300.0);
             let (step, safety) = on_ladder(st, limit, TRANSIENT_S);
-            // What `Sim::with_steps` does with them.
+            // What `Draft::with_steps` does with them.
             let dt_tr = step.min(safety * limit);
             let n = (TRANSIENT_S / dt_tr).ceil() as usize;
             let i = rungs.iter().position(|&r| r == n).expect("a rung");
