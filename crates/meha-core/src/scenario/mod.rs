@@ -12,6 +12,7 @@ pub mod batch;
 pub mod command;
 pub mod gains;
 pub mod metrics;
+mod prepare;
 pub mod response;
 pub mod run;
 pub mod steps;

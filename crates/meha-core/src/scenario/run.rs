@@ -5,17 +5,17 @@
 use super::command::{CommandUnit, Scenario, SineStart, interpolate};
 use super::metrics::Metrics;
 use super::trace::{Energy, Trace};
-use crate::error::{ParamError, SimError};
+use crate::error::SimError;
 use crate::params::{Mode, Spec};
-use crate::plant::{self, Gains, INCREMENTS_PER_REV, Partner, Plant, State, Stored, stability};
+use crate::plant::{self, Gains, Partner, Plant, State, Stored};
 use crate::sizing::Sizing;
 use serde::{Deserialize, Serialize};
-use std::f64::consts::PI;
 
 pub(super) use super::accumulate::{Acc, StepAcc};
 use super::accumulate_phasor::gain_and_lag;
 pub(crate) use super::gains::AUTO_LEVER_RANGE;
 pub use super::gains::{GainsChoice, auto_gains, resolve_gains, resolve_gains_sharing};
+pub(super) use super::prepare::{Draft, Probe};
 pub use super::steps::{
     DT_MAX, DT_SAFETY, MAX_STEPS, STEP_TAIL_S, TRANSIENT_DT_FACTOR, TRANSIENT_REST_PERIODS,
     TRANSIENT_S,
@@ -65,15 +65,6 @@ impl Run {
             fault_at_s: None,
         }
     }
-}
-
-fn bad(key: &'static str, value: f64, range: &str) -> SimError {
-    SimError::Param(ParamError::OutOfRange {
-        section: "scenario",
-        key,
-        value,
-        range: range.into(),
-    })
 }
 
 /// Simulate `run` for the design (`spec`, `sizing`), recording into `trace` when given.
@@ -132,49 +123,7 @@ pub fn simulate_fixed_step(spec: &Spec, sizing: &Sizing, run: &Run) -> Result<Me
 }
 
 /// One run in progress: the prepared plant, state, command and metric accumulators.
-/// A run's probe plant (its constants at [`DT_MAX`] for the command's lever range) and
-/// the plant's stability limit ([`stability::step_limit`], s, and its eigenvalue, 1/s): what
-/// [`Sim::with_gains`] derives from the design, the gains, the partner and the range before
-/// it chooses the step (≈ 30 k instructions: the plant and its eigenvalues). A bandwidth
-/// search's sine runs differ only in their frequency, so a search builds it once and its
-/// other runs reuse it ([`Sim::with_probe`]; issue 16).
-#[derive(Debug, Clone, Copy)]
-pub(super) struct Probe {
-    plant: Plant,
-    gains: Gains,
-    partner: Partner,
-    range: f64,
-    limit: f64,
-    lambda: f64,
-}
-
-/// `a` and `b` the same bits (`==` would take −0 for +0).
-fn same_bits(a: &Gains, b: &Gains) -> bool {
-    let bits = |g: &Gains| [g.kp_position, g.ki_position, g.kp_speed, g.ki_speed].map(f64::to_bits);
-    bits(a) == bits(b)
-}
-
-impl Probe {
-    fn new(
-        spec: &Spec,
-        sizing: &Sizing,
-        gains: Gains,
-        range: f64,
-        partner: Partner,
-    ) -> Result<Self, SimError> {
-        let plant = Plant::new(spec, sizing, gains, DT_MAX, range)?;
-        let (limit, lambda) = stability::step_limit(&plant, partner);
-        Ok(Self {
-            plant,
-            gains,
-            partner,
-            range,
-            limit,
-            lambda,
-        })
-    }
-}
-
+///
 /// [`simulate`] is `new` → `advance` until `done` → `finish`.
 #[derive(Debug, Clone)]
 pub(super) struct Sim<'r> {
@@ -197,7 +146,8 @@ pub(super) struct Sim<'r> {
     pub(super) n_nom: f64,
     pub(super) inc: f64,
     pub(super) dt: f64,
-    /// The stability limit of the run's plant (s, [`stability::step_limit`]).
+    /// The stability limit of the run's plant (s,
+    /// [`stability::step_limit`](plant::stability::step_limit)).
     pub(super) limit: f64,
     pub(super) period: f64,
     pub(super) n_steps: usize,
@@ -264,432 +214,6 @@ impl<'r> Sim<'r> {
     }
 }
 
-/// A run in preparation (issue 16, round ten): a [`Sim`] whose two plants hold their steps
-/// (`dt`) but still the probe's electrics (at [`DT_MAX`]); [`Draft::build`] gives them the
-/// electrics' exact factors at their steps ([`Plant::with_step`]) once, after a bandwidth
-/// search's run has changed its start and steps ([`Draft::with_start`],
-/// [`Draft::with_steps`]) — before, each of these rebuilt the plants (up to five
-/// `with_step`s a run where two do) and moved the whole run in and out. Until then only
-/// what does not depend on the step is read of the plants (lever, motor angle, rest
-/// state, stored energy: no electrics' factor), so the bits are those of building the plants
-/// at each change.
-pub(super) struct Draft<'r>(Sim<'r>);
-
-impl<'r> Draft<'r> {
-    /// [`Sim::with_probe`] without the plants' electrics at their steps.
-    pub(super) fn new(
-        spec: &Spec,
-        sizing: &Sizing,
-        run: &'r Run,
-        coarse_transient: bool,
-        gains: Gains,
-        probe: Option<&Probe>,
-    ) -> Result<(Self, Probe), SimError> {
-        let partner = Partner::of(run.mode);
-        if run.fault_at_s.is_some() && run.mode != Mode::ActiveActive {
-            return Err(SimError::Param(ParamError::Inconsistent {
-                section: "scenario",
-                key: "fault_at_s",
-                value: run.fault_at_s.unwrap_or(f64::NAN),
-                reason: "a fault needs mode = active-active (it switches to active-damped)".into(),
-            }));
-        }
-        let unit = run.scenario.unit();
-        let n_nom = sizing.reduction_ratio_nominal;
-        let inc = 2.0 * PI / INCREMENTS_PER_REV;
-        // Amplitude in output radians (approximate for increments) for the lever range.
-        let to_rad = |a: f64| match unit {
-            CommandUnit::Deg => a.to_radians(),
-            CommandUnit::Increments => a * inc / n_nom,
-        };
-        let (span, period, t_end, window_start_t) = match &run.scenario {
-            Scenario::Step {
-                amplitude,
-                at_s,
-                duration_s,
-                ..
-            } => {
-                if !(amplitude.is_finite()) {
-                    return Err(bad("amplitude", *amplitude, "finite"));
-                }
-                if !(at_s.is_finite() && *at_s >= 0.0) {
-                    return Err(bad("at_s", *at_s, "[0, ∞)"));
-                }
-                (
-                    to_rad(*amplitude).abs(),
-                    0.0,
-                    duration_s.unwrap_or(at_s + STEP_TAIL_S),
-                    0.0,
-                )
-            }
-            Scenario::Sine {
-                amplitude,
-                frequency_hz,
-                duration_s,
-                start,
-                ..
-            } => {
-                if !(amplitude.is_finite()) {
-                    return Err(bad("amplitude", *amplitude, "finite"));
-                }
-                if !(frequency_hz.is_finite() && *frequency_hz > 0.0 && *frequency_hz <= 1000.0) {
-                    return Err(bad("frequency_hz", *frequency_hz, "(0, 1000]"));
-                }
-                let p = 1.0 / frequency_hz;
-                let tr = match start {
-                    SineStart::Crest => TRANSIENT_S,
-                    SineStart::Rest => TRANSIENT_REST_PERIODS * p,
-                };
-                let d = duration_s.unwrap_or(tr + p);
-                let periods = ((d - tr) / p + 1e-9).floor();
-                if !(periods >= 1.0) {
-                    return Err(bad(
-                        "duration_s",
-                        d,
-                        &format!("≥ transient {tr} s + one period {p} s"),
-                    ));
-                }
-                (to_rad(*amplitude).abs(), p, tr + periods * p, tr)
-            }
-            Scenario::Series { t_s, values, .. } => {
-                if t_s.len() != values.len() || t_s.is_empty() {
-                    return Err(bad(
-                        "values",
-                        values.len() as f64,
-                        &format!("as many samples as t_s ({})", t_s.len()),
-                    ));
-                }
-                if t_s.windows(2).any(|w| !(w[1] > w[0]))
-                    || !t_s.iter().chain(values).all(|v| v.is_finite())
-                {
-                    return Err(bad("t_s", f64::NAN, "finite, strictly increasing"));
-                }
-                let m = values.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
-                (to_rad(m), 0.0, t_s[t_s.len() - 1], 0.0)
-            }
-        };
-        if !(t_end.is_finite() && t_end > 0.0 && t_end <= 1e4) {
-            return Err(bad("duration_s", t_end, "(0, 10000]"));
-        }
-        let range = (1.5 * span + 0.1).min(1.4);
-
-        // Step size: stability limit from the linearised plant.
-        let probe = match probe {
-            Some(p)
-                if run.fault_at_s.is_none()
-                    && same_bits(&p.gains, &gains)
-                    && p.partner == partner
-                    && p.range.to_bits() == range.to_bits() =>
-            {
-                *p
-            }
-            _ => Probe::new(spec, sizing, gains, range, partner)?,
-        };
-        let Probe {
-            plant: ref probe_plant,
-            limit,
-            lambda,
-            ..
-        } = probe;
-        let lambda_fault = if run.fault_at_s.is_some() {
-            stability::step_limit(probe_plant, Partner::Damped).1
-        } else {
-            0.0
-        };
-        let (limit, lambda) = if lambda_fault > lambda {
-            (2.0 / lambda_fault, lambda_fault)
-        } else {
-            (limit, lambda)
-        };
-        let mut dt = match run.dt_s.or(spec.simulation.dt_s) {
-            Some(dt) => {
-                if !(dt.is_finite() && dt > 0.0) {
-                    return Err(bad("dt_s", dt, "(0, stability limit]"));
-                }
-                if dt > limit {
-                    return Err(SimError::StepTooLarge {
-                        dt,
-                        limit,
-                        eigenvalue: lambda,
-                    });
-                }
-                dt
-            }
-            None => DT_MAX.min(DT_SAFETY * limit),
-        };
-        if period > 0.0 {
-            dt = period / (period / dt).ceil();
-        }
-        // The step only (the electrics at it: `Draft::build`).
-        let plant = Plant { dt, ..*probe_plant };
-        if !(dt.is_finite() && dt > 0.0 && t_end / dt <= MAX_STEPS) {
-            return Err(bad(
-                "dt_s",
-                dt,
-                &format!("a step with at most {MAX_STEPS:e} steps in {t_end} s"),
-            ));
-        }
-        let mut n_steps = (t_end / dt).round() as usize;
-        let mut w0 = (window_start_t / dt).round() as usize;
-
-        let omega_c = if period > 0.0 { 2.0 * PI / period } else { 0.0 };
-        let (rot_c, rot_s) = ((omega_c * dt).cos(), (omega_c * dt).sin());
-        // Default step on a crest-started sine: the transient at TRANSIENT_DT_FACTOR × dt
-        // (whole steps in the transient; since round four of issue 16 finer than the window,
-        // the name `coarse` kept from when it was coarser), the window at dt.
-        let coarse = coarse_transient
-            && run.dt_s.or(spec.simulation.dt_s).is_none()
-            && run.fault_at_s.is_none()
-            && matches!(
-                run.scenario,
-                Scenario::Sine {
-                    start: SineStart::Crest,
-                    ..
-                }
-            );
-        let (plant_tr, n_tr, rot_tr) = if coarse {
-            let dt_tr = window_start_t / (window_start_t / (TRANSIENT_DT_FACTOR * dt)).ceil();
-            let n_tr = (window_start_t / dt_tr).round() as usize;
-            n_steps = n_tr + ((t_end - window_start_t) / dt).round() as usize;
-            w0 = n_tr;
-            let plant_tr = Plant { dt: dt_tr, ..plant };
-            let rot = ((omega_c * dt_tr).cos(), (omega_c * dt_tr).sin());
-            (plant_tr, n_tr, rot)
-        } else {
-            (plant, 0, (rot_c, rot_s))
-        };
-
-        // Initial state.
-        // The accumulator at the operating temperature (its nominal compression without one).
-        let acc0 = sizing.accumulator_compression_at_temperature_m;
-        let n_p = partner.pistons();
-        let j_lever = sizing.load_inertia_kg_m2
-            + n_p * sizing.output_piston_mass_kg * sizing.lever_m * sizing.lever_m;
-        // Crest start: the plant at rest at its own crest, where (P position loop) the command
-        // crosses it, the command's phase being the loop's lag φ₀ = atan(ω/K_p,pos) past its
-        // crest.
-        let phi0 = match &run.scenario {
-            Scenario::Sine {
-                start: SineStart::Crest,
-                ..
-            } => (omega_c / gains.kp_position.max(1e-9)).atan(),
-            _ => 0.0,
-        };
-        let to_theta = |a: f64| theta_of(&plant, unit, inc, a);
-        let (delta0, torque0) = match &run.scenario {
-            Scenario::Sine {
-                amplitude,
-                start: SineStart::Crest,
-                ..
-            } => {
-                let d0 = plant.deflection_of(to_theta(*amplitude * phi0.cos()));
-                (
-                    d0,
-                    (sizing.hinge_moment_slope_nm_per_rad - j_lever * omega_c * omega_c) * d0,
-                )
-            }
-            Scenario::Series { values, .. } => {
-                let d0 = plant.deflection_of(to_theta(values[0]));
-                (d0, sizing.hinge_moment_slope_nm_per_rad * d0)
-            }
-            Scenario::Step { .. } | Scenario::Sine { .. } => (0.0, 0.0),
-        };
-        let mut s = plant.state_at_rest(delta0, torque0, partner, acc0);
-        if phi0 > 0.0 {
-            // The motor's own crest acceleration −ω² θ₀ is provided by the preset current too.
-            s.current -=
-                plant.inertia_motor * omega_c * omega_c * s.theta / plant.electrics.torque_constant;
-            s.ctrl.int_speed = plant.electrics.resistance * s.current;
-        }
-        let reference: Option<State> = run.fault_at_s.map(|_| s);
-        let fault_k = run.fault_at_s.map(|t| (t / dt).round() as usize);
-
-        let is_step = matches!(run.scenario, Scenario::Step { .. });
-        let (step_target, step_at) = if let Scenario::Step {
-            amplitude, at_s, ..
-        } = &run.scenario
-        {
-            (y_cmd_of(unit, inc, n_nom, *amplitude), *at_s)
-        } else {
-            (0.0, 0.0)
-        };
-        let mut sim = Sim {
-            run,
-            plant,
-            plant_tr,
-            n_tr,
-            rot_tr,
-            first_kick: 0.5,
-            s,
-            reference,
-            fault_k,
-            unit,
-            n_nom,
-            inc,
-            dt,
-            limit,
-            period,
-            n_steps,
-            w0,
-            k: 0,
-            rot_c,
-            rot_s,
-            ec: phi0.cos(),
-            es: phi0.sin(),
-            cursor: 0,
-            a_cmd: 0.0,
-            theta_cmd: 0.0,
-            is_step,
-            step_at,
-            band: SETTLING_BAND * step_target.abs(),
-            sign: if step_target < 0.0 { -1.0 } else { 1.0 },
-            every: 1,
-            acc: Acc::new(0.0),
-            energy: Energy::default(),
-            stored0: plant.stored_energy(&s),
-            st: StepAcc {
-                target: step_target,
-                y_prev: 0.0,
-                t_prev: 0.0,
-                t10: None,
-                t90: None,
-                peak: 0.0,
-                theta_peak: 0.0,
-                last_out: 0.0,
-                ever_in: false,
-            },
-        };
-        sim.a_cmd = sim.command(0, sim.ec, sim.es);
-        sim.theta_cmd = theta_of(&sim.plant, unit, inc, sim.a_cmd);
-        Ok((Self(sim), probe))
-    }
-
-    /// The run with its plants' electrics at their steps: the window's plant from the
-    /// probe's at `plant.dt`, the transient's from it at `plant_tr.dt` (the same plant where
-    /// the steps are the same bits) — bitwise what [`Plant::with_step`] at each change gave.
-    pub(super) fn build(self, spec: &Spec) -> Sim<'r> {
-        let mut sim = self.0;
-        sim.plant = sim.plant.with_step(spec, sim.plant.dt);
-        sim.plant_tr = if sim.plant_tr.dt.to_bits() == sim.plant.dt.to_bits() {
-            sim.plant
-        } else {
-            sim.plant.with_step(spec, sim.plant_tr.dt)
-        };
-        sim
-    }
-
-    /// This crest-started sine with another start (bandwidth searches, docs/MODEL.md
-    /// "Linear model, frequency response and bandwidths"): a transient of `transient_s`
-    /// (instead of [`TRANSIENT_S`]; at the coarse step of a default-step run, in whole
-    /// coarse steps; 0: none) before the same scored window (the whole periods of the run),
-    /// and with `start` = (state, phase) the plant starting from that state with the
-    /// command's phase at `phase` (rad; the crest is 0) instead of at rest at its crest — the
-    /// warm start from an earlier run's end state. Nothing else changes (plant, steps of the
-    /// window, gains). Only for crest-started sines without a fault (others: unchanged).
-    pub(super) fn with_start(&mut self, transient_s: f64, start: Option<(State, f64)>) {
-        let s = &mut self.0;
-        let sine = matches!(
-            s.run.scenario,
-            Scenario::Sine {
-                start: SineStart::Crest,
-                ..
-            }
-        );
-        if !sine || s.reference.is_some() || !(transient_s >= 0.0 && transient_s.is_finite()) {
-            return;
-        }
-        let window = s.n_steps - s.w0;
-        let omega_c = 2.0 * PI / s.period;
-        if s.n_tr > 0 {
-            // Coarse transient: whole coarse steps of at most TRANSIENT_DT_FACTOR × dt.
-            let n_tr = (transient_s / (TRANSIENT_DT_FACTOR * s.dt)).ceil() as usize;
-            let dt_tr = if n_tr > 0 {
-                transient_s / n_tr as f64
-            } else {
-                s.dt
-            };
-            s.plant_tr.dt = dt_tr; // its electrics: `Draft::build`
-            s.rot_tr = ((omega_c * dt_tr).cos(), (omega_c * dt_tr).sin());
-            s.n_tr = n_tr;
-            s.w0 = n_tr;
-        } else {
-            s.w0 = (transient_s / s.dt).round() as usize;
-        }
-        s.n_steps = s.w0 + window;
-        if let Some((state, phase)) = start {
-            s.s = State { t: 0.0, ..state };
-            s.first_kick = 1.0;
-            s.ec = phase.cos();
-            s.es = phase.sin();
-            s.a_cmd = s.command(0, s.ec, s.es);
-            s.theta_cmd = theta_of(&s.plant, s.unit, s.inc, s.a_cmd);
-        }
-        s.stored0 = s.plant.stored_energy(&s.s);
-    }
-
-    /// This default-step crest-started sine at the steps of its own (the bandwidth
-    /// searches' sine runs, `response::SineSteps`; docs/MODEL.md "Step of the search
-    /// runs"): the scored window at min(`window_s`, `window_safety` × the stability limit),
-    /// lowered to divide the period, and the transient (its length unchanged) at
-    /// min(`transient_s`, `transient_safety` × the limit), lowered to divide it. The same
-    /// start, command and window otherwise. Only for runs on the default step (no explicit
-    /// `dt_s`) without a fault: others are returned unchanged (an explicit step is used
-    /// throughout, as in every run).
-    pub(super) fn with_steps(
-        &mut self,
-        spec: &Spec,
-        window_s: f64,
-        window_safety: f64,
-        transient_s: f64,
-        transient_safety: f64,
-    ) {
-        let s = &mut self.0;
-        let own = s.run.dt_s.or(spec.simulation.dt_s).is_none()
-            && s.reference.is_none()
-            && s.period > 0.0
-            && matches!(
-                s.run.scenario,
-                Scenario::Sine {
-                    start: SineStart::Crest,
-                    ..
-                }
-            );
-        let dt = window_s.min(window_safety * s.limit);
-        let dt_tr = transient_s.min(transient_safety * s.limit);
-        if !(own && dt > 0.0 && dt.is_finite() && dt_tr > 0.0 && dt_tr.is_finite()) {
-            return;
-        }
-        let window_len = (s.n_steps - s.w0) as f64 * s.dt;
-        let (_, tr) = s.transient();
-        let dt = s.period / (s.period / dt).ceil();
-        let window = (window_len / dt).round() as usize;
-        let n_tr = (tr / dt_tr).ceil() as usize;
-        let dt_tr = if n_tr > 0 { tr / n_tr as f64 } else { dt };
-        let omega_c = 2.0 * PI / s.period;
-        // The steps (their electrics: `Draft::build`).
-        s.plant.dt = dt;
-        s.plant_tr.dt = dt_tr;
-        s.dt = dt;
-        s.rot_c = (omega_c * dt).cos();
-        s.rot_s = (omega_c * dt).sin();
-        s.rot_tr = ((omega_c * dt_tr).cos(), (omega_c * dt_tr).sin());
-        s.n_tr = n_tr;
-        s.w0 = n_tr;
-        s.n_steps = n_tr + window;
-        s.stored0 = s.plant.stored_energy(&s.s);
-    }
-
-    /// The stability limit of the run's plant (s, [`Sim::limit`]).
-    pub(super) fn limit(&self) -> f64 {
-        self.0.limit
-    }
-
-    /// [`Sim::transient`].
-    pub(super) fn transient(&self) -> (usize, f64) {
-        self.0.transient()
-    }
-}
-
 impl Sim<'_> {
     /// The command's phase (rad, the crest 0) at the start of the run.
     pub(super) fn start_phase(&self) -> f64 {
@@ -707,7 +231,7 @@ impl Sim<'_> {
 
     /// The command at step `k` with the sine's phasor (cos, sin) = (`c`, `sn`).
     #[inline]
-    fn command(&mut self, k: usize, c: f64, sn: f64) -> f64 {
+    pub(super) fn command(&mut self, k: usize, c: f64, sn: f64) -> f64 {
         let dt = self.dt;
         match &self.run.scenario {
             Scenario::Step {
@@ -996,7 +520,7 @@ impl Sim<'_> {
 
 /// Motor-angle command (rad) of a command value `a` in `unit`.
 #[inline]
-fn theta_of(plant: &Plant, unit: CommandUnit, inc: f64, a: f64) -> f64 {
+pub(super) fn theta_of(plant: &Plant, unit: CommandUnit, inc: f64, a: f64) -> f64 {
     match unit {
         CommandUnit::Deg => plant.motor_angle(a.to_radians()),
         CommandUnit::Increments => a * inc,
@@ -1005,7 +529,7 @@ fn theta_of(plant: &Plant, unit: CommandUnit, inc: f64, a: f64) -> f64 {
 
 /// The commanded signal in output deg (motor commands: θ/N).
 #[inline]
-fn y_cmd_of(unit: CommandUnit, inc: f64, n_nom: f64, a: f64) -> f64 {
+pub(super) fn y_cmd_of(unit: CommandUnit, inc: f64, n_nom: f64, a: f64) -> f64 {
     match unit {
         CommandUnit::Deg => a,
         CommandUnit::Increments => (a * inc / n_nom).to_degrees(),
