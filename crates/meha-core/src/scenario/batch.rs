@@ -80,7 +80,7 @@ pub fn simulate_many_with(
         .collect()
 }
 
-/// Run prepared simulations (e.g. warm-started ones, [`Draft::with_start`](super::run::Draft::with_start)) as
+/// Run prepared simulations (e.g. warm-started ones, [`Draft::with_start`](super::prepare::Draft::with_start)) as
 /// [`simulate_many_with`] runs its jobs, results in order: the metrics and the state after
 /// each run's last step, bitwise those of [`Sim::run_to_end`] on each.
 pub(super) fn simulate_sims(

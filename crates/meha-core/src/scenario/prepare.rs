@@ -7,6 +7,7 @@
 
 use super::accumulate::{Acc, StepAcc};
 use super::command::{CommandUnit, Scenario, SineStart};
+use super::gains::resolve_gains;
 use super::run::{Run, SETTLING_BAND, Sim, theta_of, y_cmd_of};
 use super::steps::{
     DT_MAX, DT_SAFETY, MAX_STEPS, STEP_TAIL_S, TRANSIENT_DT_FACTOR, TRANSIENT_REST_PERIODS,
@@ -494,5 +495,48 @@ impl<'r> Draft<'r> {
     /// [`Sim::transient`].
     pub(super) fn transient(&self) -> (usize, f64) {
         self.0.transient()
+    }
+}
+
+/// The constructors of a run: every one goes through [`Draft`] (here, so that `run.rs`, which
+/// runs a prepared [`Sim`], does not import its preparation back).
+impl<'r> Sim<'r> {
+    /// `coarse_transient`: allow the coarse transient of a default-step crest-started sine.
+    pub(super) fn new(
+        spec: &Spec,
+        sizing: &Sizing,
+        run: &'r Run,
+        coarse_transient: bool,
+    ) -> Result<Self, SimError> {
+        let gains = resolve_gains(spec, sizing, run.mode, run.gains.as_ref())?;
+        Self::with_gains(spec, sizing, run, coarse_transient, gains)
+    }
+
+    /// [`Sim::new`] with the gains already resolved (`resolve_gains` of `run.gains`).
+    pub(super) fn with_gains(
+        spec: &Spec,
+        sizing: &Sizing,
+        run: &'r Run,
+        coarse_transient: bool,
+        gains: Gains,
+    ) -> Result<Self, SimError> {
+        Self::with_probe(spec, sizing, run, coarse_transient, gains, None).map(|(sim, _)| sim)
+    }
+
+    /// [`Sim::with_gains`] reusing `probe` — the probe plant and stability limit of an
+    /// earlier run of the same design with the same gains, mode and command range — when it
+    /// matches this run (same gains, partner and range bits, no fault; else it is built
+    /// anew, as without one). Returns the run and the probe it used. The bits are those of
+    /// building the probe here: the probe is a pure function of what is compared.
+    pub(super) fn with_probe(
+        spec: &Spec,
+        sizing: &Sizing,
+        run: &'r Run,
+        coarse_transient: bool,
+        gains: Gains,
+        probe: Option<&Probe>,
+    ) -> Result<(Self, Probe), SimError> {
+        Draft::new(spec, sizing, run, coarse_transient, gains, probe)
+            .map(|(draft, probe)| (draft.build(spec), probe))
     }
 }

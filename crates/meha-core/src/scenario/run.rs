@@ -7,7 +7,7 @@ use super::metrics::Metrics;
 use super::trace::{Energy, Trace};
 use crate::error::SimError;
 use crate::params::{Mode, Spec};
-use crate::plant::{self, Gains, Partner, Plant, State, Stored};
+use crate::plant::{self, Partner, Plant, State, Stored};
 use crate::sizing::Sizing;
 use serde::{Deserialize, Serialize};
 
@@ -15,7 +15,6 @@ pub(super) use super::accumulate::{Acc, StepAcc};
 use super::accumulate_phasor::gain_and_lag;
 pub(crate) use super::gains::AUTO_LEVER_RANGE;
 pub use super::gains::{GainsChoice, auto_gains, resolve_gains, resolve_gains_sharing};
-pub(super) use super::prepare::{Draft, Probe};
 pub use super::steps::{
     DT_MAX, DT_SAFETY, MAX_STEPS, STEP_TAIL_S, TRANSIENT_DT_FACTOR, TRANSIENT_REST_PERIODS,
     TRANSIENT_S,
@@ -173,47 +172,6 @@ pub(super) struct Sim<'r> {
     pub(super) st: StepAcc,
 }
 
-impl<'r> Sim<'r> {
-    /// `coarse_transient`: allow the coarse transient of a default-step crest-started sine.
-    pub(super) fn new(
-        spec: &Spec,
-        sizing: &Sizing,
-        run: &'r Run,
-        coarse_transient: bool,
-    ) -> Result<Self, SimError> {
-        let gains = resolve_gains(spec, sizing, run.mode, run.gains.as_ref())?;
-        Self::with_gains(spec, sizing, run, coarse_transient, gains)
-    }
-
-    /// [`Sim::new`] with the gains already resolved (`resolve_gains` of `run.gains`).
-    pub(super) fn with_gains(
-        spec: &Spec,
-        sizing: &Sizing,
-        run: &'r Run,
-        coarse_transient: bool,
-        gains: Gains,
-    ) -> Result<Self, SimError> {
-        Self::with_probe(spec, sizing, run, coarse_transient, gains, None).map(|(sim, _)| sim)
-    }
-
-    /// [`Sim::with_gains`] reusing `probe` — the probe plant and stability limit of an
-    /// earlier run of the same design with the same gains, mode and command range — when it
-    /// matches this run (same gains, partner and range bits, no fault; else it is built
-    /// anew, as without one). Returns the run and the probe it used. The bits are those of
-    /// building the probe here: the probe is a pure function of what is compared.
-    pub(super) fn with_probe(
-        spec: &Spec,
-        sizing: &Sizing,
-        run: &'r Run,
-        coarse_transient: bool,
-        gains: Gains,
-        probe: Option<&Probe>,
-    ) -> Result<(Self, Probe), SimError> {
-        Draft::new(spec, sizing, run, coarse_transient, gains, probe)
-            .map(|(draft, probe)| (draft.build(spec), probe))
-    }
-}
-
 impl Sim<'_> {
     /// The command's phase (rad, the crest 0) at the start of the run.
     pub(super) fn start_phase(&self) -> f64 {
@@ -312,7 +270,7 @@ impl Sim<'_> {
     }
 
     /// [`Sim::run`] without a trace, also returning the state after the last step (where a
-    /// warm-started run of a bandwidth search starts, [`Draft::with_start`]).
+    /// warm-started run of a bandwidth search starts, `prepare::Draft::with_start`).
     pub(super) fn run_to_end(mut self) -> Result<(Metrics, State), SimError> {
         self.advance_to_end(None)?;
         let s = self.s;

@@ -12,7 +12,8 @@
 //!   [`super::simulate_many`] lanes across all jobs.
 
 use super::metrics::Metrics;
-use super::run::{GainsChoice, Probe, Run};
+use super::prepare::Probe;
+use super::run::{GainsChoice, Run};
 use crate::error::SimError;
 use crate::params::{Mode, Spec};
 use crate::plant::linear::{DeflectionLoop, Linear, Transfer};

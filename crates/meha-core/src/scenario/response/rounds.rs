@@ -8,7 +8,8 @@ use super::search::{MAX_ROUNDS, MAX_STEP_UP, Search, SearchJob, SearchResult, se
 use super::sine::{SineJob, SineSteps, sine_points_probed};
 use super::{BRACKET, CEILING_HZ, FLOOR_FRACTION, ResponsePoint};
 use crate::error::SimError;
-use crate::scenario::run::{Probe, TRANSIENT_S};
+use crate::scenario::prepare::Probe;
+use crate::scenario::run::TRANSIENT_S;
 
 /// Scout runs of a search (issue 16; docs/MODEL.md, "How the search steps"): cheap sine
 /// runs — coarser steps than the definition's run, and a shorter cold transient if set —

@@ -10,7 +10,8 @@ use crate::params::{Mode, Spec};
 use crate::plant::{Gains, Partner, Plant};
 use crate::scenario::command::{CommandUnit, Scenario, SineStart};
 use crate::scenario::metrics::Metrics;
-use crate::scenario::run::{Draft, GainsChoice, Probe, Run, Sim, resolve_gains};
+use crate::scenario::prepare::{Draft, Probe};
+use crate::scenario::run::{GainsChoice, Run, Sim, resolve_gains};
 use crate::sizing::Sizing;
 use std::f64::consts::PI;
 
