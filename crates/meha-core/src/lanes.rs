@@ -62,10 +62,19 @@ pub trait Real:
     fn select(m: Self::Mask, a: Self, b: Self) -> Self;
     /// Whether any lane of `m` is set.
     fn any(m: Self::Mask) -> bool;
+    /// `f(x)` per lane where `m`, else 0, `f` called on the set lanes only (on none when no
+    /// lane is set): a scalar function the lanes have no vector form of.
+    fn map_where(m: Self::Mask, x: Self, f: impl Fn(f64) -> f64) -> Self;
     /// `exp(x)` (the standard library's, per lane) where `m`, else 0.
-    fn exp_where(m: Self::Mask, x: Self) -> Self;
+    #[inline]
+    fn exp_where(m: Self::Mask, x: Self) -> Self {
+        Self::map_where(m, x, f64::exp)
+    }
     /// `ln(1 + x)` (the standard library's `ln_1p`, per lane) where `m`, else 0.
-    fn ln_1p_where(m: Self::Mask, x: Self) -> Self;
+    #[inline]
+    fn ln_1p_where(m: Self::Mask, x: Self) -> Self {
+        Self::map_where(m, x, f64::ln_1p)
+    }
     /// 1 where `m`, else 0 (–).
     fn ones(m: Self::Mask) -> Self;
 
@@ -136,12 +145,17 @@ impl Real for f64 {
         m
     }
     #[inline]
+    fn map_where(m: bool, x: Self, f: impl Fn(f64) -> f64) -> Self {
+        if m { f(x) } else { 0.0 }
+    }
+    // The scalar path keeps its two functions behind a call ([`exp_out_of_line`]).
+    #[inline]
     fn exp_where(m: bool, x: Self) -> Self {
-        if m { exp_out_of_line(x) } else { 0.0 }
+        Self::map_where(m, x, exp_out_of_line)
     }
     #[inline]
     fn ln_1p_where(m: bool, x: Self) -> Self {
-        if m { ln_1p_out_of_line(x) } else { 0.0 }
+        Self::map_where(m, x, ln_1p_out_of_line)
     }
     #[inline]
     fn ones(m: bool) -> Self {
@@ -209,29 +223,14 @@ impl Real for F64x4 {
         m.any()
     }
     #[inline]
-    fn exp_where(m: F64x4, x: Self) -> Self {
+    fn map_where(m: F64x4, x: Self, f: impl Fn(f64) -> f64) -> Self {
         let bits = m.to_bitmask();
         if bits == 0 {
             return F64x4::ZERO;
         }
         let xs = x.to_array();
         F64x4::from(std::array::from_fn::<f64, 4, _>(|i| {
-            if bits >> i & 1 == 1 { xs[i].exp() } else { 0.0 }
-        }))
-    }
-    #[inline]
-    fn ln_1p_where(m: F64x4, x: Self) -> Self {
-        let bits = m.to_bitmask();
-        if bits == 0 {
-            return F64x4::ZERO;
-        }
-        let xs = x.to_array();
-        F64x4::from(std::array::from_fn::<f64, 4, _>(|i| {
-            if bits >> i & 1 == 1 {
-                xs[i].ln_1p()
-            } else {
-                0.0
-            }
+            if bits >> i & 1 == 1 { f(xs[i]) } else { 0.0 }
         }))
     }
     #[inline]
@@ -496,30 +495,14 @@ mod avx {
             m.s.avx._mm256_movemask_pd(m.m) != 0
         }
         #[inline]
-        fn exp_where(m: AvxMask, x: Self) -> Self {
+        fn map_where(m: AvxMask, x: Self, f: impl Fn(f64) -> f64) -> Self {
             let bits = m.s.avx._mm256_movemask_pd(m.m);
             if bits == 0 {
                 return x.lit(0.0);
             }
             let xs = cast::<__m256d, [f64; 4]>(x.v);
             let e: [f64; 4] =
-                std::array::from_fn(|i| if bits >> i & 1 == 1 { xs[i].exp() } else { 0.0 });
-            x.with(cast::<[f64; 4], __m256d>(e))
-        }
-        #[inline]
-        fn ln_1p_where(m: AvxMask, x: Self) -> Self {
-            let bits = m.s.avx._mm256_movemask_pd(m.m);
-            if bits == 0 {
-                return x.lit(0.0);
-            }
-            let xs = cast::<__m256d, [f64; 4]>(x.v);
-            let e: [f64; 4] = std::array::from_fn(|i| {
-                if bits >> i & 1 == 1 {
-                    xs[i].ln_1p()
-                } else {
-                    0.0
-                }
-            });
+                std::array::from_fn(|i| if bits >> i & 1 == 1 { f(xs[i]) } else { 0.0 });
             x.with(cast::<[f64; 4], __m256d>(e))
         }
         #[inline(always)]
@@ -739,28 +722,13 @@ mod avx512 {
             m.k != 0
         }
         #[inline]
-        fn exp_where(m: Avx8Mask, x: Self) -> Self {
+        fn map_where(m: Avx8Mask, x: Self, f: impl Fn(f64) -> f64) -> Self {
             if m.k == 0 {
                 return x.lit(0.0);
             }
             let xs = cast::<__m512d, [f64; 8]>(x.v);
             let e: [f64; 8] =
-                std::array::from_fn(|i| if m.k >> i & 1 == 1 { xs[i].exp() } else { 0.0 });
-            x.with(cast::<[f64; 8], __m512d>(e))
-        }
-        #[inline]
-        fn ln_1p_where(m: Avx8Mask, x: Self) -> Self {
-            if m.k == 0 {
-                return x.lit(0.0);
-            }
-            let xs = cast::<__m512d, [f64; 8]>(x.v);
-            let e: [f64; 8] = std::array::from_fn(|i| {
-                if m.k >> i & 1 == 1 {
-                    xs[i].ln_1p()
-                } else {
-                    0.0
-                }
-            });
+                std::array::from_fn(|i| if m.k >> i & 1 == 1 { f(xs[i]) } else { 0.0 });
             x.with(cast::<[f64; 8], __m512d>(e))
         }
         #[inline(always)]
