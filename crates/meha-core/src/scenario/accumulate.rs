@@ -1,6 +1,7 @@
 //! Online accumulators of a run's metrics: [`Acc`] over the scored window (one run, or lanes
 //! of runs in `scenario::batch`) and [`StepAcc`] for a step response's times and peak.
 
+use super::accumulate_phasor::Phasors;
 use crate::lanes::{Pack, Real};
 use crate::plant::{State, StepOut};
 
@@ -33,11 +34,8 @@ pub(super) struct Acc<R: Real = f64> {
     pub(super) p_in_max: R,
     pub(super) p_in_min: R,
     pub(super) energy: R,
-    // Phasors Σ y e^{−iωt} of output and command.
-    pub(super) yr: R,
-    pub(super) yi: R,
-    pub(super) cr: R,
-    pub(super) ci: R,
+    /// Phasors Σ y e^{−iωt} of output and command (all a bandwidth search accumulates).
+    pub(super) phasors: Phasors<R>,
     pub(super) fault_dev: R,
 }
 
@@ -62,10 +60,7 @@ impl<R: Real> Acc<R> {
             p_in_max: like.lit(f64::NEG_INFINITY),
             p_in_min: like.lit(f64::INFINITY),
             energy: zero,
-            yr: zero,
-            yi: zero,
-            cr: zero,
-            ci: zero,
+            phasors: Phasors::new(like),
             fault_dev: zero,
         }
     }
@@ -102,10 +97,7 @@ impl<R: Real> Acc<R> {
             .p_min
             .min(s.p_a.min(s.p_b).min(out.partner_p_low).min(out.input_p_low));
         self.energy = self.energy + out.power.electrical * dt;
-        self.yr = self.yr + y * c1;
-        self.yi = self.yi - y * s1;
-        self.cr = self.cr + y_cmd * c1;
-        self.ci = self.ci - y_cmd * s1;
+        self.phasors.sample(y, y_cmd, c1, s1);
     }
 
     /// The peak current (eqs. 3-5..3-7) with the voltage clamp's onset located between the
@@ -193,10 +185,7 @@ impl<R: Real> Acc<R> {
             p_in_max: f(self.p_in_max),
             p_in_min: f(self.p_in_min),
             energy: f(self.energy),
-            yr: f(self.yr),
-            yi: f(self.yi),
-            cr: f(self.cr),
-            ci: f(self.ci),
+            phasors: self.phasors.lane::<K>(i),
             fault_dev: f(self.fault_dev),
         }
     }

@@ -1,7 +1,7 @@
 //! What a bandwidth search's sine run accumulates (issue 16, round ten; docs/MODEL.md
-//! "Integrator and step size"): the phasors of output and command only ([`Phasors`]), and the
-//! gain and lag both they and the full accumulators ([`super::accumulate::Acc`]) report
-//! ([`gain_and_lag`]).
+//! "Integrator and step size"): the phasors of output and command ([`Phasors`]) and the gain
+//! and lag they give ([`Phasors::gain_and_lag`]); the full accumulators
+//! ([`super::accumulate::Acc`]) hold the same `Phasors`.
 //!
 //! A search reads of each run only its response point — amplitude ratio and lag of the
 //! whole-period projection ([`super::response::point_of`]) — and whether the run diverged
@@ -10,9 +10,8 @@
 //! detector, peak voltage, saturation, pressure extremes, energy) are never read, so its
 //! steps need not accumulate them: with them gone the plant step's outputs that only they
 //! read (partner and input-chamber pressures, the electrical power, the quasi-static
-//! current, …) are not computed either. The phasors are accumulated with the very operations,
-//! in the very order, of `Acc::sample`, so the point is bitwise the full run's
-//! (`scenario::batch` tests it).
+//! current, …) are not computed either. `Acc::sample` adds its phasors with this same
+//! [`Phasors::sample`], so the point is bitwise the full run's (`scenario::batch` tests it).
 
 use crate::lanes::{Pack, Real};
 
@@ -39,8 +38,7 @@ impl<R: Real> Phasors<R> {
     }
 
     /// Add one step of the scored window: measured `y` and commanded `y_cmd` signal (deg) and
-    /// the command's phasor (`c1`, `s1`) at the end of the step — `Acc::sample`'s phasor
-    /// terms, operation for operation.
+    /// the command's phasor (`c1`, `s1`) at the end of the step (also `Acc::sample`'s).
     #[allow(clippy::inline_always)]
     #[inline(always)]
     pub(super) fn sample(&mut self, y: R, y_cmd: R, c1: R, s1: R) {
@@ -62,24 +60,20 @@ impl<R: Real> Phasors<R> {
 }
 
 impl Phasors {
-    /// The amplitude ratio and lag of these phasors ([`gain_and_lag`]).
+    /// Amplitude ratio |Y|/|C| (–; 0 without command) and lag of Y behind C (deg, in
+    /// (−180°, 180°]) of the output's phasor `yr` + i `yi` and the command's `cr` + i `ci`:
+    /// what a sine run reports (`Metrics::amplitude_ratio`, `Metrics::phase_lag_deg`).
     pub(super) fn gain_and_lag(&self) -> (f64, f64) {
-        gain_and_lag(self.yr, self.yi, self.cr, self.ci)
+        let Self { yr, yi, cr, ci } = *self;
+        let ay = yr.hypot(yi);
+        let ac = cr.hypot(ci);
+        let ratio = if ac > 0.0 { ay / ac } else { 0.0 };
+        let mut lag = (ci.atan2(cr) - yi.atan2(yr)).to_degrees();
+        if lag > 180.0 {
+            lag -= 360.0;
+        } else if lag <= -180.0 {
+            lag += 360.0;
+        }
+        (ratio, lag)
     }
-}
-
-/// Amplitude ratio |Y|/|C| (–; 0 without command) and lag of Y behind C (deg, in
-/// (−180°, 180°]) of the output's phasor `yr` + i `yi` and the command's `cr` + i `ci`: what
-/// a sine run reports (`Metrics::amplitude_ratio`, `Metrics::phase_lag_deg`).
-pub(super) fn gain_and_lag(yr: f64, yi: f64, cr: f64, ci: f64) -> (f64, f64) {
-    let ay = yr.hypot(yi);
-    let ac = cr.hypot(ci);
-    let ratio = if ac > 0.0 { ay / ac } else { 0.0 };
-    let mut lag = (ci.atan2(cr) - yi.atan2(yr)).to_degrees();
-    if lag > 180.0 {
-        lag -= 360.0;
-    } else if lag <= -180.0 {
-        lag += 360.0;
-    }
-    (ratio, lag)
 }

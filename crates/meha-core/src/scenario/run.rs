@@ -12,7 +12,6 @@ use crate::sizing::Sizing;
 use serde::{Deserialize, Serialize};
 
 pub(super) use super::accumulate::{Acc, StepAcc};
-use super::accumulate_phasor::gain_and_lag;
 pub(crate) use super::gains::AUTO_LEVER_RANGE;
 pub use super::gains::{GainsChoice, auto_gains, resolve_gains, resolve_gains_sharing};
 pub use super::steps::{
@@ -439,7 +438,7 @@ impl Sim<'_> {
             ..Metrics::default()
         };
         if period > 0.0 {
-            let (ratio, lag) = gain_and_lag(acc.yr, acc.yi, acc.cr, acc.ci);
+            let (ratio, lag) = acc.phasors.gain_and_lag();
             m.amplitude_ratio = Some(ratio);
             m.phase_lag_deg = Some(lag);
             m.energy_per_period_j = Some(
