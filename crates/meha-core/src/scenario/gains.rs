@@ -41,10 +41,47 @@ pub fn resolve_gains_sharing(
     mode: Mode,
     choice: Option<&GainsChoice>,
 ) -> Result<(Gains, Option<DeflectionLoop>), SimError> {
+    resolve_gains_in(spec, sizing, mode, choice, &mut RulePlants::default())
+}
+
+/// The `auto` rule's plant of the last design it was asked for (issue 16, round eleven): the
+/// plant depends on the design only (`Plant::new` at [`Gains::default`], [`DT_MAX`],
+/// [`AUTO_LEVER_RANGE`]; the mode enters the rule through the partner), so a design's modes,
+/// which come one after the other in a batch, build it once. A design is the same when its
+/// `Spec` and `Sizing` are the same objects (`std::ptr::eq`): the references live as long as
+/// the cache, so an address cannot be reused by another design meanwhile.
+#[derive(Default)]
+pub(crate) struct RulePlants<'a> {
+    last: Option<(&'a Spec, &'a Sizing, Result<Plant, SimError>)>,
+}
+
+impl<'a> RulePlants<'a> {
+    /// `Plant::new(spec, sizing, Gains::default(), DT_MAX, AUTO_LEVER_RANGE)`, bitwise.
+    fn plant(&mut self, spec: &'a Spec, sizing: &'a Sizing) -> Result<Plant, SimError> {
+        match &self.last {
+            Some((s, z, p)) if std::ptr::eq(*s, spec) && std::ptr::eq(*z, sizing) => p.clone(),
+            _ => {
+                let p = Plant::new(spec, sizing, Gains::default(), DT_MAX, AUTO_LEVER_RANGE);
+                self.last = Some((spec, sizing, p.clone()));
+                p
+            }
+        }
+    }
+}
+
+/// [`resolve_gains_sharing`] taking the `auto` rule's plant from `plants` (a design's modes
+/// build it once; bitwise the same gains and response).
+pub(crate) fn resolve_gains_in<'a>(
+    spec: &'a Spec,
+    sizing: &'a Sizing,
+    mode: Mode,
+    choice: Option<&GainsChoice>,
+    plants: &mut RulePlants<'a>,
+) -> Result<(Gains, Option<DeflectionLoop>), SimError> {
     let c = &spec.controller;
     let mut shared = None;
     let mut auto = || {
-        auto_rule(spec, sizing, mode).map(|(g, l)| {
+        auto_rule(spec, sizing, mode, plants).map(|(g, l)| {
             shared = l;
             g
         })
@@ -105,16 +142,17 @@ pub fn resolve_gains_sharing(
 /// fluid state (the `[fluid]` values without a temperature), as a controller tuned once
 /// would; the supply voltage does not enter the linear model.
 pub fn auto_gains(spec: &Spec, sizing: &Sizing, mode: Mode) -> Result<Gains, SimError> {
-    auto_rule(spec, sizing, mode).map(|(g, _)| g)
+    auto_rule(spec, sizing, mode, &mut RulePlants::default()).map(|(g, _)| g)
 }
 
 /// [`auto_gains`] and, without an operating temperature (then the rule's plant is the
 /// design's), the rule's closed-loop deflection response at those gains
 /// ([`plant::tuning::auto_rule`]).
-fn auto_rule(
-    spec: &Spec,
-    sizing: &Sizing,
+fn auto_rule<'a>(
+    spec: &'a Spec,
+    sizing: &'a Sizing,
     mode: Mode,
+    plants: &mut RulePlants<'a>,
 ) -> Result<(Gains, Option<DeflectionLoop>), SimError> {
     if spec.fluid.temperature_c.is_some() {
         let mut nominal = spec.clone();
@@ -129,7 +167,7 @@ fn auto_rule(
         )?;
         return Ok((plant::tuning::auto_gains(&plant, Partner::of(mode)), None));
     }
-    let plant = Plant::new(spec, sizing, Gains::default(), DT_MAX, AUTO_LEVER_RANGE)?;
+    let plant = plants.plant(spec, sizing)?;
     let (g, l) = plant::tuning::auto_rule(&plant, Partner::of(mode));
     Ok((g, Some(l)))
 }

@@ -59,16 +59,27 @@ impl Probe {
         range: f64,
         partner: Partner,
     ) -> Result<Self, SimError> {
-        let plant = Plant::new(spec, sizing, gains, DT_MAX, range)?;
+        Ok(Self::of(
+            &Plant::new(spec, sizing, gains, DT_MAX, range)?,
+            gains,
+            range,
+            partner,
+        ))
+    }
+
+    /// The probe of `plant` (built at [`DT_MAX`] for `range`) with `gains` in the mode of
+    /// `partner`.
+    fn of(plant: &Plant, gains: Gains, range: f64, partner: Partner) -> Self {
+        let plant = Plant { gains, ..*plant };
         let (limit, lambda) = stability::step_limit(&plant, partner);
-        Ok(Self {
+        Self {
             plant,
             gains,
             partner,
             range,
             limit,
             lambda,
-        })
+        }
     }
 }
 
@@ -181,15 +192,17 @@ impl<'r> Draft<'r> {
         }
         let range = (1.5 * span + 0.1).min(1.4);
 
-        // Step size: stability limit from the linearised plant.
+        // Step size: stability limit from the linearised plant. A probe of this design at
+        // this range serves whole when gains and partner match; else its plant does, which
+        // depends on neither (`Plant::new` only stores the gains; issue 16, round eleven: a
+        // design's other mode), with the stability limit of this run's gains and partner.
         let probe = match probe {
-            Some(p)
-                if run.fault_at_s.is_none()
-                    && same_bits(&p.gains, &gains)
-                    && p.partner == partner
-                    && p.range.to_bits() == range.to_bits() =>
-            {
-                *p
+            Some(p) if run.fault_at_s.is_none() && p.range.to_bits() == range.to_bits() => {
+                if same_bits(&p.gains, &gains) && p.partner == partner {
+                    *p
+                } else {
+                    Probe::of(&p.plant, gains, range, partner)
+                }
             }
             _ => Probe::new(spec, sizing, gains, range, partner)?,
         };
@@ -524,10 +537,12 @@ impl<'r> Sim<'r> {
     }
 
     /// [`Sim::with_gains`] reusing `probe` — the probe plant and stability limit of an
-    /// earlier run of the same design with the same gains, mode and command range — when it
-    /// matches this run (same gains, partner and range bits, no fault; else it is built
-    /// anew, as without one). Returns the run and the probe it used. The bits are those of
-    /// building the probe here: the probe is a pure function of what is compared.
+    /// earlier run of the same design (`spec`, `sizing`) — when it matches this run: whole
+    /// with the same gains, partner and range bits and no fault; its plant alone with the
+    /// same range and no fault (the plant depends on neither gains nor mode: a design's
+    /// other mode, issue 16 round eleven); else it is built anew, as without one. Returns
+    /// the run and the probe it used. The bits are those of building the probe here: the
+    /// probe is a pure function of the design and what is compared.
     pub(super) fn with_probe(
         spec: &Spec,
         sizing: &Sizing,

@@ -456,19 +456,33 @@ pub fn tracking_with_bandwidths(
     // share its design, mode, gains and range (±A at the output) and reuse it (issue 16,
     // round ten; `Sim::with_probe` checks that they match).
     let mut probes = Vec::with_capacity(jobs.len());
+    // A design's modes follow each other: they share the gain rule's plant and the probe's
+    // (issue 16, round eleven; neither depends on the mode, bitwise the same runs).
+    let mut rule_plants = super::gains::RulePlants::default();
+    let mut last: Option<(&Spec, &Sizing, Probe)> = None;
     let sims: Vec<_> = jobs
         .iter()
         .zip(&runs)
         .map(|(&(spec, sizing, mode), run)| {
-            let (gains, shared) =
-                super::run::resolve_gains_sharing(spec, sizing, mode, run.gains.as_ref())
-                    .inspect_err(|_| {
-                        known.push(None);
-                        probes.push(None);
-                    })?;
+            let (gains, shared) = super::gains::resolve_gains_in(
+                spec,
+                sizing,
+                mode,
+                run.gains.as_ref(),
+                &mut rule_plants,
+            )
+            .inspect_err(|_| {
+                known.push(None);
+                probes.push(None);
+            })?;
             known.push(shared.map(|l| linear_bandwidth(&l)));
-            super::run::Sim::with_probe(spec, sizing, run, true, gains, None)
+            let same = last
+                .as_ref()
+                .filter(|(s, z, _)| std::ptr::eq(*s, spec) && std::ptr::eq(*z, sizing))
+                .map(|(_, _, p)| p);
+            super::run::Sim::with_probe(spec, sizing, run, true, gains, same)
                 .map(|(sim, probe)| {
+                    last = Some((spec, sizing, probe));
                     probes.push(Some(probe));
                     sim
                 })
