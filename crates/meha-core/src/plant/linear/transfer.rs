@@ -85,6 +85,18 @@ impl<const K: usize> Transfer<K> {
         }
     }
 
+    /// [`Transfer::eval`] at four frequencies, bitwise: in sections four at once (one per
+    /// SIMD lane, issue 16 round eleven), else one after the other.
+    #[inline]
+    pub fn eval4(&self, w: [f64; 4]) -> [[Complex<f64>; K]; 4] {
+        if let Form::Sections(d) = &self.form
+            && let Some(h) = d.eval4(w)
+        {
+            return h;
+        }
+        w.map(|w| self.eval(w))
+    }
+
     /// Call `f` with every pole (eigenvalue of A on the states used, 1/s): the diagonal
     /// blocks of the Schur form (a complex pair as λ and its conjugate).
     pub fn for_each_pole(&self, mut f: impl FnMut(Complex<f64>)) {

@@ -130,10 +130,19 @@ fn turns_next_to(p: &Point, raw: f64, g: Complex<f64>) -> f64 {
 /// along the grid — each next to the previous one's, as `sample` does.
 pub(super) fn grid(t: &Transfer<2>) -> [Point; GRID_POINTS] {
     let ws = frequencies();
+    // The transfer at every point first, four frequencies at a time (bitwise one at a time,
+    // `Transfer::eval4`; issue 16, round eleven).
+    let mut h = [[Complex::new(0.0, 0.0); 2]; GRID_POINTS];
+    for (hs, w4) in h.chunks_exact_mut(4).zip(ws.chunks_exact(4)) {
+        hs.copy_from_slice(&t.eval4([w4[0].0, w4[1].0, w4[2].0, w4[3].0]));
+    }
+    for i in GRID_POINTS / 4 * 4..GRID_POINTS {
+        h[i] = t.eval(ws[i].0);
+    }
     let mut prev: Option<Point> = None;
     std::array::from_fn(|i| {
         let (w, ln_w) = ws[i];
-        let [g, gd] = t.eval(w);
+        let [g, gd] = h[i];
         let raw = approx_arg_deg(g);
         let turns = match &prev {
             // The first point: near = its own phase, round(0) = 0.

@@ -99,7 +99,7 @@ impl<const K: usize> Sections<K> {
                         }
                     }
                 }
-                let y = m.full_piv_lu().solve(&v)?;
+                let y = solve(&m, &v, rows * rj)?;
                 for jj in 0..rj {
                     for a in 0..rows {
                         x[a][tj + jj] = y[a + rows * jj];
@@ -212,6 +212,78 @@ impl<const K: usize> Sections<K> {
         }
         std::array::from_fn(|k| Complex::new(re[k], im[k]))
     }
+
+    /// [`Sections::eval`] at four frequencies at once, one per lane of `f64x4` (issue 16, round
+    /// eleven: the `auto` rule's grid). Each lane takes the scalar evaluation's operations in
+    /// its order — IEEE additions, multiplications and divisions, no fused or reordered step
+    /// — so each result is bitwise [`Sections::eval`] at its frequency. `None` when a lane
+    /// meets a pole (a zero denominator: the scalar evaluation's infinite value).
+    #[inline]
+    pub(super) fn eval4(&self, w: [f64; 4]) -> Option<[[Complex<f64>; K]; 4]> {
+        use wide::f64x4;
+        let zero = f64x4::splat(0.0);
+        let wv = f64x4::from(w);
+        let neg_w = f64x4::from(w.map(|x| -x));
+        let w2 = wv * wv;
+        let (mut re, mut im) = ([zero; K], [zero; K]);
+        for sec in &self.secs[..self.n_secs] {
+            if sec.rows == 1 {
+                let p = f64x4::splat(sec.tr);
+                let den = p * p + w2;
+                if den.simd_eq(zero).any() {
+                    return None;
+                }
+                let inv = f64x4::splat(1.0) / den;
+                let (fr, fi) = (f64x4::splat(-sec.tr) * inv, neg_w * inv);
+                for k in 0..K {
+                    let a = f64x4::splat(sec.alpha[k]);
+                    re[k] += a * fr;
+                    im[k] += a * fi;
+                }
+            } else {
+                let dr = f64x4::splat(sec.det) - w2;
+                let wt = wv * f64x4::splat(sec.tr);
+                let den = dr * dr + wt * wt;
+                if den.simd_eq(zero).any() {
+                    return None;
+                }
+                let inv = f64x4::splat(1.0) / den;
+                let (dr, wt) = (dr * inv, wt * inv);
+                for k in 0..K {
+                    let (a, b) = (wv * f64x4::splat(sec.alpha[k]), f64x4::splat(sec.beta[k]));
+                    re[k] += b * dr - a * wt;
+                    im[k] += a * dr + b * wt;
+                }
+            }
+        }
+        let (re, im) = (re.map(f64x4::to_array), im.map(f64x4::to_array));
+        Some(std::array::from_fn(|l| {
+            std::array::from_fn(|k| Complex::new(re[k][l], im[k][l]))
+        }))
+    }
+}
+
+/// The solution of the Sylvester equations' Kronecker system `m` y = `v` of `unknowns` (1, 2
+/// or 4) unknowns, `m` padded with the identity beyond them: nalgebra's full-pivoting LU of
+/// the padded 4×4 (`None` when singular), except for one unknown, where that LU's result is
+/// v₀/m₀₀ bit for bit and the division is taken instead (issue 16, round eleven: a third of
+/// the systems, ≈ 770 instructions each). Why bitwise: the padding's pivots (ones) have zero
+/// multipliers and zero off-diagonal entries, so each of their elimination and substitution
+/// steps adds a signed zero to the real entry and to its right-hand side, which leaves a
+/// nonzero value unchanged; the real unknown is then the upper solve's b/diag. A zero or
+/// non-finite right-hand side (where a signed zero could differ) and a non-finite entry
+/// keep the LU.
+fn solve(
+    m: &nalgebra::Matrix4<f64>,
+    v: &nalgebra::Vector4<f64>,
+    unknowns: usize,
+) -> Option<nalgebra::Vector4<f64>> {
+    let (m0, v0) = (m[(0, 0)], v[0]);
+    if unknowns == 1 && v0 != 0.0 && v0.is_finite() && m0.is_finite() {
+        // The padded LU's last pivot is this entry: zero → not invertible.
+        return (m0 != 0.0).then(|| nalgebra::Vector4::new(v0 / m0, 0.0, 0.0, 0.0));
+    }
+    m.full_piv_lu().solve(v)
 }
 
 #[cfg(test)]
@@ -285,5 +357,98 @@ mod tests {
         }
         eprintln!("worst difference {worst:.2e}; {used} of {all} transfers in sections");
         assert!(used * 100 >= 95 * all, "{used} of {all}");
+    }
+
+    /// SplitMix64 → [0, 1), deterministic.
+    fn uniform(seed: u64) -> impl FnMut() -> f64 {
+        let mut x = seed;
+        move || {
+            x = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = x;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// Issue 16, round eleven: the one-unknown Sylvester system solved by division is bitwise
+    /// nalgebra's full-pivoting LU of the identity-padded 4×4 it replaces (the solution and
+    /// `None` when singular), on 200 000 random (m₀₀, v₀) of either sign over 1e-12 … 1e12
+    /// (pivots below, at and above the padding's ones), exact ±1, ±0 and a zero right-hand
+    /// side (which keeps the LU). Exact equality: the claim is bit for bit.
+    #[test]
+    fn one_unknown_is_the_padded_lu_bitwise() {
+        let mut u = uniform(42);
+        let mut cases: Vec<(f64, f64)> = (0..200_000)
+            .map(|_| {
+                let sign = |u: f64| if u < 0.5 { -1.0 } else { 1.0 };
+                let m = sign(u()) * 10f64.powf(24.0 * u() - 12.0);
+                let v = sign(u()) * 10f64.powf(24.0 * u() - 12.0);
+                (m, v)
+            })
+            .collect();
+        for m in [1.0, -1.0, 0.0, -0.0, 0.5, 2.0] {
+            for v in [1.0, -3.5, 0.0, -0.0, 1e-300, 7e300] {
+                cases.push((m, v));
+            }
+        }
+        for (m0, v0) in cases {
+            let mut m = nalgebra::Matrix4::<f64>::identity();
+            m[(0, 0)] = m0;
+            let v = nalgebra::Vector4::new(v0, 0.0, 0.0, 0.0);
+            let lu = m.full_piv_lu().solve(&v).map(|y| y[0].to_bits());
+            let got = solve(&m, &v, 1).map(|y| y[0].to_bits());
+            assert_eq!(got, lu, "m {m0:e} v {v0:e}");
+        }
+    }
+
+    /// Issue 16, round eleven: four frequencies at once (`eval4`, one per SIMD lane) are
+    /// bitwise four scalar evaluations, on 100 random designs × 3 modes, the rule's open loop
+    /// (two outputs) and the closed loop (one) at the auto gains, at 200 random quadruples of
+    /// frequencies over 1 … 1e6 rad/s and at ω = 0 in one lane (the pole test). Exact.
+    #[test]
+    fn four_lanes_are_four_scalar_evaluations_bitwise() {
+        let mut u = uniform(3);
+        let bits = |h: &[Complex<f64>]| -> Vec<u64> {
+            h.iter()
+                .flat_map(|z| [z.re.to_bits(), z.im.to_bits()])
+                .collect()
+        };
+        let mut in_sections = 0;
+        for (spec, sizing) in random_designs(100, 19) {
+            for mode in Mode::ALL {
+                let partner = Partner::of(mode);
+                let g = crate::scenario::resolve_gains(&spec, &sizing, mode, None).unwrap();
+                let p = Plant::new(&spec, &sizing, g, 4e-5, 0.5).unwrap();
+                let lin = Linear::new(&p, partner);
+                let unit = Plant {
+                    gains: Gains {
+                        kp_position: 1.0,
+                        ..g
+                    },
+                    ..p
+                };
+                let open = Linear::new(&unit, partner).open_loop();
+                let closed = lin.closed_loop();
+                for q in 0..=200 {
+                    let mut w: [f64; 4] = std::array::from_fn(|_| 10f64.powf(6.0 * u()));
+                    if q == 200 {
+                        w[2] = 0.0;
+                    }
+                    let four = open.eval4(w);
+                    let one = closed.eval4(w);
+                    for l in 0..4 {
+                        assert_eq!(bits(&four[l]), bits(&open.eval(w[l])), "{mode:?} ω {w:?}");
+                        assert_eq!(bits(&one[l]), bits(&closed.eval(w[l])), "{mode:?} ω {w:?}");
+                    }
+                    in_sections +=
+                        usize::from(open.is_sections()) + usize::from(closed.is_sections());
+                }
+            }
+        }
+        assert!(
+            in_sections > 100_000,
+            "{in_sections} quadruples in sections"
+        );
     }
 }
