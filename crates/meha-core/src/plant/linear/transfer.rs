@@ -85,6 +85,16 @@ impl<const K: usize> Transfer<K> {
         }
     }
 
+    /// The first output of [`Transfer::eval`] at ω, bitwise, without forming the others in
+    /// sections (issue 16, round eleven: the `auto` rule's phase crossings read G alone).
+    #[inline]
+    pub fn eval_first(&self, w: f64) -> Complex<f64> {
+        match &self.form {
+            Form::Sections(d) => d.eval_leading::<1>(w)[0],
+            _ => self.eval(w)[0],
+        }
+    }
+
     /// [`Transfer::eval`] at four frequencies, bitwise: in sections four at once (one per
     /// SIMD lane, issue 16 round eleven), else one after the other.
     #[inline]

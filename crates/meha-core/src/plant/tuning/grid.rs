@@ -175,7 +175,7 @@ pub(super) struct Sample {
 
 /// `t` at ω with the phase of its first output unwrapped next to `near` (deg).
 fn sample(t: &Transfer<2>, w: f64, near: f64) -> Sample {
-    let [g, _] = t.eval(w);
+    let g = t.eval_first(w);
     let mut phase = g.arg().to_degrees();
     phase += 360.0 * ((near - phase) / 360.0).round();
     Sample {

@@ -302,13 +302,22 @@ fn prepare_probed<'r>(
     probes: &mut [Option<Probe>],
 ) -> (Vec<Result<Sim<'r>, SimError>>, Vec<usize>) {
     assert_eq!(jobs.len(), probes.len(), "one probe slot per job");
+    // A job without a probe takes the previous job's when it is the same design (its other
+    // mode, next in the batch): `Draft::new` reuses of it only what matches — the plant at
+    // the same range — bitwise the runs without (issue 16, round eleven).
+    let mut last: Option<(&Spec, &Sizing, Probe)> = None;
     let sims: Vec<_> = jobs
         .iter()
         .zip(runs)
         .zip(probes.iter_mut())
         .map(|((j, r), p)| {
-            j.prepare_with(r, p.as_ref()).map(|(sim, probe)| {
+            let given = (*p).or_else(|| {
+                last.filter(|(s, z, _)| std::ptr::eq(*s, j.spec) && std::ptr::eq(*z, j.sizing))
+                    .map(|(_, _, q)| q)
+            });
+            j.prepare_with(r, given.as_ref()).map(|(sim, probe)| {
                 *p = Some(probe);
+                last = Some((j.spec, j.sizing, probe));
                 sim
             })
         })

@@ -179,18 +179,27 @@ impl<const K: usize> Sections<K> {
     /// (β + jωα)/((det − ω²) − jω tr).
     #[inline]
     pub(super) fn eval(&self, w: f64) -> [Complex<f64>; K] {
+        self.eval_leading::<K>(w)
+    }
+
+    /// [`Sections::eval`] of the leading `N` ≤ `K` outputs only (issue 16, round eleven: a
+    /// phase crossing reads the open loop alone): each output's sum is formed by itself, so
+    /// these are the bits of the full evaluation's first `N`.
+    #[inline]
+    pub(super) fn eval_leading<const N: usize>(&self, w: f64) -> [Complex<f64>; N] {
+        const { assert!(N <= K) };
         let w2 = w * w;
-        let (mut re, mut im) = ([0.0; K], [0.0; K]);
+        let (mut re, mut im) = ([0.0; N], [0.0; N]);
         for sec in &self.secs[..self.n_secs] {
             if sec.rows == 1 {
                 let p = sec.tr;
                 let den = p * p + w2;
                 if den == 0.0 {
-                    return [Complex::new(f64::INFINITY, 0.0); K];
+                    return [Complex::new(f64::INFINITY, 0.0); N];
                 }
                 let inv = 1.0 / den;
                 let (fr, fi) = (-p * inv, -w * inv);
-                for k in 0..K {
+                for k in 0..N {
                     re[k] += sec.alpha[k] * fr;
                     im[k] += sec.alpha[k] * fi;
                 }
@@ -199,11 +208,11 @@ impl<const K: usize> Sections<K> {
                 let wt = w * sec.tr;
                 let den = dr * dr + wt * wt;
                 if den == 0.0 {
-                    return [Complex::new(f64::INFINITY, 0.0); K];
+                    return [Complex::new(f64::INFINITY, 0.0); N];
                 }
                 let inv = 1.0 / den;
                 let (dr, wt) = (dr * inv, wt * inv);
-                for k in 0..K {
+                for k in 0..N {
                     let (a, b) = (w * sec.alpha[k], sec.beta[k]);
                     re[k] += b * dr - a * wt;
                     im[k] += a * dr + b * wt;
@@ -403,7 +412,8 @@ mod tests {
     }
 
     /// Issue 16, round eleven: four frequencies at once (`eval4`, one per SIMD lane) are
-    /// bitwise four scalar evaluations, on 100 random designs × 3 modes, the rule's open loop
+    /// bitwise four scalar evaluations, and the first output alone (`eval_first`) the first
+    /// of the full evaluation, on 100 random designs × 3 modes, the rule's open loop
     /// (two outputs) and the closed loop (one) at the auto gains, at 200 random quadruples of
     /// frequencies over 1 … 1e6 rad/s and at ω = 0 in one lane (the pole test). Exact.
     #[test]
@@ -440,6 +450,12 @@ mod tests {
                     for l in 0..4 {
                         assert_eq!(bits(&four[l]), bits(&open.eval(w[l])), "{mode:?} ω {w:?}");
                         assert_eq!(bits(&one[l]), bits(&closed.eval(w[l])), "{mode:?} ω {w:?}");
+                        assert_eq!(
+                            bits(&[open.eval_first(w[l])]),
+                            bits(&open.eval(w[l])[..1]),
+                            "{mode:?} ω {}",
+                            w[l]
+                        );
                     }
                     in_sections +=
                         usize::from(open.is_sections()) + usize::from(closed.is_sections());
