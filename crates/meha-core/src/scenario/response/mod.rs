@@ -315,6 +315,7 @@ fn bandwidths_many_known(
     let mut out: Vec<Result<Bandwidths, SimError>> = Vec::with_capacity(jobs.len());
     let mut searches: Vec<SearchJob<'_>> = Vec::new();
     let mut slot: Vec<Option<usize>> = Vec::with_capacity(jobs.len());
+    let mut last_saturation: Option<(&Spec, &Sizing, Plant)> = None;
     for (i, j) in jobs.iter().enumerate() {
         let prepared = (|| {
             let linear = match known.get(i).copied().flatten() {
@@ -332,8 +333,17 @@ fn bandwidths_many_known(
             }
             let req = &j.spec.requirement;
             let lin_guess = LINEAR_GUESS * linear.bandwidth_hz;
-            // One plant for both estimates (issue 16, round ten: the same bits as one each).
-            let plant = sine::saturation_plant(j.spec, j.sizing)?;
+            // One plant for both estimates (issue 16, round ten: the same bits as one each)
+            // and for a design's modes, which follow each other (round eleven: it depends on
+            // neither mode nor amplitude).
+            let plant = match last_saturation {
+                Some((s, z, p)) if std::ptr::eq(s, j.spec) && std::ptr::eq(z, j.sizing) => p,
+                _ => {
+                    let p = sine::saturation_plant(j.spec, j.sizing)?;
+                    last_saturation = Some((j.spec, j.sizing, p));
+                    p
+                }
+            };
             let sat_small = sine::saturation_hz_of(
                 &plant,
                 j.spec,
