@@ -153,12 +153,20 @@ struct SchurTransfer<const K: usize> {
 /// within a factor 2 of each other. Exact: only exponents change. Returns D.
 fn balance(m: &mut [[f64; STATES]; STATES], n: usize) -> [f64; STATES] {
     const RADIX: f64 = 2.0;
+    let n = n.min(STATES);
     let mut d = [1.0; STATES];
     for _ in 0..64 {
         let mut converged = true;
         for i in 0..n {
+            // The off-diagonal sums in the order j = 0, 1, … (skipping i), as two loops
+            // (issue 16, round eleven: the filter's test per term was half the function's
+            // instructions; the same additions, the same bits).
             let (mut c, mut r) = (0.0, 0.0);
-            for j in (0..n).filter(|&j| j != i) {
+            for j in 0..i {
+                c += m[j][i].abs();
+                r += m[i][j].abs();
+            }
+            for j in i + 1..n {
                 c += m[j][i].abs();
                 r += m[i][j].abs();
             }
