@@ -275,8 +275,8 @@ impl<const K: usize> Sections<K> {
 /// The solution of the Sylvester equations' Kronecker system `m` y = `v` of `unknowns` (1, 2
 /// or 4) unknowns, `m` padded with the identity beyond them: nalgebra's full-pivoting LU of
 /// the padded 4×4 (`None` when singular), except for one unknown, where that LU's result is
-/// v₀/m₀₀ bit for bit and the division is taken instead (issue 16, round eleven: a third of
-/// the systems, ≈ 770 instructions each). Why bitwise: the padding's pivots (ones) have zero
+/// v₀/m₀₀ bit for bit and the division is taken instead (issue 16, round eleven: about half
+/// of the systems on quick.toml, ≈ 900 instructions each for the LU and its solve). Why bitwise: the padding's pivots (ones) have zero
 /// multipliers and zero off-diagonal entries, so each of their elimination and substitution
 /// steps adds a signed zero to the real entry and to its right-hand side, which leaves a
 /// nonzero value unchanged; the real unknown is then the upper solve's b/diag. A zero or
