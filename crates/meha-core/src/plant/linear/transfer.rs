@@ -151,6 +151,7 @@ struct SchurTransfer<const K: usize> {
 /// Balance the leading `n`×`n` block of `m` in place by powers of two (Parlett & Reinsch
 /// 1969; LAPACK `dgebal`, job 'S'): m ← D⁻¹ m D with row and column norms (off the diagonal)
 /// within a factor 2 of each other. Exact: only exponents change. Returns D.
+#[allow(clippy::needless_range_loop)] // row i and column i together
 fn balance(m: &mut [[f64; STATES]; STATES], n: usize) -> [f64; STATES] {
     const RADIX: f64 = 2.0;
     let n = n.min(STATES);
@@ -188,7 +189,6 @@ fn balance(m: &mut [[f64; STATES]; STATES], n: usize) -> [f64; STATES] {
             if (c + r) / f < 0.95 * s {
                 converged = false;
                 d[i] *= f;
-                #[allow(clippy::needless_range_loop)] // row i and column i together
                 for j in 0..n {
                     m[i][j] /= f;
                     m[j][i] *= f;
