@@ -77,6 +77,19 @@ pub trait Real:
     }
     /// 1 where `m`, else 0 (–).
     fn ones(m: Self::Mask) -> Self;
+    /// `self × b + c` per lane with one rounding (IEEE-754 fusedMultiplyAdd, as
+    /// `f64::mul_add`): every lane type gives the correctly rounded value, so the lanes stay
+    /// bitwise equal to the scalar path (issue 16, round eleven, docs/MODEL.md "Integrator and
+    /// step size").
+    #[must_use]
+    fn mul_add(self, b: Self, c: Self) -> Self;
+    /// `c − self × b` per lane with one rounding: `(−self).mul_add(b, c)` bitwise (the
+    /// negation is exact), one instruction (`vfnmadd`) in the AVX lanes.
+    #[inline(always)]
+    #[must_use]
+    fn neg_mul_add(self, b: Self, c: Self) -> Self {
+        (-self).mul_add(b, c)
+    }
 
     /// The larger of two values per lane: `o` where `self < o`, else `self` (equal to
     /// `f64::max` for non-NaN values).
@@ -161,6 +174,13 @@ impl Real for f64 {
     fn ones(m: bool) -> Self {
         if m { 1.0 } else { 0.0 }
     }
+    // One `vfmadd` where the caller is compiled with FMA (the run loop,
+    // `scenario::run::Sim::advance_to_end`, with `pulp::x86::V3`), else the C library's
+    // correctly rounded `fma`: the same bits either way.
+    #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        f64::mul_add(self, b, c)
+    }
 }
 
 /// `x.exp()` behind a call LLVM cannot speculate: `f64::exp` is an intrinsic it may hoist
@@ -236,6 +256,30 @@ impl Real for F64x4 {
     #[inline]
     fn ones(m: F64x4) -> Self {
         m.bitselect(F64x4::ONE, F64x4::ZERO)
+    }
+    // `wide`'s `mul_add` is fused only where the build target has FMA (x86 with `fma`, or
+    // aarch64's NEON); elsewhere it is a multiply and an add, two roundings, which would part
+    // the lanes from the scalar path. There each lane takes `f64::mul_add` (the C library's
+    // `fma` on an x86-64 baseline build: the portable kernel runs only on CPUs without AVX2).
+    #[inline]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        #[cfg(any(
+            target_feature = "fma",
+            all(target_arch = "aarch64", target_feature = "neon")
+        ))]
+        {
+            F64x4::mul_add(self, b, c)
+        }
+        #[cfg(not(any(
+            target_feature = "fma",
+            all(target_arch = "aarch64", target_feature = "neon")
+        )))]
+        {
+            let (x, y, z) = (self.to_array(), b.to_array(), c.to_array());
+            F64x4::from(std::array::from_fn::<f64, 4, _>(|i| {
+                x[i].mul_add(y[i], z[i])
+            }))
+        }
     }
 }
 
@@ -513,6 +557,14 @@ mod avx {
             };
             Self::select(m, one, one.lit(0.0))
         }
+        #[inline(always)]
+        fn mul_add(self, b: Self, c: Self) -> Self {
+            self.with(self.s.fma._mm256_fmadd_pd(self.v, b.v, c.v))
+        }
+        #[inline(always)]
+        fn neg_mul_add(self, b: Self, c: Self) -> Self {
+            self.with(self.s.fma._mm256_fnmadd_pd(self.v, b.v, c.v))
+        }
     }
 
     impl Pack for Avx2 {
@@ -739,6 +791,14 @@ mod avx512 {
             };
             Self::select(m, one, one.lit(0.0))
         }
+        #[inline(always)]
+        fn mul_add(self, b: Self, c: Self) -> Self {
+            self.with(self.s.avx512f._mm512_fmadd_pd(self.v, b.v, c.v))
+        }
+        #[inline(always)]
+        fn neg_mul_add(self, b: Self, c: Self) -> Self {
+            self.with(self.s.avx512f._mm512_fnmadd_pd(self.v, b.v, c.v))
+        }
     }
 
     impl Pack for Avx512 {
@@ -826,5 +886,96 @@ mod tests {
         }
         let m = Portable.gather_mask(&[&1, &2, &3, &4], |x| x % 2 == 0);
         assert!(!lane_set(m, 0) && lane_set(m, 1) && !lane_set(m, 2) && lane_set(m, 3));
+    }
+
+    /// `mul_add` and `neg_mul_add` of every lane type are the scalar `f64::mul_add` bitwise
+    /// (one rounding), on the special values above and on a product whose unfused rounding
+    /// loses it: (1 + 2⁻³⁰)(1 − 2⁻³⁰) − 1 is exactly −2⁻⁶⁰ fused and 0 as a multiply and an
+    /// add, so a lane type that fell back to two roundings fails here. The scalar side here is
+    /// the C library's `fma` (this test is not compiled with FMA), the run loop's a `vfmadd`.
+    #[test]
+    fn fused_multiply_add_is_one_rounding_in_every_lane_type() {
+        let e = 2f64.powi(-30);
+        let (a, b, c) = (1.0 + e, 1.0 - e, -1.0);
+        assert_eq!(a.mul_add(b, c).to_bits(), (-(e * e)).to_bits());
+        assert_eq!((a * b + c).to_bits(), 0.0_f64.to_bits()); // what an unfused fallback gives
+        let xs = [
+            0.0,
+            -0.0,
+            1.5,
+            -2.25,
+            1e-310,
+            -1e300,
+            f64::NAN,
+            f64::INFINITY,
+            a,
+            b,
+            c,
+        ];
+        let mut triples = Vec::new();
+        for &x in &xs {
+            for &y in &xs {
+                for &z in &xs {
+                    triples.push([x, y, z]);
+                }
+            }
+        }
+        let scalar = |t: &[f64; 3]| {
+            (
+                <f64 as Real>::mul_add(t[0], t[1], t[2]),
+                <f64 as Real>::neg_mul_add(t[0], t[1], t[2]),
+            )
+        };
+        let check = |got: &[f64], want: &[(f64, f64)], which: usize, kind: &str| {
+            for (g, w) in got.iter().zip(want) {
+                // A NaN's sign and payload are the instruction's (x86 makes −NaN of ∞ × 0):
+                // NaN against NaN, every other value bit for bit.
+                let w = if which == 0 { w.0 } else { w.1 };
+                assert!(
+                    g.to_bits() == w.to_bits() || (g.is_nan() && w.is_nan()),
+                    "{kind} {which}"
+                );
+            }
+        };
+        for chunk in triples.chunks_exact(8) {
+            let want: Vec<(f64, f64)> = chunk.iter().map(scalar).collect();
+            let col = |j: usize| -> Vec<f64> { chunk.iter().map(|t| t[j]).collect() };
+            let (x, y, z) = (col(0), col(1), col(2));
+            for half in 0..2 {
+                let r = half * 4..half * 4 + 4;
+                let w = &want[r.clone()];
+                let (px, py, pz) = (
+                    Portable.pack(&x[r.clone()]),
+                    Portable.pack(&y[r.clone()]),
+                    Portable.pack(&z[r.clone()]),
+                );
+                // The trait's method by name: `wide::f64x4` has an inherent `mul_add`, unfused
+                // on a default x86-64 build (this test fails with it).
+                check(&Real::mul_add(px, py, pz).to_array(), w, 0, "portable");
+                check(&Real::neg_mul_add(px, py, pz).to_array(), w, 1, "portable");
+                #[cfg(target_arch = "x86_64")]
+                if let Some(k) = Avx2::detect() {
+                    let (vx, vy, vz) = (
+                        k.pack(&x[r.clone()]),
+                        k.pack(&y[r.clone()]),
+                        k.pack(&z[r.clone()]),
+                    );
+                    let mut out = [0.0; 4];
+                    Avx2::unpack(vx.mul_add(vy, vz), &mut out);
+                    check(&out, w, 0, "avx2");
+                    Avx2::unpack(vx.neg_mul_add(vy, vz), &mut out);
+                    check(&out, w, 1, "avx2");
+                }
+            }
+            #[cfg(target_arch = "x86_64")]
+            if let Some(k) = Avx512::detect() {
+                let (vx, vy, vz) = (k.pack(&x), k.pack(&y), k.pack(&z));
+                let mut out = [0.0; 8];
+                Avx512::unpack(vx.mul_add(vy, vz), &mut out);
+                check(&out, &want, 0, "avx512");
+                Avx512::unpack(vx.neg_mul_add(vy, vz), &mut out);
+                check(&out, &want, 1, "avx512");
+            }
+        }
     }
 }

@@ -27,10 +27,12 @@ pub struct Circuit<R = f64> {
 }
 
 /// Channel drop Δp(Q) = R Q + K Q|Q| (Pa), the laminar term of eq. 3-31 plus the CFD term.
-/// The same expression as `sizing::channels::pressure_drop`, for lanes too.
+/// `sizing::channels::pressure_drop`'s law, for lanes too, the quadratic term added by one
+/// fused multiply–add (issue 16, round eleven: one rounding fewer than the sizing's
+/// expression, so equal to it to an ulp).
 #[inline(always)]
 pub fn channel_drop<R: Real>(r: R, k: R, q: R) -> R {
-    r * q + k * q * q.abs()
+    (k * q).mul_add(q.abs(), r * q)
 }
 
 /// Flows of one step (m³/s) for the energy budget.
@@ -49,7 +51,9 @@ impl<R: Real> Circuit<R> {
     /// `x_ip` (m): V_o + A x − 2A_ip x_ip and V_o − A x + 2A_ip x_ip (eqs. 3-55, 3-56).
     #[inline(always)]
     pub fn volumes(&self, x: R, x_ip: R) -> (R, R) {
-        let dv = self.area_output * x - self.area_input * x_ip;
+        // The nut position (on the step's loop-carried chain) enters last, by one fused
+        // multiply–add (issue 16, round eleven).
+        let dv = self.area_input.neg_mul_add(x_ip, self.area_output * x);
         (self.side_volume + dv, self.side_volume - dv)
     }
 
@@ -79,8 +83,8 @@ impl<R: Real> Circuit<R> {
         };
         // One division for both sides: B dt / V_A = B dt V_B / (V_A V_B), likewise for B.
         let k = dt * self.bulk_modulus / (va * vb);
-        let pa = p_a + k * vb * (q_in - q_op - fl.external_a - fl.internal); // eq. 3-55
-        let pb = p_b + k * va * (-q_in + q_op - fl.external_b + fl.internal); // eq. 3-56
+        let pa = (k * vb).mul_add(q_in - q_op - fl.external_a - fl.internal, p_a); // eq. 3-55
+        let pb = (k * va).mul_add(-q_in + q_op - fl.external_b + fl.internal, p_b); // eq. 3-56
         (pa, pb, fl)
     }
 }

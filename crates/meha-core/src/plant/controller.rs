@@ -67,9 +67,9 @@ impl<R: Real> Gains<R> {
     #[must_use]
     pub fn sampled(&self, half_dt: R) -> Self {
         Self {
-            kp_position: self.kp_position + self.ki_position * half_dt,
+            kp_position: self.ki_position.mul_add(half_dt, self.kp_position),
             ki_position: self.ki_position,
-            kp_speed: self.kp_speed + self.ki_speed * half_dt,
+            kp_speed: self.ki_speed.mul_add(half_dt, self.kp_speed),
             ki_speed: self.ki_speed,
         }
     }
@@ -107,8 +107,11 @@ impl<R: Real> ControllerState<R> {
         omega: R,
     ) -> (R, R, R::Mask) {
         let e = theta_cmd - theta;
-        let w_cmd = (g.kp_position * e + self.int_position).clamp(-lim.speed, lim.speed);
-        let v = g.kp_speed * (w_cmd - omega) + self.int_speed;
+        let w_cmd = g
+            .kp_position
+            .mul_add(e, self.int_position)
+            .clamp(-lim.speed, lim.speed);
+        let v = g.kp_speed.mul_add(w_cmd - omega, self.int_speed);
         let vs = v.clamp(-lim.voltage, lim.voltage);
         (w_cmd, vs, vs.abs().lt(v.abs()))
     }
@@ -135,7 +138,7 @@ impl<R: Real> ControllerState<R> {
         self.int_speed = R::select(
             freeze_speed,
             self.int_speed,
-            self.int_speed + g.ki_speed * e_w * dt,
+            (g.ki_speed * e_w).mul_add(dt, self.int_speed),
         );
         let e = theta_cmd - theta;
         let speed_sat = w_cmd.abs().ge(lim.speed);
@@ -143,7 +146,7 @@ impl<R: Real> ControllerState<R> {
         self.int_position = R::select(
             freeze_position,
             self.int_position,
-            self.int_position + g.ki_position * e * dt,
+            (g.ki_position * e).mul_add(dt, self.int_position),
         );
     }
 }

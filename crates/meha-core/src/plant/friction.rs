@@ -47,7 +47,7 @@ impl<R: Real> Stribeck<R> {
             return self.fc;
         }
         let e = R::exp_where(band & need, -r);
-        R::select(band, self.fc + (self.fs - self.fc) * e, self.fc)
+        R::select(band, (self.fs - self.fc).mul_add(e, self.fc), self.fc)
     }
 
     /// Friction magnitude at speed `v` (eq. 3-51).
@@ -109,7 +109,7 @@ pub fn karnopp_at<R: Real>(
     let sliding = !stuck;
     let (v_slide, stop, fr_slide) = if R::any(sliding) {
         let fr = -sliding_magnitude.copysign(v);
-        let v1 = v + dt_m * (drive + fr);
+        let v1 = dt_m.mul_add(drive + fr, v);
         let stop = (v1 * v).le(zero);
         if R::any(stop & sliding) {
             // Where the velocity reaches zero inside the step (fraction τ of it), the body
@@ -125,7 +125,7 @@ pub fn karnopp_at<R: Real>(
                 stop & hold2,
                 R::select(
                     stop,
-                    R::select(hold2, -v / dt_m - drive, tau * fr + rest * fb),
+                    R::select(hold2, -v / dt_m - drive, tau.mul_add(fr, rest * fb)),
                     fr,
                 ),
             )

@@ -27,7 +27,7 @@ pub struct Lever<R = f64> {
 
 /// Estrin's scheme for a polynomial of degree ≤ 10 given u, u², u⁴, u⁸: the same value as
 /// Horner's to rounding, with a dependency chain of 4 multiply–adds instead of 10 (the lever
-/// is on the step's critical path).
+/// is on the step's critical path), each one fused (issue 16, round eleven).
 #[inline(always)]
 fn estrin<R: Real, const M: usize>(c: &[R; M], u: R, u2: R, u4: R, u8: R) -> R {
     // Missing coefficients (j ≥ M) are left out rather than multiplied as zeros: a + 0·x is
@@ -43,7 +43,7 @@ fn estrin<R: Real, const M: usize>(c: &[R; M], u: R, u2: R, u4: R, u8: R) -> R {
     #[inline(always)]
     fn lin<R: Real>(a: Option<R>, b: Option<R>, x: R) -> Option<R> {
         match (a, b) {
-            (Some(a), Some(b)) => Some(a + b * x),
+            (Some(a), Some(b)) => Some(b.mul_add(x, a)),
             (Some(a), None) => Some(a),
             (None, Some(b)) => Some(x.lit(0.0) + b * x),
             (None, None) => None,

@@ -73,15 +73,15 @@ impl<R: Real> Electrics<R> {
     /// current limit |I| ≤ `limit` (sec. 3.3) by lowering the applied voltage.
     #[inline(always)]
     pub fn step(&self, i0: R, v: R, omega: R, limit: R) -> ElectricStep<R> {
-        let emf = self.back_emf * omega; // eq. 3-7
-        let i_ss_free = (v - emf) * self.conductance;
-        let i1_free = i_ss_free + (i0 - i_ss_free) * self.decay;
+        // V − K_m ω by one fused multiply–add (issue 16, round eleven), on the step's chain.
+        let i_ss_free = self.back_emf.neg_mul_add(omega, v) * self.conductance; // eq. 3-7
+        let i1_free = (i0 - i_ss_free).mul_add(self.decay, i_ss_free);
         let limited = i1_free.abs().gt(limit);
         let (i1, i_ss, v) = if R::any(limited) {
             // At the limit: the end current is ±I_max, and the held voltage that reaches it.
             let i1_lim = limit.copysign(i1_free);
-            let i_ss_lim = (i1_lim - i0 * self.decay) / (i0.lit(1.0) - self.decay);
-            let v_lim = self.resistance * i_ss_lim + emf;
+            let i_ss_lim = i0.neg_mul_add(self.decay, i1_lim) / (i0.lit(1.0) - self.decay);
+            let v_lim = self.resistance.mul_add(i_ss_lim, self.back_emf * omega); // eq. 3-7
             (
                 R::select(limited, i1_lim, i1_free),
                 R::select(limited, i_ss_lim, i_ss_free),
@@ -91,9 +91,11 @@ impl<R: Real> Electrics<R> {
             (i1_free, i_ss_free, v)
         };
         let a = i0 - i_ss;
-        let mean = i_ss + a * self.mean_weight;
-        let mean_square =
-            i_ss * i_ss + i0.lit(2.0) * i_ss * a * self.sq_cross + a * a * self.sq_square;
+        let mean = a.mul_add(self.mean_weight, i_ss);
+        let mean_square = (a * a).mul_add(
+            self.sq_square,
+            i_ss.mul_add(i_ss, i0.lit(2.0) * i_ss * a * self.sq_cross),
+        );
         ElectricStep {
             current: i1,
             mean_current: mean,

@@ -46,13 +46,20 @@ pub struct SealFriction<R = f64> {
 
 impl<R: Real> SealFriction<R> {
     /// The Stribeck curve at sum of side pressures `sides` = |p₁| + |p₂| and difference
-    /// `across` = |p₁ − p₂| (Pa). With both slopes zero it is `base` bitwise.
+    /// `across` = |p₁ − p₂| (Pa). With both slopes zero it is `base` bitwise. Each term is
+    /// added by a fused multiply–add, the sides' last (issue 16, round eleven: two on the
+    /// step's chain from the pressures instead of a multiply and two adds), so that with
+    /// `across` = 0 it is bitwise `plant::step`'s motor friction, which leaves the zero term
+    /// out.
     #[inline(always)]
     pub fn at(&self, sides: R, across: R) -> Stribeck<R> {
-        let dp = self.per_pa_sides * sides + self.per_pa_across * across;
         Stribeck {
-            fs: self.base.fs + dp,
-            fc: self.base.fc + dp,
+            fs: self
+                .per_pa_sides
+                .mul_add(sides, self.per_pa_across.mul_add(across, self.base.fs)),
+            fc: self
+                .per_pa_sides
+                .mul_add(sides, self.per_pa_across.mul_add(across, self.base.fc)),
             inv_vs: self.base.inv_vs,
         }
     }

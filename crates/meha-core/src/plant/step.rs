@@ -95,18 +95,15 @@ impl Checks<f64> {
 
 /// The motor's Stribeck curve at side pressures `sides` = |p₁| + |p₂| (Pa): bitwise
 /// `p.friction_motor.at(sides, 0)`, without its across term. The motor's seals hold the
-/// sides only (`seals::motor` sets `per_pa_across` = +0), so that term is `+0 × 0` = +0, and
-/// x + (+0) = x for every x but −0 (`per_pa_sides × sides` ≥ +0 for the non-negative slope;
-/// even a −0 there gives the same `fs`, `fc` unless the base friction is −0). The multiply
-/// and add it saves sat on the step's loop-carried chain (pressures → motor friction →
-/// mid-step speed → current → speed → volumes → pressures, docs/MODEL.md "Integrator and
-/// step size").
+/// sides only (`seals::motor` sets `per_pa_across` = +0), so that term is the fused
+/// `+0 × 0 + F` = F for every F but −0. The fused multiply–add it saves sat on the step's
+/// loop-carried chain (pressures → motor friction → mid-step speed → current → speed →
+/// volumes → pressures, docs/MODEL.md "Integrator and step size").
 #[inline(always)]
 fn motor_friction<R: Real>(f: &SealFriction<R>, sides: R) -> Stribeck<R> {
-    let dp = f.per_pa_sides * sides;
     Stribeck {
-        fs: f.base.fs + dp,
-        fc: f.base.fc + dp,
+        fs: f.per_pa_sides.mul_add(sides, f.base.fs),
+        fc: f.per_pa_sides.mul_add(sides, f.base.fc),
         inv_vs: f.base.inv_vs,
     }
 }
@@ -184,7 +181,8 @@ pub fn advance_kicked<R: Real>(
     let v_nut = p.screw * s.omega; // eqs. 3-45, 3-47 (lead per radian)
     let q_in = c.area_input * v_nut; // eq. 3-49
     let drop_c = channel_drop(c.channel_r, c.channel_k, q_in);
-    let f_nut = c.area_input * (s.p_a - s.p_b + two * drop_c); // eq. 3-50 + channel drops
+    let f_nut = c.area_input * two.mul_add(drop_c, s.p_a - s.p_b); // eq. 3-50 + channel drops
+    let nut_torque = p.screw * f_nut; // eq. 3-48
     // Input seals hold their own chambers' pressures (node ± channel drop), docs/MODEL.md.
     let fr_motor = motor_friction(
         &p.friction_motor,
@@ -198,10 +196,10 @@ pub fn advance_kicked<R: Real>(
     // there; no extra plant evaluation), at rest while stuck and not past rest (friction
     // stops a reversal). The speed PI and the back-EMF sampled at the step's start instead
     // act dt/2 late: 0.55–0.84 % on peak currents at 1e-4 s.
-    let accel =
-        (p.electrics.torque_constant * s.current - p.screw * f_nut - fr_sliding.copysign(s.omega))
-            * p.inv_inertia_motor;
-    let predicted = s.omega + half * dt * accel;
+    let accel = (p.electrics.torque_constant.mul_add(s.current, -nut_torque)
+        - fr_sliding.copysign(s.omega))
+        * p.inv_inertia_motor;
+    let predicted = (half * dt).mul_add(accel, s.omega);
     let omega_mid = R::select(
         s.motor_stuck | (predicted * s.omega).lt(zero),
         zero,
@@ -233,8 +231,12 @@ pub fn advance_kicked<R: Real>(
         &p.gains, &p.limits, theta_cmd, s.theta, omega_mid, w_cmd, el.voltage, saturated, dt,
     );
 
-    let t_motor = p.electrics.torque_constant * el.mean_current; // eq. 3-6
-    let drive_m = t_motor - p.screw * f_nut; // eqs. 3-46, 3-48
+    // The motor torque (eq. 3-6) less the nut's (eqs. 3-46, 3-48), fused: the mean current
+    // is on the step's chain.
+    let drive_m = p
+        .electrics
+        .torque_constant
+        .mul_add(el.mean_current, -nut_torque);
     let (omega1, m_stuck, t_fr_in) = karnopp_at(
         &fr_motor,
         fr_kick,
@@ -268,11 +270,14 @@ pub fn advance_kicked<R: Real>(
     let (arm, arm_d) = (s.arm, s.arm_d); // lever at δ, evaluated at the end of the last step
     let ld = &p.load;
     let m_arm = n_p * ld.piston_mass * arm;
-    let j_lever = ld.inertia + m_arm * arm;
+    let j_lever = m_arm.mul_add(arm, ld.inertia);
     let v_out = arm * s.delta_rate;
-    let tau = n_act * c.area_output * (s.p_a - s.p_b) * arm // eq. 3-57
-        - ld.hinge_slope * s.delta
-        - m_arm * arm_d * s.delta_rate * s.delta_rate;
+    // Eq. 3-57: the pressures' moment (on the step's chain) enters last, by one fused
+    // multiply–add, after the hinge moment and the piston mass's centripetal term.
+    let resisting = ld
+        .hinge_slope
+        .mul_add(s.delta, m_arm * arm_d * s.delta_rate * s.delta_rate);
+    let tau = (n_act * c.area_output * (s.p_a - s.p_b)).mul_add(arm, -resisting);
     // Damped partner: eq. 3-61 with the CFD term, quasi-static (τ = V R_by/2B ≈ µs,
     // docs/MODEL.md).
     let dp_bypass = R::select(
@@ -280,7 +285,11 @@ pub fn advance_kicked<R: Real>(
         channel_drop(p.bypass_r, p.bypass_k, c.area_output * v_out),
         zero,
     );
-    let tau = R::select(damped, tau - c.area_output * dp_bypass * arm, tau);
+    let tau = R::select(
+        damped,
+        (c.area_output * dp_bypass).neg_mul_add(arm, tau),
+        tau,
+    );
     // Output-piston seals: each active MEHA's at its chambers, the damped partner's at its
     // accumulator pressure and the bypass drop (n_p − n_act is 1 for it, 0 otherwise).
     let p_acc = p.accumulator.pressure(s.acc_compression);
@@ -293,8 +302,8 @@ pub fn advance_kicked<R: Real>(
         .at((p_acc + bypassed).abs() + p_acc.abs(), bypassed);
     let n_partner = n_p - n_act;
     let fr_lever = Stribeck {
-        fs: (n_act * own.fs + n_partner * partner.fs) * arm,
-        fc: (n_act * own.fc + n_partner * partner.fc) * arm,
+        fs: n_act.mul_add(own.fs, n_partner * partner.fs) * arm,
+        fc: n_act.mul_add(own.fc, n_partner * partner.fc) * arm,
         inv_vs: own.inv_vs * arm,
     };
     let (rate1, l_stuck, t_fr_out) =
@@ -304,8 +313,8 @@ pub fn advance_kicked<R: Real>(
     let omega_avg = half * (s.omega + omega1);
     let rate_avg = half * (s.delta_rate + rate1);
     let delta_old = s.delta;
-    s.theta = s.theta + dt * omega1;
-    s.delta = s.delta + dt * rate1;
+    s.theta = dt.mul_add(omega1, s.theta);
+    s.delta = dt.mul_add(rate1, s.delta);
     s.omega = omega1;
     s.motor_stuck = m_stuck;
     s.delta_rate = rate1;
@@ -330,7 +339,7 @@ pub fn advance_kicked<R: Real>(
     // start the pressures drifted by ½ A a' Δδ² B/V per step, O(dt) over a stroke: the
     // minimum pressure of lever 35 / piston 5, active-damped, −0.38 % off the run at 5e-6 s
     // at a fixed 2e-4 s (−0.23 % with the mid-step arm).
-    let arm_mid = arm + half * dt * rate1 * arm_d;
+    let arm_mid = (half * dt * rate1).mul_add(arm_d, arm);
     let (mut pa, mut pb, fl) = c.advance(
         s.p_a,
         s.p_b,
@@ -343,13 +352,15 @@ pub fn advance_kicked<R: Real>(
     );
     let (refeed_a, loss_a) = Accumulator::check_valve(&mut pa, p_acc, va, c.bulk_modulus);
     let (refeed_b, loss_b) = Accumulator::check_valve(&mut pb, p_acc, vb, c.bulk_modulus);
-    s.acc_compression = s.acc_compression
-        + (dt * (fl.external_a + fl.external_b) - (refeed_a + refeed_b)) * p.accumulator.inv_area;
-    let throttling = two * drop_c * q_in
-        + fl.internal * (s.p_a - s.p_b)
-        + fl.external_a * (s.p_a - p_acc)
-        + fl.external_b * (s.p_b - p_acc)
-        + dp_bypass * c.area_output * arm * rate_avg / n_act;
+    s.acc_compression = (dt * (fl.external_a + fl.external_b) - (refeed_a + refeed_b))
+        .mul_add(p.accumulator.inv_area, s.acc_compression);
+    let throttling = fl.external_b.mul_add(
+        s.p_b - p_acc,
+        fl.external_a.mul_add(
+            s.p_a - p_acc,
+            fl.internal.mul_add(s.p_a - s.p_b, two * drop_c * q_in),
+        ),
+    ) + dp_bypass * c.area_output * arm * rate_avg / n_act;
     s.p_a = pa;
     s.p_b = pb;
     s.t = s.t + dt;
