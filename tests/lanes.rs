@@ -7,7 +7,8 @@
 //! many designs at one frequency, lanes of different lengths in one group.
 //!
 //! Tolerance: none. Each lane executes the same IEEE-754 operations in the same order as the
-//! scalar step (`meha_core::lanes`), so any difference is a bug, not rounding.
+//! scalar step (`meha_core::lanes`; the fused multiply–adds correctly rounded in every lane
+//! type, as the scalar `f64::mul_add`), so any difference is a bug, not rounding.
 
 use meha_core::params::Mode;
 use meha_core::scenario::{

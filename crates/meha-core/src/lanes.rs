@@ -8,7 +8,8 @@
 //! register). Every branch of the model (Karnopp stick/slip, current limit, anti-windup,
 //! check valves, the damped partner) is a lane mask and a [`Real::select`], so the lanes never
 //! diverge in control flow. Every operation is an IEEE-754 lane-wise add, subtract, multiply,
-//! divide, compare, sign or select, and the one transcendental (the Stribeck `exp`) is the
+//! divide, fused multiply–add ([`Real::mul_add`], correctly rounded in every lane type),
+//! compare, sign or select, and the one transcendental (the Stribeck `exp`) is the
 //! standard library's per lane: a lane computes **bitwise** what the scalar path computes
 //! (tested on 1,000 random designs, `tests/lanes.rs`).
 #![allow(clippy::inline_always)] // the lane kernels get AVX only where they are inlined
