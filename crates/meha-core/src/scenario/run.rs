@@ -280,8 +280,10 @@ impl Sim<'_> {
     /// with AVX2 and FMA (`pulp::x86::V3`, detected at run time as the lanes' kernel is) the
     /// loop is compiled with that instruction set: VEX-encoded three-operand scalar
     /// arithmetic, fewer register copies than the x86-64 baseline's SSE2. The operations
-    /// are the same IEEE ones in the same order (Rust never contracts a·b + c into an FMA),
-    /// so the results are bitwise those of the baseline loop, which runs elsewhere.
+    /// are the same IEEE ones in the same order (Rust never contracts a·b + c by itself; the
+    /// step's fused multiply–adds, issue 16's round eleven, are `f64::mul_add`: one rounding,
+    /// a `vfmadd` here and the library's correctly rounded `fma` in the baseline loop), so the
+    /// results are bitwise those of the baseline loop, which runs elsewhere.
     pub(super) fn advance_to_end(&mut self, trace: Option<&mut Trace>) -> Result<(), SimError> {
         #[cfg(target_arch = "x86_64")]
         if let Some(v3) = pulp::x86::V3::try_new() {
