@@ -39,44 +39,67 @@ fn num(out: &mut Vec<u8>, v: Option<f64>) {
     }
 }
 
+/// The number of binary fractional digits of a finite `v`: `k` where `v` = N/2^k with N odd
+/// (0 for an integer, 0.0 included), read off the exponent and the mantissa's trailing zeros.
+/// The same test as `(v · 2^j).fract() != 0` ⇔ `k > j` (the scaling by a power of two being
+/// exact), without `fract`'s call to `trunc` on x86-64 (≈ 20 instructions, ≈ 35 000 calls
+/// in a 472-design shard).
+fn fraction_bits(v: f64) -> u32 {
+    let bits = v.to_bits();
+    let biased = ((bits >> 52) & 0x7ff) as i32;
+    let fraction = bits & ((1 << 52) - 1);
+    let (m, e) = if biased == 0 {
+        (fraction, -1074)
+    } else {
+        (fraction | 1 << 52, biased - 1075)
+    };
+    if m == 0 {
+        return 0;
+    }
+    (-(e + m.trailing_zeros() as i32)).max(0) as u32
+}
+
 /// Append `v` (finite) exactly as `{:?}` writes it, ≈ 3× faster where it can: writing the
 /// ≈ 100 numbers of a simulated design's row was ≈ 10 % of a bandwidth-off grid.
 ///
-/// Both `{:?}` and ryu write the shortest digits that read back as `v`, the closest to `v`
-/// of them, and for 1e-4 ≤ |v| < 1e16 both as plain decimals (`0.00012`, `3.5`,
-/// `1234567890123456.0`; outside it `{:?}` switches to exponents, `1e-5`, which ryu spells
-/// differently). They part only where two such candidates are equally close (83476241954778.125:
-/// `{:?}` writes `…78.13`, ryu `…78.12`). That needs `v`'s
+/// `{:?}`, ryu and zmij all write the shortest digits that read back as `v`, the closest to
+/// `v` of them (zmij is tested digit for digit against ryu by its authors; since issue 16's
+/// round eleven zmij writes these cells: ≈ 120 instructions a number against ryu's ≈ 300),
+/// and for 1e-4 ≤ |v| < 1e16 all as plain decimals (`0.00012`, `3.5`, `1234567890123456.0`;
+/// outside it `{:?}` switches to exponents, `1e-5`, which zmij spells differently). They
+/// part only where two such candidates are equally close (83476241954778.125: `{:?}` writes
+/// `…78.13`, ryu `…78.12`). That needs `v`'s
 /// exact decimal expansion to be one digit longer than the shortest, so at most 18
 /// significant digits; `v` = N/2^k with N odd has exactly k fractional decimal digits, at least
 /// k − 3 of them significant when |v| ≥ 1e-4, so it needs k ≤ 21. Values with at most 22
 /// fractional bits (v·2²² an integer: grid values such as 2.25, counts, 0) therefore go through
-/// `{:?}` itself, every other one through ryu (unit test `debug_form_is_debug`).
+/// `{:?}` itself, every other one through zmij (unit test `debug_form_is_debug`).
 ///
-/// Three more classes skip `fmt` (≈ 750 instructions a number against ryu's ≈ 300; they were
-/// ≈ 10 % of a grid's cells: integers, grid values, the sizing's small flows and inertias):
+/// Three more classes skip `fmt` (≈ 750 instructions a number; they were ≈ 10 % of a grid's
+/// cells: integers, grid values, the sizing's small flows and inertias):
 /// - integers below 1e15 (most fractional-bit values: 0, counts, limits): `{:?}` writes the
 ///   integer and `.0`, so itoa does.
 /// - 0 < |v| < 1e-4 with more than 26 fractional bits: there, `v` = N/2^k has at least
 ///   k − ⌊k log₁₀2⌋ ≥ 19 significant digits in its exact expansion for k ≥ 27, so no tie
-///   (which needs at most 18). Below 1e-5 ryu writes `{:?}`'s exponent form (`1.5e-6`,
-///   `1e-7`); in [1e-5, 1e-4) it writes `0.0000ddd`, which is respelled `d.dde-5`.
+///   (which needs at most 18). Below 1e-5 zmij writes `{:?}`'s exponent form (`1.5e-6`,
+///   `1e-7`, `5e-324`); in [1e-5, 1e-4) it writes `0.0000ddd`, which is respelled `d.dde-5`.
 fn debug_form(out: &mut Vec<u8>, v: f64) {
     let a = v.abs();
+    let k = fraction_bits(v);
     if (1e-4..1e16).contains(&a) {
-        if (a * 4_194_304.0).fract() != 0.0 {
-            out.extend_from_slice(ryu::Buffer::new().format_finite(v).as_bytes());
+        if k > 22 {
+            out.extend_from_slice(zmij::Buffer::new().format_finite(v).as_bytes());
             return;
         }
-        if a < 1e15 && a.fract() == 0.0 {
+        if a < 1e15 && k == 0 {
             out.extend_from_slice(itoa::Buffer::new().format(v as i64).as_bytes());
             out.extend_from_slice(b".0");
             return;
         }
-    } else if a > 0.0 && a < 1e-4 && (a * 67_108_864.0).fract() != 0.0 {
-        let mut buf = ryu::Buffer::new();
+    } else if a > 0.0 && a < 1e-4 && k > 26 {
+        let mut buf = zmij::Buffer::new();
         let s = buf.format_finite(v).as_bytes();
-        if a < 1e-5 {
+        if s.contains(&b'e') {
             out.extend_from_slice(s);
         } else {
             // `[-]0.0000ddd` → `[-]d.dde-5`.
@@ -110,24 +133,44 @@ pub fn write_row(schema: &Schema, row: &Row, out: &mut Vec<u8>) {
     for i in 0..schema.variables().len() {
         num(out, row.values.get(i).copied());
     }
-    let _ = write!(out, ",{},", row.status.name());
-    let reasons = row.reasons.join("; ");
-    if reasons.contains([',', '"', '\n', '\r']) {
-        out.push(b'"');
-        out.extend_from_slice(
-            reasons
-                .replace('"', "\"\"")
-                .replace(['\n', '\r'], " ")
-                .as_bytes(),
-        );
-        out.push(b'"');
-    } else {
-        out.extend_from_slice(reasons.as_bytes());
-    }
+    out.push(b',');
+    out.extend_from_slice(row.status.name().as_bytes());
+    out.push(b',');
+    reasons_cell(out, &row.reasons);
     for &r in schema.layout().refs() {
         num(out, row.output(r));
     }
     out.push(b'\n');
+}
+
+/// The `reasons` cell: the reasons joined by `; `, quoted (a `"` doubled, a line break a
+/// space) when one holds a comma, a quote or a line break — written in place, without the
+/// joined and replaced strings.
+fn reasons_cell(out: &mut Vec<u8>, reasons: &[String]) {
+    let quoted = reasons.iter().any(|r| r.contains([',', '"', '\n', '\r']));
+    if quoted {
+        out.push(b'"');
+    }
+    for (i, r) in reasons.iter().enumerate() {
+        if i > 0 {
+            out.extend_from_slice(b"; ");
+        }
+        if quoted {
+            // ASCII bytes never occur inside a UTF-8 sequence: byte for byte is char for char.
+            for &b in r.as_bytes() {
+                match b {
+                    b'"' => out.extend_from_slice(b"\"\""),
+                    b'\n' | b'\r' => out.push(b' '),
+                    _ => out.push(b),
+                }
+            }
+        } else {
+            out.extend_from_slice(r.as_bytes());
+        }
+    }
+    if quoted {
+        out.push(b'"');
+    }
 }
 
 /// One column of [`columns`].
@@ -251,7 +294,7 @@ mod tests {
     /// random bit patterns (every exponent), random values in every decade from 1e-8 to 1e18,
     /// short binary fractions N/2^k (k ≤ 40: the ties, and the fractional-bit rule's edge),
     /// integers to ±1e16, values below 1e-4 of 14–40 fractional bits (the 26-bit rule's edge),
-    /// the edges of the range handed to ryu and the tie found when it was written.
+    /// the edges of the range handed to zmij and the tie found when it was written.
     #[test]
     fn debug_form_is_debug() {
         let mut rng = ChaCha8Rng::seed_from_u64(16);
@@ -347,6 +390,107 @@ mod tests {
                     }
                 }
             }
+        }
+    }
+
+    /// Cells with edge cases — zeros of both signs, subnormals, the ends of the plain range,
+    /// exponents of one to three digits, integers, a tie, non-finite and missing values,
+    /// reasons with commas, quotes, line breaks and non-ASCII text, an empty list, fewer
+    /// values than variables — written byte for byte as before issue 16's round eleven: the
+    /// expected texts were printed by that build's `num` and `write_row` (546d58e).
+    #[test]
+    fn edge_cases_are_written_as_before() {
+        let cells: [(u64, &str); 28] = [
+            (0x8000_0000_0000_0000, ",0.0"),
+            (0x0000_0000_0000_0000, ",0.0"),
+            (0x0000_0000_0000_0001, ",5e-324"),
+            (0x8010_0000_0000_0000, ",-2.2250738585072014e-308"),
+            (0x01a5_6e1f_c2f8_f359, ",1e-300"),
+            (0x3eb9_2a73_7110_e454, ",1.5e-6"),
+            (0xbe7a_d7f2_9abc_af48, ",-1e-7"),
+            (0x3ee9_e3ab_e16f_c70d, ",1.2345e-5"),
+            (0xbf19_e409_3410_a958, ",-9.87654321e-5"),
+            (0x3ee4_f8b5_88e3_68f1, ",1e-5"),
+            (0x3f1a_36e2_eb1c_432d, ",0.0001"),
+            (0x3fb9_9999_9999_999a, ",0.1"),
+            (0x3fd5_5555_5555_5555, ",0.3333333333333333"),
+            (0xc002_0000_0000_0000, ",-2.25"),
+            (0x4008_0000_0000_0000, ",3.0"),
+            (0xc045_0000_0000_0000, ",-42.0"),
+            (0x430c_6bf5_2634_0000, ",1000000000000000.0"),
+            (0x4341_c379_37e0_8000, ",1e16"),
+            (0xffef_ffff_ffff_ffff, ",-1.7976931348623157e308"),
+            (0x42d2_faf4_efed_f688, ",83476241954778.13"),
+            (0x4311_8b54_f22a_eb00, ",1234567890123456.0"),
+            (0x3e10_0000_0000_0000, ",9.313225746154785e-10"),
+            (0x40fe_240c_9fbe_76c9, ",123456.789"),
+            (0xc480_f0cf_064d_d592, ",-1e22"),
+            (0x44df_e185_ca57_c517, ",6.02214076e23"),
+            (0x7ff8_0000_0000_0000, ","),
+            (0x7ff0_0000_0000_0000, ","),
+            (0xfff0_0000_0000_0000, ","),
+        ];
+        for (bits, want) in cells {
+            let mut out = Vec::new();
+            num(&mut out, Some(f64::from_bits(bits)));
+            assert_eq!(String::from_utf8(out).unwrap(), want, "{bits:#x}");
+        }
+        let mut out = Vec::new();
+        num(&mut out, None);
+        assert_eq!(out, b",");
+
+        let g = Grid::parse(
+            "[design]\nlead_mm = [0.5, 1.0]\nshaft_mm = [3.0, 6.0]\n",
+            Path::new("c.toml"),
+        )
+        .unwrap();
+        let s = g.schema();
+        let mut row = crate::run::evaluate_range(&g, 0..1, 1).unwrap().remove(0);
+        row.sizing = None;
+        row.sizing_at = Vec::new();
+        row.metrics.iter_mut().for_each(|m| *m = None);
+        row.objectives = None;
+        // Every output cell empty: the row ends in one comma per output.
+        let tail = ",".repeat(s.layout().refs().len()) + "\n";
+        use crate::evaluate::Status;
+        for (index, values, status, reasons, want) in [
+            (
+                u64::MAX,
+                vec![-0.0, 1e-7],
+                Status::Rejected,
+                vec![
+                    "plain",
+                    "with, comma",
+                    "a \"quote\"",
+                    "line\nbreak\r\n",
+                    "ünïcode ✓",
+                ],
+                "18446744073709551615,0.0,1e-7,rejected,\"plain; with, comma; a \"\"quote\"\"; \
+                 line break  ; ünïcode ✓\"",
+            ),
+            (
+                0,
+                vec![2.5],
+                Status::Infeasible,
+                vec!["a = 1 (must be <= 0.5)", "b"],
+                "0,2.5,,infeasible,a = 1 (must be <= 0.5); b",
+            ),
+            (7, vec![], Status::Ok, vec![], "7,,,ok,"),
+            (
+                8,
+                vec![1.0, 2.0],
+                Status::Error,
+                vec!["\"", ""],
+                "8,1.0,2.0,error,\"\"\"; \"",
+            ),
+        ] {
+            row.index = index;
+            row.values = values;
+            row.status = status;
+            row.reasons = reasons.into_iter().map(str::to_owned).collect();
+            let mut out = Vec::new();
+            write_row(s, &row, &mut out);
+            assert_eq!(String::from_utf8(out).unwrap(), format!("{want}{tail}"));
         }
     }
 }

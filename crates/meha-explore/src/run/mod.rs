@@ -255,6 +255,7 @@ impl Ctx<'_> {
             if row.metrics.iter().any(Option::is_some) {
                 out.simulated += 1;
             }
+            let start = out.bytes.len();
             if self.designs_csv {
                 out_csv::write_row(self.grid.schema(), &row, &mut out.bytes);
             }
@@ -276,8 +277,15 @@ impl Ctx<'_> {
             if row.status == Status::Ok
                 && let Some(obj) = row.objectives.clone()
             {
-                let mut line = Vec::new();
-                out_csv::write_row(self.grid.schema(), &row, &mut line);
+                // The row's line in designs.csv when that was just written (the same bytes:
+                // formatting a row again was ≈ 1/6 of write_row's instructions in a shard).
+                let line = if self.designs_csv {
+                    out.bytes[start..].to_vec()
+                } else {
+                    let mut line = Vec::new();
+                    out_csv::write_row(self.grid.schema(), &row, &mut line);
+                    line
+                };
                 out.front.push(FrontEntry {
                     index: i,
                     objectives: obj,
