@@ -31,8 +31,8 @@
 
 use crate::error::ExploreError;
 use crate::grid::Grid;
-use crate::layout::{Layout, metric_worst};
-use crate::outputs::{METRICS, OutputRef, SIZING_OUTPUTS};
+use crate::layout::Layout;
+use crate::outputs::{OutputRef, SIZING_OUTPUTS};
 use crate::perturb::Perturbation;
 use crate::rest_start::rest_peak_pressure;
 use crate::schema::{Constraint, Direction, Schema};
@@ -43,7 +43,11 @@ use meha_core::sizing::{Bound, Sizing, size_unchecked};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 mod parallel;
+mod row;
+mod text;
 pub use parallel::PIECE_RUNS;
+pub use row::{Row, Status};
+pub use text::{Short, finite_text, short};
 
 /// The closed-loop run of one design in one mode (default [`tracking`]).
 pub type Simulator = fn(&meha_core::Spec, &Sizing, Mode) -> Result<Metrics, meha_core::SimError>;
@@ -69,109 +73,6 @@ impl Candidate {
     }
 }
 
-/// The status of one design.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Status {
-    /// Feasible, simulated, every constraint met: a candidate for the front.
-    Ok,
-    /// A sizing limit is violated (not simulated).
-    Infeasible,
-    /// A `[[constraint]]` (or the default bandwidth criterion) fails.
-    Rejected,
-    /// The simulation failed.
-    Diverged,
-    /// Invalid combination, non-finite value, missing objective, or a caught panic.
-    Error,
-}
-
-impl Status {
-    /// Every status, in summary order.
-    pub const ALL: [Status; 5] = [
-        Status::Ok,
-        Status::Infeasible,
-        Status::Rejected,
-        Status::Diverged,
-        Status::Error,
-    ];
-
-    /// The CSV / JSON name.
-    pub const fn name(self) -> &'static str {
-        match self {
-            Status::Ok => "ok",
-            Status::Infeasible => "infeasible",
-            Status::Rejected => "rejected",
-            Status::Diverged => "diverged",
-            Status::Error => "error",
-        }
-    }
-}
-
-/// The result of one design.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Row {
-    /// Index of the design ([`Candidate::index`]).
-    pub index: u64,
-    /// The design's value per variable ([`Candidate::values`]).
-    pub values: Vec<f64>,
-    /// Status.
-    pub status: Status,
-    /// Why the status is not `ok`: violated limits, failed constraints, errors.
-    pub reasons: Vec<String>,
-    /// Values of [`SIZING_OUTPUTS`], in order (`None` when the design could not be sized);
-    /// with operating conditions the worst over them
-    /// ([`sizing_worst`](crate::layout::sizing_worst); a value that is not finite at one
-    /// condition is not finite here). Non-finite values only occur in
-    /// infeasible rows and are written as empty cells.
-    pub sizing: Option<Vec<f64>>,
-    /// With operating conditions: the values of [`SIZING_OUTPUTS`] at each condition
-    /// (empty without conditions, or when the design could not be sized).
-    pub sizing_at: Vec<Vec<f64>>,
-    /// Metrics per slot — per simulated mode, or with operating conditions per condition
-    /// and mode, condition-major ([`Layout`]); `None` when not simulated.
-    pub metrics: Vec<Option<Metrics>>,
-    /// With `[simulation] rest_start`: the rest-start pressure per slot (Pa; `None` when not
-    /// simulated); empty otherwise.
-    pub rest_peak_pa: Vec<Option<f64>>,
-    /// Objective values in the schema's objective order (only for `ok` rows).
-    pub objectives: Option<Vec<f64>>,
-}
-
-impl Row {
-    /// Metric `i` of a layout (a [`METRICS`] index, or the rest-start pressure after them)
-    /// in slot `k`.
-    pub fn metric(&self, k: usize, i: usize) -> Option<f64> {
-        match METRICS.get(i) {
-            Some((_, get, _)) => self.metrics.get(k)?.as_ref().and_then(get),
-            None => self.rest_peak_pa.get(k).copied().flatten(),
-        }
-    }
-
-    /// Value of an output (`None` when not computed or not applicable).
-    pub fn output(&self, r: OutputRef) -> Option<f64> {
-        let among = |slots: &mut dyn Iterator<Item = usize>, i: usize| {
-            let worst = metric_worst(i);
-            let mut acc: Option<f64> = None;
-            for k in slots {
-                let v = self.metric(k, i)?;
-                acc = Some(acc.map_or(v, |a| worst.pick(a, v)));
-            }
-            acc
-        };
-        match r {
-            OutputRef::Sizing(i) => self.sizing.as_ref().map(|s| s[i]),
-            OutputRef::SizingAt(c, i) => self.sizing_at.get(c).map(|s| s[i]),
-            OutputRef::Mode(k, i) => self.metric(k, i),
-            OutputRef::Worst(i) => among(&mut (0..self.metrics.len()), i),
-            OutputRef::Among {
-                first,
-                step,
-                count,
-                metric,
-            } => among(&mut (0..count).map(|j| first + j * step), metric),
-        }
-    }
-}
-
 /// A schema's objectives and constraints resolved once, for the hot loop.
 #[derive(Debug, Clone)]
 pub struct Evaluator<'s> {
@@ -180,7 +81,19 @@ pub struct Evaluator<'s> {
     /// Simulate with `tracking_many` (lanes); false once another simulator is set.
     batched: bool,
     objectives: Vec<(OutputRef, Direction)>,
-    constraints: Vec<(OutputRef, Constraint)>,
+    constraints: Vec<Judged>,
+}
+
+/// A constraint resolved for the hot loop, with what its reasons are made of per grid rather
+/// than per design.
+#[derive(Debug, Clone)]
+struct Judged {
+    output: OutputRef,
+    constraint: Constraint,
+    /// The single values it must hold for, with their names ([`Layout::atoms`]).
+    atoms: Vec<(String, OutputRef)>,
+    /// The ends of its reasons: ` (must be >= {min})`, ` (must be <= {max})`.
+    bounds: [String; 2],
 }
 
 impl<'s> Evaluator<'s> {
@@ -200,7 +113,18 @@ impl<'s> Evaluator<'s> {
             constraints: schema
                 .constraints()
                 .iter()
-                .map(|c| (resolve(&c.output), c.clone()))
+                .map(|c| {
+                    let output = resolve(&c.output);
+                    let bound = |op: &str, b: Option<f64>| {
+                        b.map_or_else(String::new, |b| format!(" (must be {op} {b})"))
+                    };
+                    Judged {
+                        output,
+                        constraint: c.clone(),
+                        atoms: layout.atoms(&c.output, output),
+                        bounds: [bound(">=", c.min), bound("<=", c.max)],
+                    }
+                })
                 .collect(),
         }
     }
@@ -397,7 +321,7 @@ impl<'s> Evaluator<'s> {
             row.status = Status::Infeasible;
             // A violation the same at every condition (a geometry, a rating) is one reason;
             // the others are prefixed by their condition.
-            let texts: Vec<Vec<String>> = runs
+            let mut texts: Vec<Vec<String>> = runs
                 .iter()
                 .map(|(_, z)| {
                     z.violations
@@ -407,17 +331,27 @@ impl<'s> Evaluator<'s> {
                                 Bound::Max => "<=",
                                 Bound::Min => ">=",
                             };
-                            format!(
-                                "{} = {} (must be {op} {})",
-                                v.quantity,
-                                Short(v.value),
-                                Short(v.limit)
-                            )
+                            // `{quantity} = {value} (must be {op} {limit})`.
+                            let mut t = String::with_capacity(v.quantity.len() + 40);
+                            t.push_str(v.quantity);
+                            t.push_str(" = ");
+                            Short(v.value).push_to(&mut t);
+                            t.push_str(" (must be ");
+                            t.push_str(op);
+                            t.push(' ');
+                            Short(v.limit).push_to(&mut t);
+                            t.push(')');
+                            t
                         })
                         .collect()
                 })
                 .collect();
-            row.reasons = crate::runs::reasons(&texts, layout);
+            // One run (no conditions): its reasons as they are, what `reasons` returns for it.
+            row.reasons = if texts.len() == 1 {
+                texts.pop().unwrap_or_default()
+            } else {
+                crate::runs::reasons(&texts, layout)
+            };
             return Stage::Done(row);
         }
         let at = |c: usize| -> &[f64] {
@@ -538,13 +472,12 @@ impl<'s> Evaluator<'s> {
     /// per failure. Returns whether all passed.
     fn check_constraints(&self, row: &Row, sizing_only: bool, failed: &mut Vec<String>) -> bool {
         let before = failed.len();
-        let layout = self.layout();
-        for (r, c) in &self.constraints {
+        for j in &self.constraints {
+            let (r, c, atoms) = (&j.output, &j.constraint, &j.atoms);
             if r.is_sizing() != sizing_only {
                 continue;
             }
             // A constraint on a headline holds in every mode at every condition: check each.
-            let atoms = layout.atoms(&c.output, *r);
             let values: Vec<Option<f64>> = atoms.iter().map(|&(_, a)| row.output(a)).collect();
             // A sizing output equal at every condition fails once, under its own name.
             let same = r.is_sizing()
@@ -564,15 +497,24 @@ impl<'s> Evaluator<'s> {
                 match v {
                     None => failed.push(format!("{name} is not available for a constraint")),
                     Some(v) => {
+                        // `{name} = {v} (must be >= {lo})`, the bound's text made once.
+                        let mut fail = |bound: &str| {
+                            let mut t = String::with_capacity(name.len() + 16 + bound.len());
+                            t.push_str(name);
+                            t.push_str(" = ");
+                            Short(v).push_to(&mut t);
+                            t.push_str(bound);
+                            failed.push(t);
+                        };
                         if let Some(lo) = c.min
                             && v < lo
                         {
-                            failed.push(format!("{name} = {} (must be >= {lo})", Short(v)));
+                            fail(&j.bounds[0]);
                         }
                         if let Some(hi) = c.max
                             && v > hi
                         {
-                            failed.push(format!("{name} = {} (must be <= {hi})", Short(v)));
+                            fail(&j.bounds[1]);
                         }
                     }
                 }
@@ -672,106 +614,6 @@ fn guarded(index: u64, values: &[f64], layout: &Layout, f: impl FnOnce() -> Stag
 pub fn evaluate(grid: &Grid, index: u64) -> Result<Row, ExploreError> {
     let values = grid.values_at(index)?;
     Ok(Evaluator::new(grid.schema()).evaluate(Candidate { index, values }))
-}
-
-/// Replace the words `NaN`, `inf`, `-inf` in a message (e.g. a simulation error's value)
-/// by `non-finite`: no output file ever holds a NaN or inf.
-pub fn finite_text(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    let mut word = String::new();
-    let flush = |word: &mut String, out: &mut String| {
-        let w = word.trim_start_matches(['-', '+']);
-        if w.eq_ignore_ascii_case("nan") || w.eq_ignore_ascii_case("inf") {
-            out.push_str("non-finite");
-        } else {
-            out.push_str(word);
-        }
-        word.clear();
-    };
-    for c in s.chars() {
-        if c.is_alphanumeric() || c == '-' || c == '+' || c == '_' {
-            word.push(c);
-        } else {
-            flush(&mut word, &mut out);
-            out.push(c);
-        }
-    }
-    flush(&mut word, &mut out);
-    out
-}
-
-/// A value in a reason: 6 significant digits, `undefined` when not finite.
-pub fn short(v: f64) -> String {
-    Short(v).to_string()
-}
-
-/// [`short`] as a `Display` that writes into the reason's own text: `v` rounded to 6
-/// significant digits (`{v:.5e}`, exact decimal rounding) and written as `{}` writes the `f64`
-/// nearest to that decimal, i.e. the decimal itself (a decimal of at most 6 digits is the
-/// shortest text of its nearest `f64`: any shorter one is ≥ 1e-6 away, far beyond half an
-/// ulp), in plain notation without trailing zeros. So the digits are respelled here instead
-/// of parsed and formatted again (two strings and ≈ 900 instructions per value; a grid's
-/// infeasible designs write two values per violated limit). Outside 1e-300…1e300 (where the
-/// argument's margin shrinks) the value is parsed and formatted as before.
-pub struct Short(pub f64);
-
-impl std::fmt::Display for Short {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        use std::io::Write as _;
-        let v = self.0;
-        if !v.is_finite() {
-            return f.write_str("undefined");
-        }
-        if !(1e-300..1e300).contains(&v.abs()) {
-            let r: f64 = format!("{v:.5e}").parse().unwrap_or(v);
-            return write!(f, "{r}");
-        }
-        let mut buf = [0u8; 32];
-        let mut c = std::io::Cursor::new(&mut buf[..]);
-        write!(c, "{v:.5e}").map_err(|_| std::fmt::Error)?;
-        let n = c.position() as usize;
-        // `[-]d.dddddeX`: the sign, six digits and the exponent.
-        let text = &buf[..n];
-        let (neg, text) = match text.split_first() {
-            Some((b'-', rest)) => (true, rest),
-            _ => (false, text),
-        };
-        let e = text
-            .iter()
-            .position(|&b| b == b'e')
-            .ok_or(std::fmt::Error)?;
-        let exp: i32 = std::str::from_utf8(&text[e + 1..])
-            .ok()
-            .and_then(|x| x.parse().ok())
-            .ok_or(std::fmt::Error)?;
-        let mut digits = [0u8; 6];
-        digits[0] = text[0];
-        digits[1..].copy_from_slice(&text[2..7]);
-        let len = digits.iter().rposition(|&d| d != b'0').map_or(1, |i| i + 1);
-        let digits = std::str::from_utf8(&digits[..len]).map_err(|_| std::fmt::Error)?;
-        let zeros = |f: &mut std::fmt::Formatter<'_>, k: usize| -> std::fmt::Result {
-            (0..k).try_for_each(|_| f.write_str("0"))
-        };
-        // `{}` of -0.0 is `-0`, but a nonzero value never rounds to zero here.
-        if neg {
-            f.write_str("-")?;
-        }
-        if exp >= 0 {
-            let int = exp as usize + 1;
-            if len <= int {
-                f.write_str(digits)?;
-                zeros(f, int - len)
-            } else {
-                f.write_str(&digits[..int])?;
-                f.write_str(".")?;
-                f.write_str(&digits[int..])
-            }
-        } else {
-            f.write_str("0.")?;
-            zeros(f, (-exp - 1) as usize)?;
-            f.write_str(digits)
-        }
-    }
 }
 
 #[cfg(test)]
@@ -902,54 +744,5 @@ mod tests {
         let a_aa = OutputRef::resolve("active_active_amplitude_ratio", g.modes()).unwrap();
         assert!(row.output(amp).unwrap() <= row.output(a_aa).unwrap());
         assert!(evaluate(&g, 1).is_err());
-    }
-
-    /// `Short` writes what the old two-string form wrote (`{v:.5e}` parsed, then `{}`), on
-    /// random bit patterns, every decade from 1e-12 to 1e12, integers, values at the
-    /// 6-digit rounding's edges (…5 exactly and one ulp either side, 999 999.5) and zeros.
-    #[test]
-    fn short_is_the_rounded_value_written_plainly() {
-        use rand_chacha::rand_core::{RngCore, SeedableRng};
-        let old = |v: f64| -> String {
-            if v.is_finite() {
-                let r: f64 = format!("{v:.5e}").parse().unwrap_or(v);
-                format!("{r}")
-            } else {
-                "undefined".to_owned()
-            }
-        };
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(6);
-        let mut values = vec![
-            0.0,
-            -0.0,
-            f64::NAN,
-            f64::INFINITY,
-            1200.0,
-            2367.5,
-            42_362_700.0,
-            999_999.5,
-            9.999995,
-            -9.999_995e-3,
-            1e-300,
-            1e300,
-            f64::MAX,
-            5e-324,
-        ];
-        for _ in 0..100_000 {
-            values.push(f64::from_bits(rng.next_u64()));
-            let decade = (rng.next_u64() % 25) as i32 - 12;
-            let m = 1.0 + (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64 * 9.0;
-            let v = m * 10f64.powi(decade);
-            values.push(if rng.next_u64() % 2 == 0 { v } else { -v });
-            let i = (rng.next_u64() >> (10 + rng.next_u64() % 54)) as f64;
-            values.push(i);
-            // A 7-digit decimal ending in 5: the rounding's tie, and its neighbours.
-            let t = ((rng.next_u64() % 9_000_000 + 1_000_000) / 10 * 10 + 5) as f64
-                * 10f64.powi(decade - 6);
-            values.extend([t, t.next_up(), t.next_down()]);
-        }
-        for v in values {
-            assert_eq!(Short(v).to_string(), old(v), "{:#x}", v.to_bits());
-        }
     }
 }

@@ -285,6 +285,7 @@ fn column(spec: Spec, rows: &[Row]) -> Column {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::evaluate::Status;
     use crate::grid::Grid;
     use rand_chacha::ChaCha8Rng;
     use rand_chacha::rand_core::{RngCore, SeedableRng};
@@ -452,7 +453,6 @@ mod tests {
         row.objectives = None;
         // Every output cell empty: the row ends in one comma per output.
         let tail = ",".repeat(s.layout().refs().len()) + "\n";
-        use crate::evaluate::Status;
         for (index, values, status, reasons, want) in [
             (
                 u64::MAX,
