@@ -646,6 +646,16 @@ mod tests {
         );
         assert!(row.metrics.iter().all(Option::is_none));
         assert!(!row.reasons.iter().any(|r| r.contains("NaN")));
+        // Not simulated: every output but the sizing ones is missing (what write_row's
+        // shortcut for such rows assumes), the sizing ones are there.
+        assert!(!row.simulated());
+        let refs = g.schema().layout().refs();
+        for &r in refs {
+            assert_eq!(row.output(r).is_some(), r.is_sizing(), "{r:?}");
+        }
+        assert!(refs.iter().any(|r| !r.is_sizing()));
+        let simulated = evaluate(&Grid::parse("", Path::new("p.toml")).unwrap(), 0).unwrap();
+        assert!(simulated.simulated(), "{simulated:?}");
     }
 
     #[test]

@@ -85,6 +85,13 @@ impl Row {
         }
     }
 
+    /// Whether any metric or rest-start pressure is held. When not, [`Row::output`] is `None`
+    /// for every output but the sizing ones ([`OutputRef::is_sizing`]): each reads
+    /// [`Row::metric`] of some slot, or of none (an empty worst).
+    pub fn simulated(&self) -> bool {
+        self.metrics.iter().any(Option::is_some) || self.rest_peak_pa.iter().any(Option::is_some)
+    }
+
     /// Value of an output (`None` when not computed or not applicable).
     pub fn output(&self, r: OutputRef) -> Option<f64> {
         // The worst of metric `i` over the slots `first + j·step`, j < count (`None` when

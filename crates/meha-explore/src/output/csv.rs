@@ -137,8 +137,15 @@ pub fn write_row(schema: &Schema, row: &Row, out: &mut Vec<u8>) {
     out.extend_from_slice(row.status.name().as_bytes());
     out.push(b',');
     reasons_cell(out, &row.reasons);
+    // A design not simulated (most of a grid) has only its sizing outputs: every other cell
+    // is empty without asking for it.
+    let simulated = row.simulated();
     for &r in schema.layout().refs() {
-        num(out, row.output(r));
+        if simulated || r.is_sizing() {
+            num(out, row.output(r));
+        } else {
+            out.push(b',');
+        }
     }
     out.push(b'\n');
 }
