@@ -360,7 +360,8 @@ pub fn search_many_traced(
 /// limit of an earlier run of search `i`'s design, mode, gains and range (the tracking run's,
 /// for the large-signal search: `response::tracking_with_bandwidths`; issue 16, round ten):
 /// reused by the search's runs where it matches them (`Sim::with_probe` compares gains,
-/// partner and range bits, else builds its own). The same bits
+/// partner and range bits; with the same range only, its plant alone is reused — a design's
+/// other mode, issue 16 round eleven; else it builds its own). The same bits
 /// as without: the probe is a pure function of what is compared.
 pub(super) fn search_many_probed(
     jobs: &[SearchJob<'_>],
