@@ -839,22 +839,25 @@ mod avx512 {
 mod tests {
     use super::*;
 
+    /// Signed zeros, a subnormal, a huge value, NaN and infinity: the values on which the lane
+    /// types must give bitwise what `f64` gives.
+    const SPECIAL: [f64; 8] = [
+        0.0,
+        -0.0,
+        1.5,
+        -2.25,
+        1e-310,
+        -1e300,
+        f64::NAN,
+        f64::INFINITY,
+    ];
+
     #[test]
     fn lane_ops_equal_scalar_ops_bitwise() {
-        // Signed zeros, subnormals, NaN and infinities included: the helpers the plant uses
-        // must give each lane exactly what the f64 implementation gives.
-        let xs = [
-            0.0,
-            -0.0,
-            1.5,
-            -2.25,
-            1e-310,
-            -1e300,
-            f64::NAN,
-            f64::INFINITY,
-            3.0,
-            -7.0e-5,
-        ];
+        // The helpers the plant uses must give each lane exactly what the f64 implementation
+        // gives.
+        let mut xs = SPECIAL.to_vec();
+        xs.extend([3.0, -7.0e-5]);
         for &a in &xs {
             for &b in &xs {
                 let va = F64x4::from([a, b, a, b]);
@@ -900,19 +903,8 @@ mod tests {
         let (a, b, c) = (1.0 + e, 1.0 - e, -1.0);
         assert_eq!(a.mul_add(b, c).to_bits(), (-(e * e)).to_bits());
         assert_eq!((a * b + c).to_bits(), 0.0_f64.to_bits()); // what an unfused fallback gives
-        let xs = [
-            0.0,
-            -0.0,
-            1.5,
-            -2.25,
-            1e-310,
-            -1e300,
-            f64::NAN,
-            f64::INFINITY,
-            a,
-            b,
-            c,
-        ];
+        let mut xs = SPECIAL.to_vec();
+        xs.extend([a, b, c]);
         let mut triples = Vec::new();
         for &x in &xs {
             for &y in &xs {
