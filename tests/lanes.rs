@@ -227,3 +227,237 @@ proptest! {
         }
     }
 }
+
+// ---- The lanes' exponential (issue 16, round twelve: `lanes::exp`, `Real::exp_where`) ----
+
+use meha_core::lanes::{self, EXP_DOMAIN, Pack, Portable, Real};
+
+/// The inputs the exponential is checked on: its edges and special values — ±0, tiny
+/// negatives (e^x rounds to 1, or to 1 − 2⁻⁵³), the Stribeck band's end −40 (`plant::friction`
+/// skips beyond 40 Stribeck velocities) and its neighbours, the points where x / ln 2 is half
+/// an integer (the reduction's ties), the domain's ends and just beyond them (the standard
+/// library's fallback: subnormal and zero results, overflow), NaN and infinities — then a
+/// dense sweep of the band [−40, 0] and random points of the whole domain.
+fn exp_inputs() -> Vec<f64> {
+    let ln2 = std::f64::consts::LN_2;
+    let mut xs = vec![
+        0.0,
+        -0.0,
+        -f64::from_bits(1),
+        -1e-300,
+        -f64::MIN_POSITIVE,
+        -(2f64.powi(-54)),
+        -(2f64.powi(-53)),
+        -1e-17,
+        -1e-10,
+        -0.5 * ln2,
+        -1.5 * ln2,
+        -57.5 * ln2,
+        0.5 * ln2,
+        -1.0,
+        -10.0,
+        -39.999_999_999_999_99,
+        -40.0,
+        -40.000_000_000_000_01,
+        EXP_DOMAIN.0,
+        EXP_DOMAIN.0 + 1e-9,
+        EXP_DOMAIN.1,
+        EXP_DOMAIN.1 - 1e-9,
+        1.0,
+        // Outside the domain: the standard library's exp per lane.
+        -708.000_000_000_1,
+        -745.0, // a subnormal result
+        -746.0, // 0
+        -1e300,
+        709.5,
+        710.0, // +∞
+        f64::NAN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    ];
+    let n = 1 << 16;
+    xs.extend((0..=n).map(|i| -40.0 * f64::from(i) / f64::from(n)));
+    // A fixed xorshift stream: random points of the domain and of the band.
+    let mut state = 0x9E37_79B9_7F4A_7C15_u64;
+    let mut uniform = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for _ in 0..4096 {
+        xs.push(EXP_DOMAIN.0 + (EXP_DOMAIN.1 - EXP_DOMAIN.0) * uniform());
+        xs.push(-40.0 * uniform());
+    }
+    xs
+}
+
+/// Lane `i` of chunk `j`'s mask: every lane set, then alternating patterns, so each input is
+/// seen both set and masked out.
+fn exp_mask(j: usize, i: usize) -> bool {
+    match j % 4 {
+        0 | 1 => true,
+        2 => i % 2 == 0,
+        _ => i % 3 != 1,
+    }
+}
+
+/// Every lane type gives bitwise the scalar `exp_where` on the inputs above (set lanes e^x,
+/// masked-out lanes +0); no tolerance: the same IEEE operations in the same order
+/// (`lanes::exp`), the fused multiply–adds correctly rounded in every lane type, and the
+/// same standard library function outside the domain.
+#[test]
+fn exp_where_in_every_lane_type_is_the_scalar_one_bitwise() {
+    let xs = exp_inputs();
+    let scalar = |x: f64, m: bool| <f64 as Real>::exp_where(m, x);
+    let check = |got: &[f64], x: &[f64], m: &[bool], kind: &str| {
+        for ((g, &x), &m) in got.iter().zip(x).zip(m) {
+            let want = scalar(x, m);
+            assert_eq!(
+                g.to_bits(),
+                want.to_bits(),
+                "{kind} exp_where({m}, {x:e}): {g:e} against {want:e}"
+            );
+            if !m {
+                assert_eq!(
+                    g.to_bits(),
+                    0.0_f64.to_bits(),
+                    "{kind}: a masked-out lane is +0"
+                );
+            }
+        }
+    };
+    for (j, chunk) in xs.chunks_exact(8).enumerate() {
+        let mask: Vec<bool> = (0..8).map(|i| exp_mask(j, i)).collect();
+        for half in 0..2 {
+            let (x, m) = (
+                &chunk[half * 4..half * 4 + 4],
+                &mask[half * 4..half * 4 + 4],
+            );
+            let v = Portable.pack(x);
+            let got = <lanes::F64x4 as Real>::exp_where(Portable.pack_mask(m), v).to_array();
+            check(&got, x, m, "portable");
+            #[cfg(target_arch = "x86_64")]
+            if let Some(k) = lanes::Avx2::detect() {
+                let mut out = [0.0; 4];
+                lanes::Avx2::unpack(Real::exp_where(k.pack_mask(m), k.pack(x)), &mut out);
+                check(&out, x, m, "avx2");
+            }
+        }
+        #[cfg(target_arch = "x86_64")]
+        if let Some(k) = lanes::Avx512::detect() {
+            let mut out = [0.0; 8];
+            lanes::Avx512::unpack(Real::exp_where(k.pack_mask(&mask), k.pack(chunk)), &mut out);
+            check(&out, chunk, &mask, "avx512");
+        }
+    }
+    // No lane set: +0 everywhere, and the scalar's 0 where not set.
+    let none = Portable.pack_mask(&[false; 4]);
+    let got =
+        <lanes::F64x4 as Real>::exp_where(none, Portable.pack(&[-1.0, f64::NAN, 1e300, -0.0]));
+    assert!(got.to_array().iter().all(|g| g.to_bits() == 0));
+    assert_eq!(scalar(-1.0, false).to_bits(), 0.0_f64.to_bits());
+}
+
+/// A double-double (hi + lo, |lo| ≤ ulp(hi)/2) reference for e^x: e^(x/2¹⁰) by its Taylor
+/// series in double-double arithmetic (|x/2¹⁰| < 0.7, 40 terms: truncation < 1e-60), then
+/// squared ten times. Each double-double operation is within ≈ 2⁻¹⁰⁴ relative and the ten
+/// squarings double the relative error each time, so the reference is within ≈ 2⁻⁹³ relative
+/// of e^x: 10⁻¹² ulp of a double, exact for judging a double's error in ulps.
+fn exp_reference(x: f64) -> (f64, f64) {
+    fn two_sum(a: f64, b: f64) -> (f64, f64) {
+        let s = a + b;
+        let bb = s - a;
+        (s, (a - (s - bb)) + (b - bb))
+    }
+    fn fast_two_sum(a: f64, b: f64) -> (f64, f64) {
+        let s = a + b;
+        (s, b - (s - a))
+    }
+    fn mul(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
+        let p = a.0 * b.0;
+        let e = a.0.mul_add(b.0, -p); // the product's exact rounding error
+        fast_two_sum(p, e + (a.0 * b.1 + a.1 * b.0))
+    }
+    fn add(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
+        let (s, e) = two_sum(a.0, b.0);
+        fast_two_sum(s, e + a.1 + b.1)
+    }
+    fn div_small(a: (f64, f64), k: f64) -> (f64, f64) {
+        // a / k for a small integer k: q + the remainder's quotient.
+        let q = a.0 / k;
+        let r = add(a, mul((q, 0.0), (-k, 0.0)));
+        fast_two_sum(q, r.0 / k)
+    }
+    let y = (x / 1024.0, 0.0); // exact: a power of two
+    let (mut term, mut sum) = ((1.0, 0.0), (1.0, 0.0));
+    for k in 1..=40 {
+        term = div_small(mul(term, y), f64::from(k));
+        sum = add(sum, term);
+    }
+    for _ in 0..10 {
+        sum = mul(sum, sum);
+    }
+    sum
+}
+
+/// The error of `y` against the reference `r` in units of the last place of r's binade.
+fn ulps(y: f64, r: (f64, f64)) -> f64 {
+    let ulp = f64::from_bits(r.0.to_bits() + 1) - r.0;
+    ((y - r.0) - r.1) / ulp
+}
+
+/// Accuracy of the lanes' exponential, where the plant uses it (the Stribeck band [−40, −0])
+/// and over its whole domain: within 0.6 ulp of e^x (`lanes::exp`'s analysis: 0.5 ulp for its
+/// last rounding and ≈ 0.06 from the rest; 0.559 measured here; the earlier versions of the
+/// method, with one more rounding at the result's scale, measured 0.64–0.69 and fail) and so within one ulp of the standard library's `f64::exp`
+/// (glibc's is within 0.51 ulp: two values within 1.11 ulp of each other are at most one
+/// double apart). The error is measured down to −650 (below, the reference's low parts
+/// underflow), the distance to `f64::exp` over the whole domain. The reference is checked on the standard library: it must find glibc's
+/// error ≤ 0.52 ulp too (a wrong reference would not). `--nocapture` prints the figures.
+#[test]
+fn exp_is_within_0_6_ulp_of_e_to_the_x_and_one_ulp_of_the_standard_library() {
+    let mut xs = exp_inputs();
+    xs.retain(|x| (EXP_DOMAIN.0..=EXP_DOMAIN.1).contains(x));
+    // Denser in the band: every 2⁻¹⁴ of [−40, 0] plus the points between.
+    let n = 40 << 14;
+    xs.extend((0..=n).map(|i| -f64::from(i) / f64::from(1 << 14) - 0.37e-5));
+    let (mut worst, mut worst_std, mut at) = (0.0_f64, 0.0_f64, 0.0);
+    let (mut differ, mut beyond_one) = (0_usize, 0_usize);
+    for &x in &xs {
+        let y = lanes::exp(x);
+        let s = x.exp();
+        // Below e⁻⁶⁵⁰ the reference's low parts would lose digits to underflow.
+        if x >= -650.0 {
+            let r = exp_reference(x);
+            let e = ulps(y, r).abs();
+            if e > worst {
+                worst = e;
+                at = x;
+            }
+            worst_std = worst_std.max(ulps(s, r).abs());
+        }
+        if y.to_bits() != s.to_bits() {
+            differ += 1;
+            if y.to_bits().abs_diff(s.to_bits()) > 1 {
+                beyond_one += 1;
+            }
+        }
+    }
+    println!(
+        "lanes::exp on {} points of [{}, {}]: worst {worst:.4} ulp (at {at}), glibc {worst_std:.4} ulp; \
+         {differ} differ from f64::exp by one ulp, {beyond_one} by more",
+        xs.len(),
+        EXP_DOMAIN.0,
+        EXP_DOMAIN.1
+    );
+    assert!(
+        worst_std <= 0.52,
+        "the reference finds glibc's exp {worst_std} ulp off"
+    );
+    assert!(worst <= 0.6, "lanes::exp is {worst} ulp off at {at}");
+    assert_eq!(
+        beyond_one, 0,
+        "lanes::exp is more than one ulp from f64::exp"
+    );
+}

@@ -9,13 +9,18 @@
 //! check valves, the damped partner) is a lane mask and a [`Real::select`], so the lanes never
 //! diverge in control flow. Every operation is an IEEE-754 lane-wise add, subtract, multiply,
 //! divide, fused multiply–add ([`Real::mul_add`], correctly rounded in every lane type),
-//! compare, sign or select, and the one transcendental (the Stribeck `exp`) is the
-//! standard library's per lane: a lane computes **bitwise** what the scalar path computes
-//! (tested on 1,000 random designs, `tests/lanes.rs`).
+//! compare, sign or select, and the one transcendental (the Stribeck `exp`) is [`exp`], written
+//! once with those operations for every lane type and the scalar path (issue 16, round
+//! twelve): a lane computes **bitwise** what the scalar path computes (tested on 1,000 random
+//! designs, `tests/lanes.rs`).
 #![allow(clippy::inline_always)] // the lane kernels get AVX only where they are inlined
 
 use std::fmt::Debug;
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
+
+mod exp;
+use exp::exp_out_of_line;
+pub use exp::{EXP_DOMAIN, exp};
 
 /// Four `f64` lanes.
 pub use wide::f64x4 as F64x4;
@@ -66,10 +71,24 @@ pub trait Real:
     /// `f(x)` per lane where `m`, else 0, `f` called on the set lanes only (on none when no
     /// lane is set): a scalar function the lanes have no vector form of.
     fn map_where(m: Self::Mask, x: Self, f: impl Fn(f64) -> f64) -> Self;
-    /// `exp(x)` (the standard library's, per lane) where `m`, else 0.
-    #[inline]
+    /// `exp(x)` where `m`, else +0, per lane: [`exp`] (within one ulp of the standard
+    /// library's `f64::exp`, the same bits in every lane type and in the scalar path), written
+    /// with the lanes' own operations; where a set lane's `x` is outside [`EXP_DOMAIN`] (or
+    /// NaN) that lane takes the standard library's `exp` (no caller does: the Stribeck band
+    /// passes [−40, −0]). Nothing is computed when no lane is set.
+    #[inline(always)]
     fn exp_where(m: Self::Mask, x: Self) -> Self {
-        Self::map_where(m, x, f64::exp)
+        let zero = x.lit(0.0);
+        if !Self::any(m) {
+            return zero;
+        }
+        let inside = x.ge(x.lit(EXP_DOMAIN.0)) & x.le(x.lit(EXP_DOMAIN.1));
+        let y = Self::select(m & inside, exp(x), zero);
+        let outside = m & !inside;
+        if Self::any(outside) {
+            return Self::select(outside, Self::map_where(outside, x, exp_out_of_line), y);
+        }
+        y
     }
     /// `ln(1 + x)` (the standard library's `ln_1p`, per lane) where `m`, else 0.
     #[inline]
@@ -84,6 +103,13 @@ pub trait Real:
     /// step size").
     #[must_use]
     fn mul_add(self, b: Self, c: Self) -> Self;
+    /// `self` · 2ⁿ for `k` = 1.5·2⁵² + n (an integer n, |n| < 2⁵¹, as
+    /// `x.mul_add(y, 1.5·2⁵²)` leaves the nearest integer to x·y): per lane, the bits of `self`
+    /// plus those of `k` shifted left by 52 as 64-bit integers (wrapping), i.e. n added to
+    /// `self`'s exponent field (the shift drops all of `k` but n's low 12 bits). Exact while
+    /// `self` and the result are normal numbers; [`exp`]'s 2ⁿ (issue 16, round twelve).
+    #[must_use]
+    fn mul_pow2_shifted(self, k: Self) -> Self;
     /// `c − self × b` per lane with one rounding: `(−self).mul_add(b, c)` bitwise (the
     /// negation is exact), one instruction (`vfnmadd`) in the AVX lanes.
     #[inline(always)]
@@ -162,11 +188,7 @@ impl Real for f64 {
     fn map_where(m: bool, x: Self, f: impl Fn(f64) -> f64) -> Self {
         if m { f(x) } else { 0.0 }
     }
-    // The scalar path keeps its two functions behind a call ([`exp_out_of_line`]).
-    #[inline]
-    fn exp_where(m: bool, x: Self) -> Self {
-        Self::map_where(m, x, exp_out_of_line)
-    }
+    // The scalar path keeps `ln_1p` behind a call ([`ln_1p_out_of_line`]).
     #[inline]
     fn ln_1p_where(m: bool, x: Self) -> Self {
         Self::map_where(m, x, ln_1p_out_of_line)
@@ -182,15 +204,10 @@ impl Real for f64 {
     fn mul_add(self, b: Self, c: Self) -> Self {
         f64::mul_add(self, b, c)
     }
-}
-
-/// `x.exp()` behind a call LLVM cannot speculate: `f64::exp` is an intrinsic it may hoist
-/// out of `if m { .. }` and then evaluate on every step, although the Stribeck band needs it
-/// in a few per cent of the steps (measured, issue 16: two calls per scalar step, 11 % of the
-/// scalar path's instructions). Same function, so the same bits as the lanes' per-lane `exp`.
-#[inline(never)]
-fn exp_out_of_line(x: f64) -> f64 {
-    x.exp()
+    #[inline(always)]
+    fn mul_pow2_shifted(self, k: Self) -> Self {
+        f64::from_bits(self.to_bits().wrapping_add(k.to_bits() << 52))
+    }
 }
 
 /// `x.ln_1p()` behind a call, for the same reason as [`exp_out_of_line`] (the peak
@@ -281,6 +298,10 @@ impl Real for F64x4 {
                 x[i].mul_add(y[i], z[i])
             }))
         }
+    }
+    #[inline]
+    fn mul_pow2_shifted(self, k: Self) -> Self {
+        F64x4::from_bits(self.to_bits() + (k.to_bits() << 52_u32))
     }
 }
 
@@ -382,7 +403,7 @@ pub use avx512::{Avx8, Avx8Mask, Avx512};
 #[cfg(target_arch = "x86_64")]
 mod avx {
     use super::{Pack, Real};
-    use core::arch::x86_64::{__m256d, _CMP_GE_OQ, _CMP_GT_OQ, _CMP_LE_OQ, _CMP_LT_OQ};
+    use core::arch::x86_64::{__m256d, __m256i, _CMP_GE_OQ, _CMP_GT_OQ, _CMP_LE_OQ, _CMP_LT_OQ};
     use pulp::bytemuck::cast;
     use pulp::x86::V3;
     use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
@@ -566,6 +587,13 @@ mod avx {
         fn neg_mul_add(self, b: Self, c: Self) -> Self {
             self.with(self.s.fma._mm256_fnmadd_pd(self.v, b.v, c.v))
         }
+        #[inline(always)]
+        fn mul_pow2_shifted(self, k: Self) -> Self {
+            let avx2 = self.s.avx2;
+            let shifted = avx2._mm256_slli_epi64::<52>(cast::<__m256d, __m256i>(k.v));
+            let sum = avx2._mm256_add_epi64(cast::<__m256d, __m256i>(self.v), shifted);
+            self.with(cast::<__m256i, __m256d>(sum))
+        }
     }
 
     impl Pack for Avx2 {
@@ -605,7 +633,9 @@ mod avx {
 #[cfg(target_arch = "x86_64")]
 mod avx512 {
     use super::{Pack, Real};
-    use core::arch::x86_64::{__m512d, __mmask8, _CMP_GE_OQ, _CMP_GT_OQ, _CMP_LE_OQ, _CMP_LT_OQ};
+    use core::arch::x86_64::{
+        __m512d, __m512i, __mmask8, _CMP_GE_OQ, _CMP_GT_OQ, _CMP_LE_OQ, _CMP_LT_OQ,
+    };
     use pulp::bytemuck::cast;
     use pulp::x86::V4;
     use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
@@ -800,6 +830,13 @@ mod avx512 {
         fn neg_mul_add(self, b: Self, c: Self) -> Self {
             self.with(self.s.avx512f._mm512_fnmadd_pd(self.v, b.v, c.v))
         }
+        #[inline(always)]
+        fn mul_pow2_shifted(self, k: Self) -> Self {
+            let f = self.s.avx512f;
+            let shifted = f._mm512_slli_epi64::<52>(cast::<__m512d, __m512i>(k.v));
+            let sum = f._mm512_add_epi64(cast::<__m512d, __m512i>(self.v), shifted);
+            self.with(cast::<__m512i, __m512d>(sum))
+        }
     }
 
     impl Pack for Avx512 {
@@ -878,7 +915,7 @@ mod tests {
                 );
                 check(
                     <F64x4 as Real>::exp_where(va.le(vb), va),
-                    sc(|x, y| if x <= y { x.exp() } else { 0.0 }),
+                    sc(|x, y| <f64 as Real>::exp_where(x <= y, x)),
                     "exp_where",
                 );
                 check(
