@@ -297,7 +297,7 @@ fn exp_inputs() -> Vec<f64> {
 fn exp_mask(j: usize, i: usize) -> bool {
     match j % 4 {
         0 | 1 => true,
-        2 => i % 2 == 0,
+        2 => i.is_multiple_of(2),
         _ => i % 3 != 1,
     }
 }
@@ -444,7 +444,7 @@ fn exp_is_within_0_6_ulp_of_e_to_the_x_and_one_ulp_of_the_standard_library() {
             }
         }
     }
-    println!(
+    eprintln!(
         "lanes::exp on {} points of [{}, {}]: worst {worst:.4} ulp (at {at}), glibc {worst_std:.4} ulp; \
          {differ} differ from f64::exp by one ulp, {beyond_one} by more",
         xs.len(),

@@ -45,8 +45,8 @@ pub fn exp<R: Real>(x: R) -> R {
     // 1.5·2⁵²: x·log₂e + SHIFT rounds to SHIFT + n, n in the low bits.
     const SHIFT: f64 = 6_755_399_441_055_744.0;
     // ln 2 = LN2_HI + LN2_LO + 2⁻⁸⁵·…: LN2_HI's low 21 significand bits are zero.
-    const LN2_HI: f64 = 6.931_471_803_691_238_164_90e-1; // 0x3fe62e42fee00000
-    const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10; // 0x3dea39ef35793c76
+    const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000); // 0.693147180369123816490
+    const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76); // 1.90821492927058770002e-10
     // 1/k!, k = 3..14 (the nearest doubles).
     const C: [f64; 12] = [
         1.0 / 6.0,
