@@ -410,11 +410,13 @@ fn ulps(y: f64, r: (f64, f64)) -> f64 {
 /// Accuracy of the lanes' exponential, where the plant uses it (the Stribeck band [−40, −0])
 /// and over its whole domain: within 0.6 ulp of e^x (`lanes::exp`'s analysis: 0.5 ulp for its
 /// last rounding and ≈ 0.06 from the rest; 0.559 measured here; the earlier versions of the
-/// method, with one more rounding at the result's scale, measured 0.64–0.69 and fail) and so within one ulp of the standard library's `f64::exp`
-/// (glibc's is within 0.51 ulp: two values within 1.11 ulp of each other are at most one
-/// double apart). The error is measured down to −650 (below, the reference's low parts
-/// underflow), the distance to `f64::exp` over the whole domain. The reference is checked on the standard library: it must find glibc's
-/// error ≤ 0.52 ulp too (a wrong reference would not). `--nocapture` prints the figures.
+/// method, with one more rounding at the result's scale, measured 0.64–0.69 and fail), and so
+/// within one ulp of the standard library's `f64::exp` (glibc's is measured within 0.505 ulp
+/// here and asserted ≤ 0.52: two doubles within 0.6 and 0.52 ulp of e^x are less than two
+/// ulps apart, so at most one double). The error is measured down to −650 (below, the
+/// reference's low parts underflow), the distance to `f64::exp` over the whole domain. The
+/// reference is checked on the standard library: it must find glibc's error ≤ 0.52 ulp too (a
+/// wrong reference would not). `--nocapture` prints the figures.
 #[test]
 fn exp_is_within_0_6_ulp_of_e_to_the_x_and_one_ulp_of_the_standard_library() {
     let mut xs = exp_inputs();
