@@ -43,6 +43,7 @@ use meha_core::sizing::{Bound, Sizing, size_unchecked};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 mod parallel;
+mod ranges;
 mod row;
 mod text;
 pub use parallel::PIECE_RUNS;
@@ -82,6 +83,8 @@ pub struct Evaluator<'s> {
     batched: bool,
     objectives: Vec<(OutputRef, Direction)>,
     constraints: Vec<Judged>,
+    /// The designs' ranges, checked per schema ([`ranges::Ranges`]).
+    ranges: ranges::Ranges,
 }
 
 /// A constraint resolved for the hot loop, with what its reasons are made of per grid rather
@@ -126,6 +129,7 @@ impl<'s> Evaluator<'s> {
                     }
                 })
                 .collect(),
+            ranges: ranges::Ranges::new(schema),
         }
     }
 
@@ -286,10 +290,14 @@ impl<'s> Evaluator<'s> {
             return Stage::Done(row);
         }
         let mut spec = self.schema.spec_with(&design.values);
-        if let Some(p) = perturbation {
+        let valid = if let Some(p) = perturbation {
             p.apply(&mut spec, |_, _| true);
-        }
-        if let Err(source) = spec.validate() {
+            spec.validate()
+        } else {
+            // The fixed fields' ranges were checked once (issue 16, round twelve).
+            self.ranges.validate(&spec, &design.values)
+        };
+        if let Err(source) = valid {
             row.reasons.push(format!("invalid design: {source}"));
             return Stage::Done(row);
         }

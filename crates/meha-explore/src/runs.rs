@@ -7,10 +7,10 @@ use crate::perturb::Perturbation;
 use crate::schema::Schema;
 use meha_core::Spec;
 
-/// The spec of every run of `spec` (already perturbed and validated): one per condition of
-/// `schema`, each with the condition's settings and, for the keys it sets, the perturbation
-/// applied again to the condition's values; or `spec` itself without conditions. A run that
-/// is not a valid design is a reason, prefixed by its condition.
+/// The spec of every run of `spec` (already perturbed and validated: every range holds): one
+/// per condition of `schema`, each with the condition's settings and, for the keys it sets,
+/// the perturbation applied again to the condition's values; or `spec` itself without
+/// conditions. A run that is not a valid design is a reason, prefixed by its condition.
 pub(crate) fn specs(
     schema: &Schema,
     spec: Spec,
@@ -37,7 +37,19 @@ pub(crate) fn specs(
                     .any(|x| x.section == sec && x.field.key == key)
             });
         }
-        if let Err(source) = s.validate() {
+        // `spec`'s ranges hold (validated): with only range-checked settings on it and no
+        // `[aero]` created by one, so do `s`'s, and the relations alone are `validate`'s
+        // result (issue 16, round twelve).
+        let ranges_hold = perturbation.is_none()
+            && named.condition.settings.iter().all(|x| {
+                x.field.allows(x.value) && (x.section != "aero" || spec.aero.is_some())
+            });
+        let valid = if ranges_hold {
+            s.validate_relations()
+        } else {
+            s.validate()
+        };
+        if let Err(source) = valid {
             reasons.push(format!("{}invalid design: {source}", layout.run_prefix(c)));
         }
         specs.push(s);

@@ -102,8 +102,18 @@ impl Spec {
     }
 
     /// Check every numeric field's range and the cross-field rules that make a design
-    /// meaningful at all (an error, not an infeasibility: e.g. T_min above T_max).
+    /// meaningful at all (an error, not an infeasibility: e.g. T_min above T_max): the first
+    /// error of [`Spec::validate_ranges`], else of [`Spec::validate_relations`].
     pub fn validate(&self) -> Result<(), ParamError> {
+        self.validate_ranges()?;
+        self.validate_relations()
+    }
+
+    /// Check every numeric field of the sections `[design]` … `[limits]` against its
+    /// allowed range ([`FieldSpec::check`]), section by section in the order of
+    /// [`Spec::numeric_sections`] (`[aero]` only when present), in each the fields in the
+    /// order of its `FIELDS`: the first violation is returned.
+    pub fn validate_ranges(&self) -> Result<(), ParamError> {
         self.design.validate()?;
         self.motor.validate()?;
         self.fluid.validate()?;
@@ -113,6 +123,16 @@ impl Spec {
         }
         self.requirement.validate()?;
         self.limits.validate()?;
+        Ok(())
+    }
+
+    /// The rest of [`Spec::validate`] once [`Spec::validate_ranges`] holds: the cross-field
+    /// rules (temperatures, viscosities, kinetic against static friction) and the
+    /// `[simulation]` step and duration, the first violation returned. A caller that knows
+    /// every range holds (the explorer's grid, whose designs differ from a checked base only
+    /// in checked axis values; issue 16, round twelve) checks only these per design: the
+    /// result is then [`Spec::validate`]'s.
+    pub fn validate_relations(&self) -> Result<(), ParamError> {
         let l = &self.limits;
         if !(l.temperature_min_c <= l.temperature_nominal_c
             && l.temperature_nominal_c <= l.temperature_max_c)
@@ -128,7 +148,7 @@ impl Spec {
             });
         }
         let f = &self.fluid;
-        // Both are finite here (range-checked above).
+        // Both are finite here (range-checked by `validate_ranges`).
         if f.viscosity_100c_mm2_per_s >= f.viscosity_40c_mm2_per_s {
             return Err(ParamError::Inconsistent {
                 section: "fluid",
