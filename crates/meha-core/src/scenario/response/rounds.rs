@@ -490,8 +490,12 @@ fn search_many_traced_probed(
         // Of each run only its point (issue 16, round ten: the lanes accumulate the phasors
         // alone, the point's bits).
         let (results, counts) = sine_points_probed(&batch, &mut batch_probes);
-        for (&(i, _, _), p) in pending.iter().zip(batch_probes) {
-            probes[i] = probes[i].or(p);
+        // A search keeps the probe it has (`probes[i].or(p)`), without moving the ≈ 0.7 kB
+        // probes in and out of the option for every run (issue 16, round twelve).
+        for (&(i, _, _), p) in pending.iter().zip(&batch_probes) {
+            if probes[i].is_none() {
+                probes[i] = *p;
+            }
         }
         for ((&(i, f, scout), r), n) in pending.iter().zip(results).zip(counts) {
             let e = &mut searches[i];
