@@ -96,6 +96,9 @@ fn debug_form(out: &mut Vec<u8>, v: f64) {
             out.extend_from_slice(b".0");
             return;
         }
+        if k > 0 && short_fraction(out, v, k) {
+            return;
+        }
     } else if a > 0.0 && a < 1e-4 && k > 26 {
         let mut buf = zmij::Buffer::new();
         let s = buf.format_finite(v).as_bytes();
@@ -125,6 +128,61 @@ fn debug_form(out: &mut Vec<u8>, v: f64) {
         return;
     }
     let _ = write!(out, "{v:?}");
+}
+
+/// Append finite `v` with `k` (1 ≤ k ≤ 22) fractional bits and 1e-4 ≤ |v| < 1e16 as `{:?}`
+/// writes it, where its exact decimal expansion has at most 15 significant digits (grid
+/// values such as 2.25 or 5.5, most of a grid's cells in the `{:?}` class: issue 16, round
+/// twelve); `false` (nothing written) otherwise.
+///
+/// |v| = N/2^k with N odd (N < 2^53) is exactly P/10^k with P = N·5^k, whose last digit is
+/// not 0 (P is odd). Every decimal of at most 15 significant digits is the only one of at
+/// most 15 digits that reads back as its nearest `f64` (15 = `f64::DIGITS`), so with P
+/// below 10^15 no shorter text reads back as `v`: P's digits are the shortest, and, exact,
+/// the closest — what `{:?}` writes, in plain form in this range (unit test
+/// `debug_form_is_debug`, whose short binary fractions take this path).
+fn short_fraction(out: &mut Vec<u8>, v: f64, k: u32) -> bool {
+    /// 5^k for k ≤ 22 (5^22 < 2^52).
+    const FIVE: [u64; 23] = {
+        let mut t = [1u64; 23];
+        let mut i = 1;
+        while i < 23 {
+            t[i] = t[i - 1] * 5;
+            i += 1;
+        }
+        t
+    };
+    const LIMIT: u128 = 1_000_000_000_000_000; // 10^15
+    let Some(&five) = FIVE.get(k as usize) else {
+        return false;
+    };
+    let bits = v.to_bits();
+    let biased = (bits >> 52) & 0x7ff;
+    // Normal here (|v| ≥ 1e-4): the implicit bit, then N = the mantissa without its
+    // trailing zeros.
+    let m = (bits & ((1 << 52) - 1)) | 1 << 52;
+    let n = m >> m.trailing_zeros();
+    let p = u128::from(n) * u128::from(five);
+    if biased == 0 || p >= LIMIT {
+        return false;
+    }
+    let p = p as u64;
+    let (int, frac) = if k < 16 {
+        let scale = 10u64.pow(k);
+        (p / scale, p % scale)
+    } else {
+        (0, p)
+    };
+    if v < 0.0 {
+        out.push(b'-');
+    }
+    out.extend_from_slice(itoa::Buffer::new().format(int).as_bytes());
+    out.push(b'.');
+    let mut buf = itoa::Buffer::new();
+    let digits = buf.format(frac).as_bytes();
+    out.extend(std::iter::repeat_n(b'0', k as usize - digits.len()));
+    out.extend_from_slice(digits);
+    true
 }
 
 /// Append one row (newline-terminated) to `out`.
@@ -342,6 +400,12 @@ mod tests {
             let n = (rng.next_u64() >> (64 - (k - 13).min(53))) as f64;
             values.push(n * 2f64.powi(-k));
             values.push(-(n + 1.0) * 2f64.powi(-k - 1));
+            // Exact expansions of 15 and 16 digits, N·5^k near 10^15 (`short_fraction`'s
+            // edge), N odd, k ≤ 22.
+            let k = 1 + (rng.next_u64() % 22) as i32;
+            let spread = 0.8 + 0.4 * (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+            let n = ((1e15 / 5f64.powi(k) * spread) as u64 | 1) as f64;
+            values.extend([n * 2f64.powi(-k), -n * 2f64.powi(-k)]);
         }
         let mut out = Vec::new();
         for v in values.into_iter().filter(|v| v.is_finite()) {
