@@ -40,10 +40,11 @@ pub(crate) fn specs(
         // `spec`'s ranges hold (validated): with only range-checked settings on it and no
         // `[aero]` created by one, so do `s`'s, and the relations alone are `validate`'s
         // result (issue 16, round twelve).
-        let ranges_hold = perturbation.is_none()
-            && named.condition.settings.iter().all(|x| {
-                x.field.allows(x.value) && (x.section != "aero" || spec.aero.is_some())
-            });
+        let ranges_hold =
+            perturbation.is_none()
+                && named.condition.settings.iter().all(|x| {
+                    x.field.allows(x.value) && (x.section != "aero" || spec.aero.is_some())
+                });
         let valid = if ranges_hold {
             s.validate_relations()
         } else {

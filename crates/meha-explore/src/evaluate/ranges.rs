@@ -38,17 +38,24 @@ impl Ranges {
         // present does not depend on the values either (setting an `[aero]` key creates
         // `[aero]` whatever the value).
         let any = schema.spec_with(&vec![0.0; variables.len()]);
-        let is_variable =
-            |section: &str, key: &str| variables.iter().any(|v| v.section == section && v.key == key);
+        let is_variable = |section: &str, key: &str| {
+            variables
+                .iter()
+                .any(|v| v.section == section && v.key == key)
+        };
         let fixed_hold = sections.iter().all(|(section, fields)| {
             (*section == "aero" && any.aero.is_none())
                 || fields.iter().all(|f| {
-                    is_variable(section, f.key) || any.get(section, f.key).is_none_or(|v| f.allows(v))
+                    is_variable(section, f.key)
+                        || any.get(section, f.key).is_none_or(|v| f.allows(v))
                 })
         });
         Ranges {
             fixed_hold,
-            fields: variables.iter().map(|v| field_of(v.section, v.key)).collect(),
+            fields: variables
+                .iter()
+                .map(|v| field_of(v.section, v.key))
+                .collect(),
         }
     }
 
@@ -125,7 +132,10 @@ mod tests {
             errors += usize::from(want.is_err());
             relations += usize::from(all_hold && want.is_err());
         }
-        assert!(fast > 500 && errors > 5_000 && relations > 100, "{fast} {errors} {relations}");
+        assert!(
+            fast > 500 && errors > 5_000 && relations > 100,
+            "{fast} {errors} {relations}"
+        );
     }
 
     /// Through the evaluator: a design with a value outside its key's range (a search's or
