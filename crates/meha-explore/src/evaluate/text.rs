@@ -61,6 +61,17 @@ impl Short {
         if !v.is_finite() {
             return put("undefined");
         }
+        // A whole number below 2^53 of at most 6 significant digits (a reason's limits:
+        // 4000, 680, 30000000) is its own 6-digit rounding, and `{}` writes it without a
+        // fraction: its integer's digits (issue 16, round twelve).
+        if v.fract() == 0.0 && v.abs() < 9_007_199_254_740_992.0 && v != 0.0 {
+            let mut buf = itoa::Buffer::new();
+            let text = buf.format(v as i64);
+            let digits = text.trim_start_matches('-').trim_end_matches('0').len();
+            if digits <= 6 {
+                return put(text);
+            }
+        }
         let six = if (1e-300..1e300).contains(&v.abs()) {
             six_from_shortest(v).or_else(|| six_exactly(v))
         } else {
