@@ -1,5 +1,6 @@
 //! Largest stable step: the fastest eigenvalue of the plant linearised at neutral
-//! ([`super::linear`]).
+//! ([`super::linear`]), and a certified upper bound of it that decides without the
+//! eigenvalues whether the limit binds a step ([`limit_at_least`]; issue 16, round twelve).
 
 use super::linear::Linear;
 use super::{Partner, Plant};
@@ -19,3 +20,214 @@ pub fn step_limit(p: &Plant, partner: Partner) -> (f64, f64) {
     let l = fastest_eigenvalue(p, partner);
     (2.0 / l, l)
 }
+
+/// Relative margin (–) by which [`radius_bound`]'s bound of the exact spectral radius is
+/// raised before it is compared with [`fastest_eigenvalue`]: the eigenvalues are computed
+/// (nalgebra's real Schur form of the unbalanced matrix), not exact. Measured on 400 random
+/// designs and the prototype × 3 modes × two gain sets
+/// (`tests::the_bound_holds_on_random_and_example_designs`), the computed |λ|max of A and
+/// that of the exactly scaled B (the same eigenvalues) differ by ≤ 5e-9 relative but for one
+/// matrix at 1.03e-7 (a near-double eigenvalue, whose computed value moves as √ε); the
+/// bound's own rounding is covered separately, rigorously. 1e-3 is 10⁴ times the worst
+/// seen, and costs the shortcut only the designs within 0.1 % of a cap.
+pub const SCHUR_MARGIN: f64 = 1e-3;
+
+/// Largest number of squarings of [`radius_bound`] (k = 2⁶ = 64: the bound is then within
+/// 7 % of |λ|max on `examples/quick.toml`'s designs, 5 % median).
+const MAX_SQUARINGS: u32 = 6;
+
+/// Whether `safety × step_limit(p, partner).0 >= cap` — in floating point, as the step
+/// choice min(cap, safety × limit) computes it — is certain without the eigenvalue problem
+/// (issue 16, round twelve): true when a certified upper bound ρ̄ of the computed |λ|max
+/// ([`radius_bound`], raised by [`SCHUR_MARGIN`]) gives `safety * (2.0 / ρ̄) >= cap`.
+/// Division and multiplication by a positive number are monotone in floating point, so
+/// |λ|max ≤ ρ̄ makes the exact limit's product at least as large: the step is `cap`, bit
+/// for bit the exact path's. `false` says nothing: compute [`step_limit`].
+pub fn limit_at_least(p: &Plant, partner: Partner, safety: f64, cap: f64) -> bool {
+    let lin = Linear::new(p, partner);
+    let accept = |rho: f64| {
+        let r = rho * (1.0 + SCHUR_MARGIN);
+        safety * (2.0 / r) >= cap
+    };
+    // The step is cap when the radius is below 2 safety / cap: hopeless above ≈ 3 % over it
+    // (`radius_bound` stops early there; a heuristic of cost only).
+    let target = 2.0 * safety / cap;
+    if lin.position_integrator {
+        let a: [[f64; 8]; 8] = std::array::from_fn(|i| std::array::from_fn(|j| lin.a[(i, j)]));
+        radius_bound(&a, target, accept)
+    } else {
+        let a: [[f64; 7]; 7] = std::array::from_fn(|i| std::array::from_fn(|j| lin.a[(i, j)]));
+        radius_bound(&a, target, accept)
+    }
+}
+
+/// Unit roundoff of f64 (2⁻⁵³).
+const U: f64 = f64::EPSILON / 2.0;
+
+/// ∞-norm (largest absolute row sum) of `s` as computed, and that value raised to bound the
+/// exact norm: a sum of N nonnegative terms is within γ_N = N u/(1 − N u) of its computed
+/// value (Higham 2002, eq. 3.5 / Lemma 3.1), so the exact norm ≤ computed × (1 + 2 γ_N).
+fn norm_inf<const N: usize>(s: &[[f64; N]; N]) -> f64 {
+    let mut m = 0.0_f64;
+    for row in s {
+        let mut t = 0.0;
+        for v in row {
+            t += v.abs();
+        }
+        m = m.max(t);
+    }
+    m
+}
+
+/// Absolute slack for underflowed products in a normalised square (≫ N² × 2⁻¹⁰⁷⁴).
+const TINY: f64 = 1e-300;
+
+/// 2^e as an f64 (e in the normal range).
+fn pow2(e: i32) -> f64 {
+    f64::from_bits(((1023 + e) as u64) << 52)
+}
+
+/// The binary exponent of a positive normal `x` (x ∈ [2^e, 2^(e+1))).
+fn exponent(x: f64) -> i32 {
+    ((x.to_bits() >> 52) & 0x7ff) as i32 - 1023
+}
+
+/// B = D⁻¹AD of [`radius_bound`] (D the Perron vector of |A| + I after eight power steps,
+/// each entry rounded to a power of two: B is A scaled exactly); `None` where an entry of B
+/// would be subnormal or not finite (inexact), or the power steps fail.
+#[allow(clippy::needless_range_loop)] // index loops over rows and columns
+fn scaled<const N: usize>(a: &[[f64; N]; N]) -> Option<[[f64; N]; N]> {
+    // D: power steps on |A| + I (the identity keeps every entry positive).
+    let mut x = [1.0_f64; N];
+    for _ in 0..8 {
+        let mut y = [0.0_f64; N];
+        let mut top = 0.0_f64;
+        for i in 0..N {
+            let mut t = x[i];
+            for j in 0..N {
+                t += a[i][j].abs() * x[j];
+            }
+            y[i] = t;
+            top = top.max(t);
+        }
+        if !(top.is_finite() && top > 0.0) {
+            return None;
+        }
+        for i in 0..N {
+            x[i] = y[i] / top;
+        }
+    }
+    let mut e = [0_i32; N];
+    for i in 0..N {
+        if !(x[i].is_normal()) {
+            return None;
+        }
+        e[i] = exponent(x[i]);
+    }
+    let mut s = [[0.0_f64; N]; N];
+    for i in 0..N {
+        for j in 0..N {
+            let v = a[i][j];
+            let w = v * pow2(e[j] - e[i]);
+            if !(w.is_finite() && (w == 0.0 || w.is_normal()) && w * pow2(e[i] - e[j]) == v) {
+                return None;
+            }
+            s[i][j] = w;
+        }
+    }
+    Some(s)
+}
+
+/// Certified upper bounds of the spectral radius ρ(A) of the N×N `a`, offered one after the
+/// other to `accept` until it takes one (→ true) or the bounds are exhausted (→ false):
+/// ρ(A) = ρ(B) ≤ ‖B^k‖^{1/k} for B = D⁻¹AD, any diagonal D and any induced norm (Horn &
+/// Johnson 2013, Thm. 5.6.9, Cor. 5.6.14), here the ∞-norm and k = 2, 4, …, 2^[`MAX_SQUARINGS`]
+/// by repeated squaring. D is the Perron vector of |A| + I after eight power steps, each entry
+/// rounded to a power of two, so B is A scaled exactly (no rounding; a B entry that would be
+/// subnormal or not finite gives up). Each square is normalised by a power of two (exact)
+/// and its rounding is bounded rigorously: with S_k the computed and T_k the exact (equally
+/// scaled) power, Δ_k = S_k − T_k, fl(S²) = S² + E, |E| ≤ γ_N |S|² (Higham 2002, eq. 3.13),
+/// ‖ |S|² ‖∞ ≤ ‖S‖∞², so ‖Δ_{k+1}‖ ≤ (2‖S_k‖‖Δ_k‖ + ‖Δ_k‖² + γ_N ‖S_k‖²)/σ_k (σ_k the
+/// normalisation) and ρ(A)^{2^k} ≤ (‖S_k‖ + ‖Δ_k‖) × 2^{E_k}; the recurrence's own
+/// rounding and `powf`'s are covered by raising each term by 1e-12 (≫ their few ulps).
+/// `target`: the radius the caller needs a bound below; from k = 16 on, where the bounds
+/// converge as C^{1/k} (`b_{2k}² / b_k` estimates ρ within ≈ 1 %), the squaring stops once
+/// that estimate is 3 % above it (cost only: a bound is never wrong for stopping).
+#[allow(clippy::needless_range_loop)] // index loops over the square's rows and columns
+fn radius_bound<const N: usize>(
+    a: &[[f64; N]; N],
+    target: f64,
+    accept: impl Fn(f64) -> bool,
+) -> bool {
+    let Some(mut s) = scaled(a) else {
+        return false;
+    };
+    let gamma = N as f64 * U / (1.0 - N as f64 * U);
+    let up = 1.0 + 1e-12;
+    let norm_up = |s: &[[f64; N]; N]| norm_inf(s) * (1.0 + 2.0 * gamma) * up;
+    let mut n = norm_up(&s);
+    if n == 0.0 {
+        return accept(0.0);
+    }
+    if !n.is_finite() {
+        return false;
+    }
+    // S is the exact power's 2^{-scale}: normalise S to norm ≈ 1 first.
+    let sh = exponent(n);
+    for row in &mut s {
+        for v in row.iter_mut() {
+            *v *= pow2(-sh);
+        }
+    }
+    let mut scale = f64::from(sh); // log2 of the factor S carries, for k = 1
+    n *= pow2(-sh);
+    let mut d = 0.0_f64; // bound of ‖Δ‖ (same scale as S)
+    let mut k = 1.0_f64;
+    let mut previous = f64::INFINITY; // the bound at k/2
+    for m in 1..=MAX_SQUARINGS {
+        let mut c = [[0.0_f64; N]; N];
+        for i in 0..N {
+            for q in 0..N {
+                let l = s[i][q];
+                for j in 0..N {
+                    c[i][j] += l * s[q][j];
+                }
+            }
+        }
+        // TINY: products that underflow (|S| ≤ 1 entries; each error < 2⁻¹⁰⁷⁴).
+        let dc = (2.0 * n * d + d * d + gamma * n * n + TINY) * up;
+        let nc = norm_up(&c);
+        if !(nc.is_finite() && nc > 0.0) {
+            // Underflow to zero is a radius ≈ 0, but not certified here.
+            return false;
+        }
+        let sh = exponent(nc);
+        let f = pow2(-sh);
+        for row in &mut c {
+            for v in row.iter_mut() {
+                *v *= f;
+                if *v != 0.0 && !v.is_normal() {
+                    return false; // subnormal: inexact scaling
+                }
+            }
+        }
+        s = c;
+        n = nc * f;
+        d = dc * f;
+        scale = 2.0 * scale + f64::from(sh);
+        k *= 2.0;
+        // ρ ≤ ((n + d) 2^scale)^{1/k}
+        let bound = ((n + d) * up).log2().mul_add(1.0 / k, scale / k).exp2() * up;
+        if accept(bound) {
+            return true;
+        }
+        if m >= 4 && bound * bound / previous > 1.03 * target {
+            return false;
+        }
+        previous = bound;
+    }
+    false
+}
+
+#[cfg(test)]
+mod tests;
