@@ -38,17 +38,32 @@ const MAX_SQUARINGS: u32 = 6;
 
 /// Whether `safety × step_limit(p, partner).0 >= cap` — in floating point, as the step
 /// choice min(cap, safety × limit) computes it — is certain without the eigenvalue problem
-/// (issue 16, round twelve): true when a certified upper bound ρ̄ of the computed |λ|max
-/// ([`radius_bound`], raised by [`SCHUR_MARGIN`]) gives `safety * (2.0 / ρ̄) >= cap`.
-/// Division and multiplication by a positive number are monotone in floating point, so
-/// |λ|max ≤ ρ̄ makes the exact limit's product at least as large: the step is `cap`, bit
-/// for bit the exact path's. `false` says nothing: compute [`step_limit`].
+/// (issue 16, round twelve): [`certifies`] of [`fastest_eigenvalue_bound`]. `false` says
+/// nothing: compute [`step_limit`].
 pub fn limit_at_least(p: &Plant, partner: Partner, safety: f64, cap: f64) -> bool {
+    certifies(fastest_eigenvalue_bound(p, partner, safety, cap), safety, cap)
+}
+
+/// Whether the bound `rho` ≥ the computed |λ|max ([`fastest_eigenvalue_bound`]) proves
+/// `safety * step_limit(..).0 >= cap`: `safety * (2.0 / ρ̄) >= cap` with ρ̄ = `rho` raised
+/// by [`SCHUR_MARGIN`]. Division and multiplication by a positive number are monotone in
+/// floating point, so |λ|max ≤ ρ̄ makes the exact limit's product at least as large: the
+/// step min(cap, safety × limit) is `cap`, bit for bit the exact path's (a NaN `rho`
+/// certifies nothing).
+pub fn certifies(rho: f64, safety: f64, cap: f64) -> bool {
+    let r = rho * (1.0 + SCHUR_MARGIN);
+    safety * (2.0 / r) >= cap
+}
+
+/// A certified upper bound (1/s) of [`fastest_eigenvalue`] without the eigenvalue problem:
+/// the least of [`radius_bound`]'s bounds of the closed loop's spectral radius, squaring
+/// until one [`certifies`] `safety`, `cap` (or that looks out of reach); ∞ where none can be
+/// formed. Holds for the exact radius rigorously; for the computed one with
+/// [`SCHUR_MARGIN`], which [`certifies`] applies.
+#[inline(never)] // its own entry in profiles
+pub fn fastest_eigenvalue_bound(p: &Plant, partner: Partner, safety: f64, cap: f64) -> f64 {
     let lin = Linear::new(p, partner);
-    let accept = |rho: f64| {
-        let r = rho * (1.0 + SCHUR_MARGIN);
-        safety * (2.0 / r) >= cap
-    };
+    let accept = |rho: f64| certifies(rho, safety, cap);
     // The step is cap when the radius is below 2 safety / cap: hopeless above ≈ 3 % over it
     // (`radius_bound` stops early there; a heuristic of cost only).
     let target = 2.0 * safety / cap;
@@ -138,8 +153,9 @@ fn scaled<const N: usize>(a: &[[f64; N]; N]) -> Option<[[f64; N]; N]> {
     Some(s)
 }
 
-/// Certified upper bounds of the spectral radius ρ(A) of the N×N `a`, offered one after the
-/// other to `accept` until it takes one (→ true) or the bounds are exhausted (→ false):
+/// A certified upper bound of the spectral radius ρ(A) of the N×N `a`: the least of the
+/// bounds below, each offered to `accept` as it improves, until it takes one or they are
+/// exhausted (∞ where none can be formed):
 /// ρ(A) = ρ(B) ≤ ‖B^k‖^{1/k} for B = D⁻¹AD, any diagonal D and any induced norm (Horn &
 /// Johnson 2013, Thm. 5.6.9, Cor. 5.6.14), here the ∞-norm and k = 2, 4, …, 2^[`MAX_SQUARINGS`]
 /// by repeated squaring. D is the Perron vector of |A| + I after eight power steps, each entry
@@ -158,22 +174,25 @@ fn radius_bound<const N: usize>(
     a: &[[f64; N]; N],
     target: f64,
     accept: impl Fn(f64) -> bool,
-) -> bool {
+) -> f64 {
     let Some(mut s) = scaled(a) else {
-        return false;
+        return f64::INFINITY;
     };
     let gamma = N as f64 * U / (1.0 - N as f64 * U);
     let up = 1.0 + 1e-12;
     let norm_up = |s: &[[f64; N]; N]| norm_inf(s) * (1.0 + 2.0 * gamma) * up;
     let mut n = norm_up(&s);
     if n == 0.0 {
-        return accept(0.0);
+        return 0.0;
     }
     if !n.is_finite() {
-        return false;
+        return f64::INFINITY;
     }
     // S is the exact power's 2^{-scale}: normalise S to norm ≈ 1 first.
     let sh = exponent(n);
+    if sh.abs() > 1000 {
+        return f64::INFINITY; // 2^{-sh} not a normal number
+    }
     for row in &mut s {
         for v in row.iter_mut() {
             *v *= pow2(-sh);
@@ -184,6 +203,7 @@ fn radius_bound<const N: usize>(
     let mut d = 0.0_f64; // bound of ‖Δ‖ (same scale as S)
     let mut k = 1.0_f64;
     let mut previous = f64::INFINITY; // the bound at k/2
+    let mut least = f64::INFINITY;
     for m in 1..=MAX_SQUARINGS {
         let mut c = [[0.0_f64; N]; N];
         for i in 0..N {
@@ -199,34 +219,32 @@ fn radius_bound<const N: usize>(
         let nc = norm_up(&c);
         if !(nc.is_finite() && nc > 0.0) {
             // Underflow to zero is a radius ≈ 0, but not certified here.
-            return false;
+            return least;
         }
+        // Normal, not subnormal: the power-of-two scaling below is then exact but for
+        // entries that fall subnormal (TINY).
         let sh = exponent(nc);
         let f = pow2(-sh);
         for row in &mut c {
             for v in row.iter_mut() {
                 *v *= f;
-                if *v != 0.0 && !v.is_normal() {
-                    return false; // subnormal: inexact scaling
-                }
             }
         }
         s = c;
         n = nc * f;
-        d = dc * f;
+        // Exact unless an entry falls subnormal (|c| < 2⁻¹⁰²² ≪ ‖c‖ ≈ 1): ≤ 2⁻¹⁰⁷⁵ each.
+        d = dc * f + TINY;
         scale = 2.0 * scale + f64::from(sh);
         k *= 2.0;
         // ρ ≤ ((n + d) 2^scale)^{1/k}
         let bound = ((n + d) * up).log2().mul_add(1.0 / k, scale / k).exp2() * up;
-        if accept(bound) {
-            return true;
-        }
-        if m >= 4 && bound * bound / previous > 1.03 * target {
-            return false;
+        least = least.min(bound);
+        if accept(least) || (m >= 4 && bound * bound / previous > 1.03 * target) {
+            return least;
         }
         previous = bound;
     }
-    false
+    least
 }
 
 #[cfg(test)]

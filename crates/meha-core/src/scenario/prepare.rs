@@ -34,15 +34,21 @@ fn bad(key: &'static str, value: f64, range: &str) -> SimError {
 /// [`Sim::with_gains`] derives from the design, the gains, the partner and the range before
 /// it chooses the step (≈ 30 k instructions: the plant and its eigenvalues). A bandwidth
 /// search's sine runs differ only in their frequency, so a search builds it once and its
-/// other runs reuse it ([`Sim::with_probe`]; issue 16).
+/// other runs reuse it ([`Sim::with_probe`]; issue 16). Since round twelve the limit is
+/// computed only where a step needs it: a step min(cap, safety × limit) whose cap a
+/// certified bound of the eigenvalue proves ([`Probe::at_least`]) takes the cap without it
+/// (bit for bit the same step).
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Probe {
     plant: Plant,
     gains: Gains,
     partner: Partner,
     range: f64,
-    limit: f64,
-    lambda: f64,
+    /// (limit, eigenvalue) once computed ([`Probe::exact`]).
+    exact: Option<(f64, f64)>,
+    /// The certified bound of the eigenvalue once formed (1/s; for the first cap asked,
+    /// [`Probe::at_least`]), so that the probe's other runs only compare.
+    rho: Option<f64>,
 }
 
 /// `a` and `b` the same bits (`==` would take −0 for +0).
@@ -71,15 +77,56 @@ impl Probe {
     /// `partner`.
     fn of(plant: &Plant, gains: Gains, range: f64, partner: Partner) -> Self {
         let plant = Plant { gains, ..*plant };
-        let (limit, lambda) = stability::step_limit(&plant, partner);
         Self {
             plant,
             gains,
             partner,
             range,
-            limit,
-            lambda,
+            exact: None,
+            rho: None,
         }
+    }
+
+    /// Whether this probe has its exact limit and `other` (the same design's, or none)
+    /// has not: a search then keeps this one (`rounds::search_many_traced_probed`).
+    pub(super) fn knows_more_than(&self, other: Option<&Probe>) -> bool {
+        self.exact.is_some() && other.is_none_or(|o| o.exact.is_none())
+    }
+
+    /// The stability limit (s) and its eigenvalue (1/s), [`stability::step_limit`] of the
+    /// probe's plant and partner (computed once).
+    fn exact(&mut self) -> (f64, f64) {
+        *self
+            .exact
+            .get_or_insert_with(|| stability::step_limit(&self.plant, self.partner))
+    }
+
+    /// Whether `safety * limit >= cap` (floating point, the exact limit's) is certain:
+    /// from the exact limit where it is known, else from the certified bound
+    /// ([`stability::certifies`]; `false` there says nothing), formed once for the first
+    /// cap asked ([`stability::fastest_eigenvalue_bound`] squares until it certifies that
+    /// one). Where true, `cap.min(safety * limit)` is `cap`, and `cap > limit` is false.
+    fn at_least(&mut self, safety: f64, cap: f64) -> bool {
+        match self.exact {
+            Some((limit, _)) => safety * limit >= cap,
+            None => {
+                let (plant, partner) = (&self.plant, self.partner);
+                let rho = *self.rho.get_or_insert_with(|| {
+                    stability::fastest_eigenvalue_bound(plant, partner, safety, cap)
+                });
+                stability::certifies(rho, safety, cap)
+            }
+        }
+    }
+}
+
+/// `cap.min(safety × limit)` of the run's exact stability limit — computed only where the
+/// limit is not proven not to bind (the same bits either way: [`Probe::at_least`]).
+fn bounded(probe: &mut Probe, fault_limit: Option<f64>, safety: f64, cap: f64) -> f64 {
+    match fault_limit {
+        Some(limit) => cap.min(safety * limit),
+        None if probe.at_least(safety, cap) => cap,
+        None => cap.min(safety * probe.exact().0),
     }
 }
 
@@ -92,7 +139,13 @@ impl Probe {
 /// what does not depend on the step is read of the plants (lever, motor angle, rest
 /// state, stored energy: no electrics' factor), so the bits are those of building the plants
 /// at each change.
-pub(super) struct Draft<'r>(Sim<'r>);
+pub(super) struct Draft<'r> {
+    sim: Sim<'r>,
+    /// The probe the run's step came from (its exact limit computed where a step needed it).
+    probe: Probe,
+    /// A fault run's stability limit (s; computed always: the faster of its two modes).
+    fault_limit: Option<f64>,
+}
 
 impl<'r> Draft<'r> {
     /// [`Sim::with_probe`] without the plants' electrics at their steps.
@@ -103,6 +156,23 @@ impl<'r> Draft<'r> {
         coarse_transient: bool,
         gains: Gains,
         probe: Option<&Probe>,
+    ) -> Result<(Self, Probe), SimError> {
+        Self::new_primed(spec, sizing, run, coarse_transient, gains, probe, None)
+    }
+
+    /// [`Draft::new`] with `prime` = (safety, cap) the tightest cap the run's steps will
+    /// ask (a search run's window, [`Draft::with_steps`]): a probe without its certified
+    /// bound forms it for that cap first, not for the default step's (which it then
+    /// certifies too where it can) — else the bound would stop at the looser cap's need and
+    /// the tighter one compute the eigenvalues. Cost only: the bits are the same.
+    pub(super) fn new_primed(
+        spec: &Spec,
+        sizing: &Sizing,
+        run: &'r Run,
+        coarse_transient: bool,
+        gains: Gains,
+        probe: Option<&Probe>,
+        prime: Option<(f64, f64)>,
     ) -> Result<(Self, Probe), SimError> {
         let partner = Partner::of(run.mode);
         if run.fault_at_s.is_some() && run.mode != Mode::ActiveActive {
@@ -196,7 +266,7 @@ impl<'r> Draft<'r> {
         // this range serves whole when gains and partner match; else its plant does, which
         // depends on neither (`Plant::new` only stores the gains; issue 16, round eleven: a
         // design's other mode), with the stability limit of this run's gains and partner.
-        let probe = match probe {
+        let mut probe = match probe {
             Some(p) if run.fault_at_s.is_none() && p.range.to_bits() == range.to_bits() => {
                 if same_bits(&p.gains, &gains) && p.partner == partner {
                     *p
@@ -206,43 +276,47 @@ impl<'r> Draft<'r> {
             }
             _ => Probe::new(spec, sizing, gains, range, partner)?,
         };
-        let Probe {
-            plant: ref probe_plant,
-            limit,
-            lambda,
-            ..
-        } = probe;
-        let lambda_fault = if run.fault_at_s.is_some() {
-            stability::step_limit(probe_plant, Partner::Damped).1
-        } else {
-            0.0
-        };
-        let (limit, lambda) = if lambda_fault > lambda {
-            (2.0 / lambda_fault, lambda_fault)
-        } else {
-            (limit, lambda)
-        };
+        if let Some((safety, cap)) = prime {
+            probe.at_least(safety, cap);
+        }
+        // A fault run: the faster of its mode's and active-damped's eigenvalues, both
+        // computed (rare: no shortcut).
+        let fault = run.fault_at_s.map(|_| {
+            let (limit, lambda) = probe.exact();
+            let lambda_fault = stability::step_limit(&probe.plant, Partner::Damped).1;
+            if lambda_fault > lambda {
+                (2.0 / lambda_fault, lambda_fault)
+            } else {
+                (limit, lambda)
+            }
+        });
+        let fault_limit = fault.map(|(limit, _)| limit);
         let mut dt = match run.dt_s.or(spec.simulation.dt_s) {
             Some(dt) => {
                 if !(dt.is_finite() && dt > 0.0) {
                     return Err(bad("dt_s", dt, "(0, stability limit]"));
                 }
-                if dt > limit {
-                    return Err(SimError::StepTooLarge {
-                        dt,
-                        limit,
-                        eigenvalue: lambda,
-                    });
+                // `dt > limit` is false where the bound proves dt ≤ limit; else the exact
+                // limit and eigenvalue decide and are reported.
+                if fault.is_some() || !probe.at_least(1.0, dt) {
+                    let (limit, lambda) = fault.unwrap_or_else(|| probe.exact());
+                    if dt > limit {
+                        return Err(SimError::StepTooLarge {
+                            dt,
+                            limit,
+                            eigenvalue: lambda,
+                        });
+                    }
                 }
                 dt
             }
-            None => DT_MAX.min(DT_SAFETY * limit),
+            None => bounded(&mut probe, fault_limit, DT_SAFETY, DT_MAX),
         };
         if period > 0.0 {
             dt = period / (period / dt).ceil();
         }
         // The step only (the electrics at it: `Draft::build`).
-        let plant = Plant { dt, ..*probe_plant };
+        let plant = Plant { dt, ..probe.plant };
         if !(dt.is_finite() && dt > 0.0 && t_end / dt <= MAX_STEPS) {
             return Err(bad(
                 "dt_s",
@@ -348,7 +422,6 @@ impl<'r> Draft<'r> {
             n_nom,
             inc,
             dt,
-            limit,
             period,
             n_steps,
             w0,
@@ -382,14 +455,21 @@ impl<'r> Draft<'r> {
         };
         sim.a_cmd = sim.command(0, sim.ec, sim.es);
         sim.theta_cmd = theta_of(&sim.plant, unit, inc, sim.a_cmd);
-        Ok((Self(sim), probe))
+        Ok((
+            Self {
+                sim,
+                probe,
+                fault_limit,
+            },
+            probe,
+        ))
     }
 
     /// The run with its plants' electrics at their steps: the window's plant from the
     /// probe's at `plant.dt`, the transient's from it at `plant_tr.dt` (the same plant where
     /// the steps are the same bits) — bitwise what [`Plant::with_step`] at each change gave.
     pub(super) fn build(self, spec: &Spec) -> Sim<'r> {
-        let mut sim = self.0;
+        let mut sim = self.sim;
         sim.plant = sim.plant.with_step(spec, sim.plant.dt);
         sim.plant_tr = if sim.plant_tr.dt.to_bits() == sim.plant.dt.to_bits() {
             sim.plant
@@ -408,7 +488,7 @@ impl<'r> Draft<'r> {
     /// warm start from an earlier run's end state. Nothing else changes (plant, steps of the
     /// window, gains). Only for crest-started sines without a fault (others: unchanged).
     pub(super) fn with_start(&mut self, transient_s: f64, start: Option<(State, f64)>) {
-        let s = &mut self.0;
+        let s = &mut self.sim;
         let sine = matches!(
             s.run.scenario,
             Scenario::Sine {
@@ -464,7 +544,7 @@ impl<'r> Draft<'r> {
         transient_s: f64,
         transient_safety: f64,
     ) {
-        let s = &mut self.0;
+        let s = &mut self.sim;
         let own = s.run.dt_s.or(spec.simulation.dt_s).is_none()
             && s.reference.is_none()
             && s.period > 0.0
@@ -475,11 +555,15 @@ impl<'r> Draft<'r> {
                     ..
                 }
             );
-        let dt = window_s.min(window_safety * s.limit);
-        let dt_tr = transient_s.min(transient_safety * s.limit);
-        if !(own && dt > 0.0 && dt.is_finite() && dt_tr > 0.0 && dt_tr.is_finite()) {
+        if !own {
             return;
         }
+        let dt = bounded(&mut self.probe, self.fault_limit, window_safety, window_s);
+        let dt_tr = bounded(&mut self.probe, self.fault_limit, transient_safety, transient_s);
+        if !(dt > 0.0 && dt.is_finite() && dt_tr > 0.0 && dt_tr.is_finite()) {
+            return;
+        }
+        let s = &mut self.sim;
         let window_len = (s.n_steps - s.w0) as f64 * s.dt;
         let (_, tr) = s.transient();
         let dt = s.period / (s.period / dt).ceil();
@@ -500,14 +584,20 @@ impl<'r> Draft<'r> {
         s.stored0 = s.plant.stored_energy(&s.s);
     }
 
-    /// The stability limit of the run's plant (s, [`Sim::limit`]).
-    pub(super) fn limit(&self) -> f64 {
-        self.0.limit
+    /// `cap.min(safety × the stability limit of the run's plant)` (s; the limit computed
+    /// only where it may bind).
+    pub(super) fn bounded(&mut self, safety: f64, cap: f64) -> f64 {
+        bounded(&mut self.probe, self.fault_limit, safety, cap)
+    }
+
+    /// The probe the run used, with its exact limit where one of its steps needed it.
+    pub(super) fn probe(&self) -> Probe {
+        self.probe
     }
 
     /// [`Sim::transient`].
     pub(super) fn transient(&self) -> (usize, f64) {
-        self.0.transient()
+        self.sim.transient()
     }
 }
 
@@ -553,5 +643,100 @@ impl<'r> Sim<'r> {
     ) -> Result<(Self, Probe), SimError> {
         Draft::new(spec, sizing, run, coarse_transient, gains, probe)
             .map(|(draft, probe)| (draft.build(spec), probe))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plant::linear::tests::random_designs;
+    use crate::scenario::response::sine_run;
+
+    /// The run's steps as computed before round twelve: every step from the exact limit
+    /// (`stability::step_limit` of the probe plant), on 150 random designs and the prototype
+    /// × 3 modes × auto and 1.6 × auto position gains: the tracking run's window and coarse
+    /// transient (±20° at 3 Hz), the ±4° search's steps (`with_steps` at 2e-4 / 0.1 and
+    /// 3e-4 / 0.15, on the ±4° range), and an explicit step just above the limit, which is
+    /// `StepTooLarge` with the exact limit and eigenvalue, and one just below, which runs
+    /// at it. Exact (bits): the shortcut may change no step and no message.
+    #[test]
+    fn the_steps_are_the_exact_limits_steps_bitwise() {
+        let mut designs = random_designs(150, 5);
+        let spec = Spec::prototype();
+        let sizing = crate::size(&spec).unwrap();
+        designs.push((spec, sizing));
+        let mut capped = 0;
+        for (spec, sizing) in &designs {
+            for mode in Mode::ALL {
+                let auto = resolve_gains(spec, sizing, mode, None).unwrap();
+                let hot = Gains {
+                    kp_position: 1.6 * auto.kp_position,
+                    ..auto
+                };
+                for gains in [auto, hot] {
+                    let exact = |amplitude_deg: f64| {
+                        let span = amplitude_deg.to_radians();
+                        let range = (1.5 * span + 0.1).min(1.4);
+                        let p = Plant::new(spec, sizing, gains, DT_MAX, range).unwrap();
+                        stability::step_limit(&p, Partner::of(mode))
+                    };
+                    let period = 1.0 / 3.0;
+                    let divide = |dt: f64| period / (period / dt).ceil();
+                    // Tracking run.
+                    let run = sine_run(20.0, 3.0, mode, gains);
+                    let (limit, lambda) = exact(20.0);
+                    let sim = Sim::with_gains(spec, sizing, &run, true, gains).unwrap();
+                    let dt = divide(DT_MAX.min(DT_SAFETY * limit));
+                    capped += usize::from(DT_SAFETY * limit >= DT_MAX);
+                    assert_eq!(sim.dt.to_bits(), dt.to_bits(), "{limit}");
+                    let tr = TRANSIENT_S / (TRANSIENT_S / (TRANSIENT_DT_FACTOR * dt)).ceil();
+                    assert_eq!(sim.plant_tr.dt.to_bits(), tr.to_bits());
+                    // Explicit steps around the limit.
+                    for (f, fails) in [(1.0 + 1e-9, true), (1.0 - 1e-9, false)] {
+                        let run = Run {
+                            dt_s: Some(f * limit),
+                            ..run.clone()
+                        };
+                        match Sim::with_gains(spec, sizing, &run, true, gains) {
+                            Err(SimError::StepTooLarge {
+                                dt,
+                                limit: l,
+                                eigenvalue,
+                            }) => {
+                                assert!(fails);
+                                assert_eq!(
+                                    [dt, l, eigenvalue].map(f64::to_bits),
+                                    [f * limit, limit, lambda].map(f64::to_bits)
+                                );
+                            }
+                            Ok(sim) => {
+                                assert!(!fails);
+                                let dt = divide(f * limit);
+                                assert_eq!(sim.dt.to_bits(), dt.to_bits());
+                            }
+                            Err(e) => panic!("{e}"),
+                        }
+                    }
+                    // A ±4° search run at its own steps.
+                    let run = sine_run(4.0, 3.0, mode, gains);
+                    let (limit, _) = exact(4.0);
+                    let (mut draft, _) = Draft::new(spec, sizing, &run, true, gains, None).unwrap();
+                    draft.with_steps(spec, 2e-4, 0.1, 3e-4, 0.15);
+                    let sim = draft.build(spec);
+                    let dt = divide(2e-4_f64.min(0.1 * limit));
+                    assert_eq!(sim.dt.to_bits(), dt.to_bits(), "{limit}");
+                    // The transient's length: the default run's coarse steps.
+                    let coarse = {
+                        let dt = divide(DT_MAX.min(DT_SAFETY * limit));
+                        let dt_tr = TRANSIENT_S / (TRANSIENT_S / (TRANSIENT_DT_FACTOR * dt)).ceil();
+                        (TRANSIENT_S / dt_tr).round() * dt_tr
+                    };
+                    let dt_tr = 3e-4_f64.min(0.15 * limit);
+                    let tr = coarse / (coarse / dt_tr).ceil();
+                    assert_eq!(sim.plant_tr.dt.to_bits(), tr.to_bits());
+                }
+            }
+        }
+        assert!(capped > 0, "the shortcut's case occurs");
     }
 }

@@ -144,9 +144,6 @@ pub(super) struct Sim<'r> {
     pub(super) n_nom: f64,
     pub(super) inc: f64,
     pub(super) dt: f64,
-    /// The stability limit of the run's plant (s,
-    /// [`stability::step_limit`](plant::stability::step_limit)).
-    pub(super) limit: f64,
     pub(super) period: f64,
     pub(super) n_steps: usize,
     pub(super) w0: usize,

@@ -37,10 +37,11 @@ fn plants(n: usize, seed: u64) -> Vec<(Plant, Partner, Linear)> {
 /// exactly scaled matrix B, by nalgebra's eigenvalues.
 fn bounds_of<const N: usize>(a: &[[f64; N]; N]) -> (Vec<f64>, f64) {
     let seen = RefCell::new(Vec::new());
-    radius_bound(a, f64::INFINITY, |b| {
+    let least = radius_bound(a, f64::INFINITY, |b| {
         seen.borrow_mut().push(b);
         false
     });
+    assert_eq!(least, seen.borrow().iter().fold(f64::INFINITY, |m, b| m.min(*b)));
     let b = scaled(a).expect("scalable");
     let m = DMatrix::<f64>::from_fn(N, N, |i, j| b[i][j]);
     let radius = m

@@ -491,9 +491,11 @@ fn search_many_traced_probed(
         // alone, the point's bits).
         let (results, counts) = sine_points_probed(&batch, &mut batch_probes);
         // A search keeps the probe it has (`probes[i].or(p)`), without moving the ≈ 0.7 kB
-        // probes in and out of the option for every run (issue 16, round twelve).
+        // probes in and out of the option for every run (issue 16, round twelve) — but for
+        // the one a run returns with the exact stability limit its steps computed where the
+        // kept one has none (i16-limit, round twelve: once per search), for its next runs.
         for (&(i, _, _), p) in pending.iter().zip(&batch_probes) {
-            if probes[i].is_none() {
+            if probes[i].is_none() || p.is_some_and(|p| p.knows_more_than(probes[i].as_ref())) {
                 probes[i] = *p;
             }
         }

@@ -142,10 +142,11 @@ impl SineSteps {
 /// one group of lanes ([`crate::scenario::simulate_many`] groups runs by their transient's
 /// steps). The step only gets finer (never above the bound). Returns the largest transient
 /// step and its stability fraction to give [`Draft::with_steps`]: `steps`' own where the
-/// limit does not bind, else one that makes it take the rung's count of steps.
-fn on_ladder(steps: SineSteps, limit: f64, transient: f64) -> (f64, f64) {
+/// limit does not bind, else one that makes it take the rung's count of steps. `bound` is
+/// the bound transient step min(transient_s, transient_safety × limit) (s; since round
+/// twelve the caller's, [`Draft::bounded`], which computes the limit only where it binds).
+fn on_ladder(steps: SineSteps, bound: f64, transient: f64) -> (f64, f64) {
     let own = (steps.transient_s, steps.transient_safety);
-    let bound = steps.transient_s.min(steps.transient_safety * limit);
     if !(bound > 0.0 && bound < steps.transient_s && transient > 0.0 && transient.is_finite()) {
         return own;
     }
@@ -198,10 +199,15 @@ impl SineJob<'_> {
         probe: Option<&Probe>,
     ) -> Result<(Sim<'r>, Probe), SimError> {
         let gains = resolve_gains(self.spec, self.sizing, run.mode, run.gains.as_ref())?;
-        let (mut draft, probe) = Draft::new(self.spec, self.sizing, run, true, gains, probe)?;
+        // The window's cap is the tightest the steps ask (2 × safety / cap the smallest): the
+        // probe forms its certified bound for it (`Draft::new_primed`).
+        let prime = self.steps.map(|st| (st.window_safety, st.window_s));
+        let (mut draft, _) =
+            Draft::new_primed(self.spec, self.sizing, run, true, gains, probe, prime)?;
         draft.with_start(self.transient_s, self.start.map(|e| (e.state, e.phase)));
         if let Some(st) = self.steps {
-            let (transient_s, transient_safety) = on_ladder(st, draft.limit(), draft.transient().1);
+            let bound = draft.bounded(st.transient_safety, st.transient_s);
+            let (transient_s, transient_safety) = on_ladder(st, bound, draft.transient().1);
             draft.with_steps(
                 self.spec,
                 st.window_s,
@@ -210,6 +216,8 @@ impl SineJob<'_> {
                 transient_safety,
             );
         }
+        // The probe with its exact limit where these steps computed it, for the next runs.
+        let probe = draft.probe();
         Ok((draft.build(self.spec), probe))
     }
 
@@ -441,12 +449,13 @@ mod tests {
     #[test]
     fn a_bound_transient_takes_a_rung_of_the_ladder() {
         let st = SMALL_SIGNAL_STEPS;
+        let bound = |limit: f64| st.transient_s.min(st.transient_safety * limit);
         assert_eq!(
-            on_ladder(st, 1.0, TRANSIENT_S),
+            on_ladder(st, bound(1.0), TRANSIENT_S),
             (st.transient_s, st.transient_safety)
         );
         assert_eq!(
-            on_ladder(st, 2.5e-3, TRANSIENT_S),
+            on_ladder(st, bound(2.5e-3), TRANSIENT_S),
             (st.transient_s, st.transient_safety)
         );
         let mut rungs = vec![(TRANSIENT_S / st.transient_s).ceil() as usize];
@@ -457,7 +466,7 @@ mod tests {
         let mut counts = std::collections::BTreeSet::new();
         for k in 0..300 {
             let limit = 5e-4 * 4f64.powf(f64::from(k) / 300.0);
-            let (step, safety) = on_ladder(st, limit, TRANSIENT_S);
+            let (step, safety) = on_ladder(st, bound(limit), TRANSIENT_S);
             // What `Draft::with_steps` does with them.
             let dt_tr = step.min(safety * limit);
             let n = (TRANSIENT_S / dt_tr).ceil() as usize;
