@@ -41,7 +41,11 @@ const MAX_SQUARINGS: u32 = 6;
 /// (issue 16, round twelve): [`certifies`] of [`fastest_eigenvalue_bound`]. `false` says
 /// nothing: compute [`step_limit`].
 pub fn limit_at_least(p: &Plant, partner: Partner, safety: f64, cap: f64) -> bool {
-    certifies(fastest_eigenvalue_bound(p, partner, safety, cap), safety, cap)
+    certifies(
+        fastest_eigenvalue_bound(p, partner, safety, cap),
+        safety,
+        cap,
+    )
 }
 
 /// Whether the bound `rho` ≥ the computed |λ|max ([`fastest_eigenvalue_bound`]) proves
@@ -79,9 +83,9 @@ pub fn fastest_eigenvalue_bound(p: &Plant, partner: Partner, safety: f64, cap: f
 /// Unit roundoff of f64 (2⁻⁵³).
 const U: f64 = f64::EPSILON / 2.0;
 
-/// ∞-norm (largest absolute row sum) of `s` as computed, and that value raised to bound the
-/// exact norm: a sum of N nonnegative terms is within γ_N = N u/(1 − N u) of its computed
-/// value (Higham 2002, eq. 3.5 / Lemma 3.1), so the exact norm ≤ computed × (1 + 2 γ_N).
+/// ∞-norm (largest absolute row sum) of `s` as computed. A sum of N nonnegative terms is
+/// within γ_N = N u/(1 − N u) of its computed value (Higham 2002, eq. 3.5 / Lemma 3.1), so
+/// the exact norm ≤ computed × (1 + 2 γ_N): [`radius_bound`] raises it so.
 fn norm_inf<const N: usize>(s: &[[f64; N]; N]) -> f64 {
     let mut m = 0.0_f64;
     for row in s {
@@ -144,7 +148,10 @@ fn scaled<const N: usize>(a: &[[f64; N]; N]) -> Option<[[f64; N]; N]> {
         for j in 0..N {
             let v = a[i][j];
             let w = v * pow2(e[j] - e[i]);
-            if !(w.is_finite() && (w == 0.0 || w.is_normal()) && w * pow2(e[i] - e[j]) == v) {
+            if !(w.is_finite()
+                && (w == 0.0 || w.is_normal())
+                && (w * pow2(e[i] - e[j])).to_bits() == v.to_bits())
+            {
                 return None;
             }
             s[i][j] = w;

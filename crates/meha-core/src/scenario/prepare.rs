@@ -107,15 +107,14 @@ impl Probe {
     /// cap asked ([`stability::fastest_eigenvalue_bound`] squares until it certifies that
     /// one). Where true, `cap.min(safety * limit)` is `cap`, and `cap > limit` is false.
     fn at_least(&mut self, safety: f64, cap: f64) -> bool {
-        match self.exact {
-            Some((limit, _)) => safety * limit >= cap,
-            None => {
-                let (plant, partner) = (&self.plant, self.partner);
-                let rho = *self.rho.get_or_insert_with(|| {
-                    stability::fastest_eigenvalue_bound(plant, partner, safety, cap)
-                });
-                stability::certifies(rho, safety, cap)
-            }
+        if let Some((limit, _)) = self.exact {
+            safety * limit >= cap
+        } else {
+            let (plant, partner) = (&self.plant, self.partner);
+            let rho = *self.rho.get_or_insert_with(|| {
+                stability::fastest_eigenvalue_bound(plant, partner, safety, cap)
+            });
+            stability::certifies(rho, safety, cap)
         }
     }
 }
@@ -559,7 +558,12 @@ impl<'r> Draft<'r> {
             return;
         }
         let dt = bounded(&mut self.probe, self.fault_limit, window_safety, window_s);
-        let dt_tr = bounded(&mut self.probe, self.fault_limit, transient_safety, transient_s);
+        let dt_tr = bounded(
+            &mut self.probe,
+            self.fault_limit,
+            transient_safety,
+            transient_s,
+        );
         if !(dt > 0.0 && dt.is_finite() && dt_tr > 0.0 && dt_tr.is_finite()) {
             return;
         }

@@ -41,7 +41,8 @@ fn bounds_of<const N: usize>(a: &[[f64; N]; N]) -> (Vec<f64>, f64) {
         seen.borrow_mut().push(b);
         false
     });
-    assert_eq!(least, seen.borrow().iter().fold(f64::INFINITY, |m, b| m.min(*b)));
+    let min = seen.borrow().iter().fold(f64::INFINITY, |m, b| m.min(*b));
+    assert_eq!(least.to_bits(), min.to_bits());
     let b = scaled(a).expect("scalable");
     let m = DMatrix::<f64>::from_fn(N, N, |i, j| b[i][j]);
     let radius = m
@@ -84,7 +85,10 @@ fn the_bound_holds_on_random_and_example_designs() {
         }
         let gap = (radius_b - exact).abs() / exact;
         if gap > worst_gap {
-            eprintln!("gap {gap:.2e}: {radius_b} vs {exact}, {partner:?} {:?}", p.gains);
+            eprintln!(
+                "gap {gap:.2e}: {radius_b} vs {exact}, {partner:?} {:?}",
+                p.gains
+            );
         }
         worst_gap = worst_gap.max(gap);
         let tight = seen[seen.len() - 1] / exact;
@@ -129,11 +133,21 @@ fn a_certified_step_is_the_exact_step_bitwise() {
             at_cap[i] += usize::from(exact.to_bits() == cap.to_bits());
             if limit_at_least(p, *partner, safety, cap) {
                 certified[i] += 1;
-                assert_eq!(exact.to_bits(), cap.to_bits(), "{safety} × {limit} vs {cap}");
+                assert_eq!(
+                    exact.to_bits(),
+                    cap.to_bits(),
+                    "{safety} × {limit} vs {cap}"
+                );
             }
         }
         tracking += usize::from(DT_SAFETY * limit >= DT_MAX);
     }
-    eprintln!("certified {certified:?} of at the cap {at_cap:?} ({} plants)", all.len());
-    assert!(tracking > 0 && certified[0] * 10 >= tracking * 8, "{certified:?} {tracking}");
+    eprintln!(
+        "certified {certified:?} of at the cap {at_cap:?} ({} plants)",
+        all.len()
+    );
+    assert!(
+        tracking > 0 && certified[0] * 10 >= tracking * 8,
+        "{certified:?} {tracking}"
+    );
 }
