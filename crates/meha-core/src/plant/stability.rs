@@ -21,7 +21,7 @@ pub fn step_limit(p: &Plant, partner: Partner) -> (f64, f64) {
     (2.0 / l, l)
 }
 
-/// Relative margin (–) by which [`radius_bound`]'s bound of the exact spectral radius is
+/// Relative margin (–) by which `radius_bound`'s bound of the exact spectral radius is
 /// raised before it is compared with [`fastest_eigenvalue`]: the eigenvalues are computed
 /// (nalgebra's real Schur form of the unbalanced matrix), not exact. Measured on 400 random
 /// designs and the prototype × 3 modes × two gain sets
@@ -60,7 +60,7 @@ pub fn certifies(rho: f64, safety: f64, cap: f64) -> bool {
 }
 
 /// A certified upper bound (1/s) of [`fastest_eigenvalue`] without the eigenvalue problem:
-/// the least of [`radius_bound`]'s bounds of the closed loop's spectral radius, squaring
+/// the least of `radius_bound`'s bounds of the closed loop's spectral radius, squaring
 /// until one [`certifies`] `safety`, `cap` (or that looks out of reach); ∞ where none can be
 /// formed. Holds for the exact radius rigorously; for the computed one with
 /// [`SCHUR_MARGIN`], which [`certifies`] applies.
