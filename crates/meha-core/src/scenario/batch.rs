@@ -82,12 +82,13 @@ pub fn simulate_many_with(
 
 /// Run prepared simulations (e.g. warm-started ones, [`Draft::with_start`](super::prepare::Draft::with_start)) as
 /// [`simulate_many_with`] runs its jobs, results in order: the metrics and the state after
-/// each run's last step, bitwise those of [`Sim::run_to_end`] on each.
-pub(super) fn simulate_sims(
-    prepared: Vec<Result<Sim<'_>, SimError>>,
+/// each run's last step, bitwise those of [`Sim::run_to_end`] on each. The runs, or what
+/// holds them (a search's drafts, `S`), are run where they are.
+pub(super) fn simulate_sims<'r, S: AsRef<Sim<'r>> + AsMut<Sim<'r>>>(
+    prepared: Vec<Result<S, SimError>>,
     kernel: LaneKernel,
 ) -> Vec<Result<(Metrics, State), SimError>> {
-    run_grouped::<Full, _>(
+    run_grouped::<Full, _, _>(
         prepared,
         kernel,
         |sim, acc, s| {
@@ -109,11 +110,11 @@ pub(super) type GainLag = (f64, f64);
 /// [`simulate_sims`] reports, or its error, the same error. The lanes accumulate the
 /// phasors alone ([`Phasors`]), none of the metrics a search never reads; a run the lanes
 /// do not take runs the scalar [`Sim::run_to_end`] and reports its metrics' ratio and lag.
-pub(super) fn simulate_sims_gain_lag(
-    prepared: Vec<Result<Sim<'_>, SimError>>,
+pub(super) fn simulate_sims_gain_lag<'r, S: AsRef<Sim<'r>> + AsMut<Sim<'r>>>(
+    prepared: Vec<Result<S, SimError>>,
     kernel: LaneKernel,
 ) -> Vec<Result<(GainLag, State), SimError>> {
-    run_grouped::<PhasorsOnly, _>(
+    run_grouped::<PhasorsOnly, _, _>(
         prepared,
         kernel,
         |_, phasors, s| (phasors.gain_and_lag(), s),
@@ -135,20 +136,22 @@ pub(super) fn simulate_sims_gain_lag(
 /// ten: a run is ≈ 2.3 kB — two plants, state, accumulators — and was moved four times on
 /// its way into a group and back, part of the searches' 6.5 M `memcpy` instructions on
 /// `examples/quick.toml --shard 7/200`, docs/MODEL.md "Performance"); a padded group's empty
-/// lanes read its last run again.
-fn run_grouped<'r, M: Metering, T>(
-    mut prepared: Vec<Result<Sim<'r>, SimError>>,
+/// lanes read its last run again. Since round twelve the runs the lanes do not take run
+/// where they are too (`alone` borrows them), and no run is moved out at the end.
+fn run_grouped<'r, M: Metering, T, S: AsRef<Sim<'r>> + AsMut<Sim<'r>>>(
+    mut prepared: Vec<Result<S, SimError>>,
     kernel: LaneKernel,
     lanes: impl Fn(&mut Sim<'r>, M::One, State) -> T,
-    alone: impl Fn(Sim<'r>) -> Result<T, SimError>,
+    alone: impl Fn(&mut Sim<'r>) -> Result<T, SimError>,
 ) -> Vec<Result<T, SimError>> {
     let mut out: Vec<Option<Result<T, SimError>>> = (0..prepared.len()).map(|_| None).collect();
     // (transient steps, window start) → (run length, job) of the jobs that share them.
     let mut groups: BTreeMap<(usize, usize), Vec<(usize, usize)>> = BTreeMap::new();
     for (j, prepared) in prepared.iter().enumerate() {
         if let Ok(sim) = prepared
-            && lane_ready(sim)
+            && lane_ready(sim.as_ref())
         {
+            let sim = sim.as_ref();
             groups
                 .entry((sim.n_tr, sim.w0))
                 .or_default()
@@ -161,13 +164,21 @@ fn run_grouped<'r, M: Metering, T>(
     let mut run_group = |group: &[(usize, usize)], width: usize| {
         let mut lanes_of: Vec<&Sim<'r>> = group
             .iter()
-            .map(|&(_, j)| prepared[j].as_ref().expect("a grouped job is prepared"))
+            .map(|&(_, j)| {
+                prepared[j]
+                    .as_ref()
+                    .expect("a grouped job is prepared")
+                    .as_ref()
+            })
             .collect();
         let pad = *lanes_of.last().expect("at least two runs");
         lanes_of.resize(width, pad);
         let ran = kernel.run::<M>(lanes_of);
         for (&(_, j), r) in group.iter().zip(ran) {
-            let sim = prepared[j].as_mut().expect("a grouped job is prepared");
+            let sim = prepared[j]
+                .as_mut()
+                .expect("a grouped job is prepared")
+                .as_mut();
             out[j] = Some(r.map(|(acc, s)| lanes(sim, acc, s)));
         }
     };
@@ -194,10 +205,13 @@ fn run_grouped<'r, M: Metering, T>(
         }
     }
     out.into_iter()
-        .zip(prepared)
+        .zip(&mut prepared)
         .map(|(r, prepared)| match r {
             Some(r) => r,
-            None => prepared.and_then(&alone),
+            None => match prepared {
+                Ok(sim) => alone(sim.as_mut()),
+                Err(e) => Err(e.clone()),
+            },
         })
         .collect()
 }

@@ -155,7 +155,7 @@ impl<'r> Draft<'r> {
         coarse_transient: bool,
         gains: Gains,
         probe: Option<&Probe>,
-    ) -> Result<(Self, Probe), SimError> {
+    ) -> Result<Self, SimError> {
         Self::new_primed(spec, sizing, run, coarse_transient, gains, probe, None)
     }
 
@@ -172,7 +172,7 @@ impl<'r> Draft<'r> {
         gains: Gains,
         probe: Option<&Probe>,
         prime: Option<(f64, f64)>,
-    ) -> Result<(Self, Probe), SimError> {
+    ) -> Result<Self, SimError> {
         let partner = Partner::of(run.mode);
         if run.fault_at_s.is_some() && run.mode != Mode::ActiveActive {
             return Err(SimError::Param(ParamError::Inconsistent {
@@ -407,75 +407,82 @@ impl<'r> Draft<'r> {
         } else {
             (0.0, 0.0)
         };
-        let mut sim = Sim {
-            run,
-            plant,
-            plant_tr,
-            n_tr,
-            rot_tr,
-            first_kick: 0.5,
-            s,
-            reference,
-            fault_k,
-            unit,
-            n_nom,
-            inc,
-            dt,
-            period,
-            n_steps,
-            w0,
-            k: 0,
-            rot_c,
-            rot_s,
-            ec: phi0.cos(),
-            es: phi0.sin(),
-            cursor: 0,
-            a_cmd: 0.0,
-            theta_cmd: 0.0,
-            is_step,
-            step_at,
-            band: SETTLING_BAND * step_target.abs(),
-            sign: if step_target < 0.0 { -1.0 } else { 1.0 },
-            every: 1,
-            acc: Acc::new(0.0),
-            energy: Energy::default(),
-            stored0: plant.stored_energy(&s),
-            st: StepAcc {
-                target: step_target,
-                y_prev: 0.0,
-                t_prev: 0.0,
-                t10: None,
-                t90: None,
-                peak: 0.0,
-                theta_peak: 0.0,
-                last_out: 0.0,
-                ever_in: false,
-            },
-        };
-        sim.a_cmd = sim.command(0, sim.ec, sim.es);
-        sim.theta_cmd = theta_of(&sim.plant, unit, inc, sim.a_cmd);
-        Ok((
-            Self {
-                sim,
-                probe,
-                fault_limit,
+        // Built where it is returned (issue 16, round twelve: the run, ≈ 2.2 kB, and the
+        // probe, 728 bytes, were built here and then copied into an `Ok((draft, probe))`).
+        let mut draft = Self {
+            sim: Sim {
+                run,
+                plant,
+                plant_tr,
+                n_tr,
+                rot_tr,
+                first_kick: 0.5,
+                s,
+                reference,
+                fault_k,
+                unit,
+                n_nom,
+                inc,
+                dt,
+                period,
+                n_steps,
+                w0,
+                k: 0,
+                rot_c,
+                rot_s,
+                ec: phi0.cos(),
+                es: phi0.sin(),
+                cursor: 0,
+                a_cmd: 0.0,
+                theta_cmd: 0.0,
+                is_step,
+                step_at,
+                band: SETTLING_BAND * step_target.abs(),
+                sign: if step_target < 0.0 { -1.0 } else { 1.0 },
+                every: 1,
+                acc: Acc::new(0.0),
+                energy: Energy::default(),
+                stored0: plant.stored_energy(&s),
+                st: StepAcc {
+                    target: step_target,
+                    y_prev: 0.0,
+                    t_prev: 0.0,
+                    t10: None,
+                    t90: None,
+                    peak: 0.0,
+                    theta_peak: 0.0,
+                    last_out: 0.0,
+                    ever_in: false,
+                },
             },
             probe,
-        ))
+            fault_limit,
+        };
+        let sim = &mut draft.sim;
+        sim.a_cmd = sim.command(0, sim.ec, sim.es);
+        sim.theta_cmd = theta_of(&sim.plant, unit, inc, sim.a_cmd);
+        Ok(draft)
     }
 
     /// The run with its plants' electrics at their steps: the window's plant from the
     /// probe's at `plant.dt`, the transient's from it at `plant_tr.dt` (the same plant where
     /// the steps are the same bits) — bitwise what [`Plant::with_step`] at each change gave.
-    pub(super) fn build(self, spec: &Spec) -> Sim<'r> {
-        let mut sim = self.sim;
+    ///
+    /// In place (issue 16, round twelve: a search's run where its batch keeps it, not moved
+    /// in and out), once, after the last change of the steps.
+    pub(super) fn build(&mut self, spec: &Spec) {
+        let sim = &mut self.sim;
         sim.plant = sim.plant.with_step(spec, sim.plant.dt);
         sim.plant_tr = if sim.plant_tr.dt.to_bits() == sim.plant.dt.to_bits() {
             sim.plant
         } else {
             sim.plant.with_step(spec, sim.plant_tr.dt)
         };
-        sim
+    }
+
+    /// The run (its plants' electrics at their steps once [`Draft::build`] has run).
+    pub(super) fn sim(&self) -> &Sim<'r> {
+        &self.sim
     }
 
     /// This crest-started sine with another start (bandwidth searches, docs/MODEL.md
@@ -595,13 +602,26 @@ impl<'r> Draft<'r> {
     }
 
     /// The probe the run used, with its exact limit where one of its steps needed it.
-    pub(super) fn probe(&self) -> Probe {
-        self.probe
+    pub(super) fn probe(&self) -> &Probe {
+        &self.probe
     }
 
     /// [`Sim::transient`].
     pub(super) fn transient(&self) -> (usize, f64) {
         self.sim.transient()
+    }
+}
+
+/// The run a draft holds, where it is (the batches run it in place: `batch::simulate_sims`).
+impl<'r> AsRef<Sim<'r>> for Draft<'r> {
+    fn as_ref(&self) -> &Sim<'r> {
+        &self.sim
+    }
+}
+
+impl<'r> AsMut<Sim<'r>> for Draft<'r> {
+    fn as_mut(&mut self) -> &mut Sim<'r> {
+        &mut self.sim
     }
 }
 
@@ -645,8 +665,10 @@ impl<'r> Sim<'r> {
         gains: Gains,
         probe: Option<&Probe>,
     ) -> Result<(Self, Probe), SimError> {
-        Draft::new(spec, sizing, run, coarse_transient, gains, probe)
-            .map(|(draft, probe)| (draft.build(spec), probe))
+        Draft::new(spec, sizing, run, coarse_transient, gains, probe).map(|mut draft| {
+            draft.build(spec);
+            (draft.sim, draft.probe)
+        })
     }
 }
 
@@ -724,9 +746,10 @@ mod tests {
                     // A ±4° search run at its own steps.
                     let run = sine_run(4.0, 3.0, mode, gains);
                     let (limit, _) = exact(4.0);
-                    let (mut draft, _) = Draft::new(spec, sizing, &run, true, gains, None).unwrap();
+                    let mut draft = Draft::new(spec, sizing, &run, true, gains, None).unwrap();
                     draft.with_steps(spec, 2e-4, 0.1, 3e-4, 0.15);
-                    let sim = draft.build(spec);
+                    draft.build(spec);
+                    let sim = draft.sim();
                     let dt = divide(2e-4_f64.min(0.1 * limit));
                     assert_eq!(sim.dt.to_bits(), dt.to_bits(), "{limit}");
                     // The transient's length: the default run's coarse steps.

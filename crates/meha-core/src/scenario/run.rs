@@ -168,6 +168,19 @@ pub(super) struct Sim<'r> {
     pub(super) st: StepAcc,
 }
 
+/// A run is its own prepared run (`batch::simulate_sims` takes runs or what holds them).
+impl<'r> AsRef<Sim<'r>> for Sim<'r> {
+    fn as_ref(&self) -> &Self {
+        self
+    }
+}
+
+impl<'r> AsMut<Sim<'r>> for Sim<'r> {
+    fn as_mut(&mut self) -> &mut Self {
+        self
+    }
+}
+
 impl Sim<'_> {
     /// The command's phase (rad, the crest 0) at the start of the run.
     pub(super) fn start_phase(&self) -> f64 {
@@ -266,8 +279,9 @@ impl Sim<'_> {
     }
 
     /// [`Sim::run`] without a trace, also returning the state after the last step (where a
-    /// warm-started run of a bandwidth search starts, `prepare::Draft::with_start`).
-    pub(super) fn run_to_end(mut self) -> Result<(Metrics, State), SimError> {
+    /// warm-started run of a bandwidth search starts, `prepare::Draft::with_start`). In place
+    /// (issue 16, round twelve: a batch's runs are not moved out of it to run alone).
+    pub(super) fn run_to_end(&mut self) -> Result<(Metrics, State), SimError> {
         self.advance_to_end(None)?;
         let s = self.s;
         Ok((self.finish(), s))

@@ -485,20 +485,14 @@ fn search_many_traced_probed(
                 }
             })
             .collect();
-        let mut batch_probes: Vec<Option<Probe>> =
-            pending.iter().map(|&(i, _, _)| probes[i]).collect();
         // Of each run only its point (issue 16, round ten: the lanes accumulate the phasors
-        // alone, the point's bits).
-        let (results, counts) = sine_points_probed(&batch, &mut batch_probes);
-        // A search keeps the probe it has (`probes[i].or(p)`), without moving the ≈ 0.7 kB
-        // probes in and out of the option for every run (issue 16, round twelve) — but for
+        // alone, the point's bits). Each run reads its search's probe where it is (round
+        // twelve: not collected by value per run); a search keeps the probe it has, but for
         // the one a run returns with the exact stability limit its steps computed where the
-        // kept one has none (i16-limit, round twelve: once per search), for its next runs.
-        for (&(i, _, _), p) in pending.iter().zip(&batch_probes) {
-            if probes[i].is_none() || p.is_some_and(|p| p.knows_more_than(probes[i].as_ref())) {
-                probes[i] = *p;
-            }
-        }
+        // kept one has none (i16-limit, round twelve: once per search), for its next runs
+        // (`sine::prepare_probed`).
+        let slots: Vec<usize> = pending.iter().map(|&(i, _, _)| i).collect();
+        let (results, counts) = sine_points_probed(&batch, &mut probes, &slots);
         for ((&(i, f, scout), r), n) in pending.iter().zip(results).zip(counts) {
             let e = &mut searches[i];
             if e.def.done.is_some() {

@@ -11,7 +11,7 @@ use crate::plant::{Gains, Partner, Plant};
 use crate::scenario::command::{CommandUnit, Scenario, SineStart};
 use crate::scenario::metrics::Metrics;
 use crate::scenario::prepare::{Draft, Probe};
-use crate::scenario::run::{GainsChoice, Run, Sim, resolve_gains};
+use crate::scenario::run::{GainsChoice, Run, resolve_gains};
 use crate::sizing::Sizing;
 use std::f64::consts::PI;
 
@@ -187,23 +187,20 @@ pub struct SineJob<'a> {
 }
 
 impl SineJob<'_> {
-    fn prepare<'r>(&self, run: &'r Run) -> Result<Sim<'r>, SimError> {
-        self.prepare_with(run, None).map(|(sim, _)| sim)
-    }
-
-    /// [`SineJob::prepare`] reusing `probe` where it matches ([`Sim::with_probe`]); also the
-    /// probe the run used.
-    fn prepare_with<'r>(
-        &self,
-        run: &'r Run,
-        probe: Option<&Probe>,
-    ) -> Result<(Sim<'r>, Probe), SimError> {
+    /// The job's run `run` (= [`SineJob::run`]) in preparation, reusing `probe` where it
+    /// matches (`Sim::with_probe`); [`SineJob::finish`] gives it the job's start and steps.
+    fn draft<'r>(&self, run: &'r Run, probe: Option<&Probe>) -> Result<Draft<'r>, SimError> {
         let gains = resolve_gains(self.spec, self.sizing, run.mode, run.gains.as_ref())?;
         // The window's cap is the tightest the steps ask (2 × safety / cap the smallest): the
         // probe forms its certified bound for it (`Draft::new_primed`).
         let prime = self.steps.map(|st| (st.window_safety, st.window_s));
-        let (mut draft, _) =
-            Draft::new_primed(self.spec, self.sizing, run, true, gains, probe, prime)?;
+        Draft::new_primed(self.spec, self.sizing, run, true, gains, probe, prime)
+    }
+
+    /// The job's start and steps given to its `draft`, which is then built — in place
+    /// (issue 16, round twelve: a search's run where its batch keeps it); its probe keeps the
+    /// exact limit where these steps computed it, for the next runs.
+    fn finish(&self, draft: &mut Draft<'_>) {
         draft.with_start(self.transient_s, self.start.map(|e| (e.state, e.phase)));
         if let Some(st) = self.steps {
             let bound = draft.bounded(st.transient_safety, st.transient_s);
@@ -216,9 +213,7 @@ impl SineJob<'_> {
                 transient_safety,
             );
         }
-        // The probe with its exact limit where these steps computed it, for the next runs.
-        let probe = draft.probe();
-        Ok((draft.build(self.spec), probe))
+        draft.build(self.spec);
     }
 
     fn run(&self) -> Run {
@@ -247,23 +242,25 @@ pub(super) fn sine_jobs_counted(jobs: &[SineJob<'_>]) -> (Vec<SineResult>, Vec<u
     sine_jobs_probed(jobs, &mut vec![None; jobs.len()])
 }
 
-/// [`sine_jobs_counted`] with each job's probe ([`Sim::with_probe`]): `probes[i]`, if any,
-/// is reused where it matches job `i`'s run; on return `probes[i]` holds the probe job `i`
-/// used (unchanged where its run could not be prepared). The same bits as without.
+/// [`sine_jobs_counted`] with each job's probe (`Sim::with_probe`): `probes[i]`, if any, is
+/// reused where it matches job `i`'s run; on return `probes[i]` holds the probe job `i` used
+/// where it had none or that one has the exact limit and it had not (else, and where the run
+/// could not be prepared, it is unchanged: [`prepare_probed`]). The same bits as without.
 pub(super) fn sine_jobs_probed(
     jobs: &[SineJob<'_>],
     probes: &mut [Option<Probe>],
 ) -> (Vec<SineResult>, Vec<usize>) {
     let runs: Vec<Run> = jobs.iter().map(SineJob::run).collect();
-    let (sims, steps) = prepare_probed(jobs, &runs, probes);
-    let phases: Vec<(f64, f64)> = sims
+    let slots: Vec<usize> = (0..jobs.len()).collect();
+    let (drafts, steps) = prepare_probed(jobs, &runs, probes, &slots);
+    let phases: Vec<(f64, f64)> = drafts
         .iter()
-        .map(|s| {
-            s.as_ref()
-                .map_or((0.0, 0.0), |s| (s.start_phase(), s.transient().1))
+        .map(|d| {
+            d.as_ref()
+                .map_or((0.0, 0.0), |d| (d.sim().start_phase(), d.transient().1))
         })
         .collect();
-    let out = crate::scenario::batch::simulate_sims(sims, crate::scenario::LaneKernel::Auto)
+    let out = crate::scenario::batch::simulate_sims(drafts, crate::scenario::LaneKernel::Auto)
         .into_iter()
         .zip(jobs.iter().zip(phases))
         .map(|(r, (j, (p0, tr)))| {
@@ -279,15 +276,17 @@ pub(super) fn sine_jobs_probed(
 /// [`sine_jobs_probed`] reporting of each run only its response point (what a bandwidth
 /// search reads, [`point_of`] of its metrics; issue 16, round ten): bitwise that point, and
 /// for a run that fails the same error. Its lanes accumulate the phasors alone
-/// (`scenario::batch::simulate_sims_gain_lag`).
+/// (`scenario::batch::simulate_sims_gain_lag`). Job `i`'s probe is `probes[slots[i]]` (a
+/// search's: the batch's runs of one search share it, [`prepare_probed`]).
 pub(super) fn sine_points_probed(
     jobs: &[SineJob<'_>],
     probes: &mut [Option<Probe>],
+    slots: &[usize],
 ) -> (Vec<Result<ResponsePoint, SimError>>, Vec<usize>) {
     let runs: Vec<Run> = jobs.iter().map(SineJob::run).collect();
-    let (sims, steps) = prepare_probed(jobs, &runs, probes);
+    let (drafts, steps) = prepare_probed(jobs, &runs, probes, slots);
     let out =
-        crate::scenario::batch::simulate_sims_gain_lag(sims, crate::scenario::LaneKernel::Auto)
+        crate::scenario::batch::simulate_sims_gain_lag(drafts, crate::scenario::LaneKernel::Auto)
             .into_iter()
             .zip(jobs)
             .map(|(r, j)| {
@@ -301,46 +300,65 @@ pub(super) fn sine_points_probed(
     (out, steps)
 }
 
-/// The runs of `jobs` (`runs[i]` = `jobs[i].run()`) prepared with their probes as
-/// [`sine_jobs_probed`] documents, and each one's plant steps (0 where it could not be
-/// prepared).
+/// The runs of `jobs` (`runs[i]` = `jobs[i].run()`) prepared, each with the probe of its
+/// slot `probes[slots[i]]` where it has one, and each one's plant steps (0 where it could not
+/// be prepared). Each run is built where the batch keeps it (issue 16, round twelve: a run
+/// is ≈ 2.2 kB and a probe 728 bytes, and both were moved by value through each layer here,
+/// ≈ 5 M of `memcpy` instructions on `examples/quick.toml --shard 7/200`, docs/MODEL.md
+/// "Performance"); the probes are read where they are. After the batch is prepared, a slot
+/// without a probe takes that of its first run that was prepared, and a slot whose probe
+/// lacks the exact stability limit takes that of its first run that computed it
+/// ([`Probe::knows_more_than`]; for its next runs) — what a search's slot kept when each run
+/// wrote its probe to a copy of the slot (round twelve, i16-limit). The same bits as without
+/// probes: a probe is a pure function of what `Draft::new` compares.
 fn prepare_probed<'r>(
     jobs: &[SineJob<'_>],
     runs: &'r [Run],
     probes: &mut [Option<Probe>],
-) -> (Vec<Result<Sim<'r>, SimError>>, Vec<usize>) {
-    assert_eq!(jobs.len(), probes.len(), "one probe slot per job");
-    // A job without a probe takes the previous job's when it is the same design (its other
-    // mode, next in the batch): `Draft::new` reuses of it only what matches — the plant at
-    // the same range — bitwise the runs without (issue 16, round eleven).
-    let mut last: Option<(&Spec, &Sizing, Probe)> = None;
-    let sims: Vec<_> = jobs
-        .iter()
-        .zip(runs)
-        .zip(probes.iter_mut())
-        .map(|((j, r), p)| {
-            let given = (*p).or_else(|| {
-                last.filter(|(s, z, _)| std::ptr::eq(*s, j.spec) && std::ptr::eq(*z, j.sizing))
-                    .map(|(_, _, q)| q)
-            });
-            j.prepare_with(r, given.as_ref()).map(|(sim, probe)| {
-                *p = Some(probe);
-                last = Some((j.spec, j.sizing, probe));
-                sim
+    slots: &[usize],
+) -> (Vec<Result<Draft<'r>, SimError>>, Vec<usize>) {
+    assert_eq!(jobs.len(), slots.len(), "one probe slot per job");
+    let mut drafts: Vec<Result<Draft<'r>, SimError>> = Vec::with_capacity(jobs.len());
+    // A job without a probe takes that of the previous job prepared when it is the same
+    // design (its other mode, next in the batch): `Draft::new` reuses of it only what
+    // matches — the plant at the same range — bitwise the runs without (issue 16, round
+    // eleven). Its index in `drafts`.
+    let mut last: Option<usize> = None;
+    for (i, (j, r)) in jobs.iter().zip(runs).enumerate() {
+        let given = probes[slots[i]].as_ref().or_else(|| {
+            last.filter(|&k| {
+                std::ptr::eq(jobs[k].spec, j.spec) && std::ptr::eq(jobs[k].sizing, j.sizing)
             })
-        })
-        .collect();
-    let steps: Vec<usize> = sims
+            .and_then(|k| drafts[k].as_ref().ok())
+            .map(Draft::probe)
+        });
+        drafts.push(j.draft(r, given));
+        if let Some(Ok(draft)) = drafts.last_mut() {
+            j.finish(draft);
+            last = Some(i);
+        }
+    }
+    for (draft, &slot) in drafts.iter().zip(slots) {
+        if let Ok(draft) = draft {
+            let p = draft.probe();
+            if probes[slot].is_none() || p.knows_more_than(probes[slot].as_ref()) {
+                probes[slot] = Some(*p);
+            }
+        }
+    }
+    let steps: Vec<usize> = drafts
         .iter()
-        .map(|s| s.as_ref().map_or(0, |s| s.n_steps))
+        .map(|d| d.as_ref().map_or(0, |d| d.sim().n_steps))
         .collect();
-    (sims, steps)
+    (drafts, steps)
 }
 
 /// One [`SineJob`] on the scalar path (the reference the lanes of [`sine_jobs`] equal).
 pub fn sine_job_scalar(job: &SineJob<'_>) -> Result<(Metrics, EndState), SimError> {
     let run = job.run();
-    let sim = job.prepare(&run)?;
+    let mut draft = job.draft(&run, None)?;
+    job.finish(&mut draft);
+    let sim = draft.as_mut();
     let (p0, tr) = (sim.start_phase(), sim.transient().1);
     let (m, state) = sim.run_to_end()?;
     Ok((
