@@ -469,14 +469,21 @@ impl<'r> Draft<'r> {
     /// the steps are the same bits) — bitwise what [`Plant::with_step`] at each change gave.
     ///
     /// In place (issue 16, round twelve: a search's run where its batch keeps it, not moved
-    /// in and out), once, after the last change of the steps.
+    /// in and out), once, after the last change of the steps. Only the electrics are set:
+    /// `with_step` changes the step (each plant holds its own already) and the electrics'
+    /// factors, which depend on the spec's motor and the step alone, and the two plants
+    /// differ in nothing else (`plant_tr` is `plant` at another `dt` from `Draft::new` on) —
+    /// so the plants are those of `plant = plant.with_step(dt)`, `plant_tr =
+    /// plant.with_step(dt_tr)` (or `plant` at the same bits), without two ≈ 0.7 kB plants
+    /// rebuilt and copied per run.
     pub(super) fn build(&mut self, spec: &Spec) {
         let sim = &mut self.sim;
-        sim.plant = sim.plant.with_step(spec, sim.plant.dt);
-        sim.plant_tr = if sim.plant_tr.dt.to_bits() == sim.plant.dt.to_bits() {
-            sim.plant
+        let dt = sim.plant.dt;
+        sim.plant.electrics = sim.plant.with_step(spec, dt).electrics;
+        sim.plant_tr.electrics = if sim.plant_tr.dt.to_bits() == dt.to_bits() {
+            sim.plant.electrics
         } else {
-            sim.plant.with_step(spec, sim.plant_tr.dt)
+            sim.plant.with_step(spec, sim.plant_tr.dt).electrics
         };
     }
 
