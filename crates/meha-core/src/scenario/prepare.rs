@@ -407,8 +407,8 @@ impl<'r> Draft<'r> {
         } else {
             (0.0, 0.0)
         };
-        // Built where it is returned (issue 16, round twelve: the run, ≈ 2.2 kB, and the
-        // probe, 728 bytes, were built here and then copied into an `Ok((draft, probe))`).
+        // Built as the draft returned (issue 16, round twelve: the run, ≈ 2.2 kB, was built
+        // alone and then copied into an `Ok((draft, probe))` with a second 728-byte probe).
         let mut draft = Self {
             sim: Sim {
                 run,
