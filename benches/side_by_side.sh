@@ -9,10 +9,11 @@
 #   benches/side_by_side.sh /tmp/meha-before /tmp/meha-after 2 examples/quick.toml examples/grid.toml
 #
 # For each file and round it runs before, then after (`--out DIR --quiet --force`), times each
-# with /usr/bin/time (wall, user + system CPU) and reads summary.json's run.wall_time_s (which
-# stops before report.html) and run.simulations_per_s. It prints one line per run and, per
-# file, a markdown row of the medians and whether the last pair's designs.csv and pareto.csv
-# are byte-equal. Each run's output is deleted after it is read (grid.toml writes ~1.3 GB; a
+# with /usr/bin/time (wall, user + system CPU, peak RSS) and reads summary.json's
+# run.wall_time_s (which stops before report.html) and run.simulations_per_s. It prints one
+# line per run and, per file, a markdown row of the medians (wall (summary) / CPU /
+# simulations/s / peak RSS) and whether the last pair's designs.csv and pareto.csv are
+# byte-equal. Each run's output is deleted after it is read (grid.toml writes ~1.3 GB; a
 # pile of dirty pages from earlier runs slows the next run's writes).
 set -euo pipefail
 if [ $# -lt 4 ]; then
@@ -31,18 +32,19 @@ trap 'rm -rf "$work"' EXIT
 
 median() { sort -g | awk '{a[NR] = $1} END {if (NR % 2) print a[(NR + 1) / 2]; else printf "%.2f\n", (a[NR / 2] + a[NR / 2 + 1]) / 2}'; }
 
-one() { # one TAG BIN FILE -> appends "wall cpu summary_wall sims_per_s" to $work/TAG
+one() { # one TAG BIN FILE -> appends "wall cpu summary_wall sims_per_s rss_mb" to $work/TAG
   local tag=$1 bin=$2 file=$3 out=$work/out_$1
   rm -rf "$out"
-  /usr/bin/time -f "%e %U %S" -o "$work/time" "$bin" "$file" --out "$out" --quiet --force >/dev/null
-  read -r wall user sys <"$work/time"
+  /usr/bin/time -f "%e %U %S %M" -o "$work/time" "$bin" "$file" --out "$out" --quiet --force >/dev/null
+  read -r wall user sys rss_kb <"$work/time"
+  local rss_mb=$((rss_kb / 1024))
   local summary
   summary=$(python3 -c 'import json, sys; r = json.load(open(sys.argv[1]))["run"]; print("%.2f %.0f" % (r["wall_time_s"], r["simulations_per_s"]))' "$out/summary.json")
   local cpu
   cpu=$(awk -v u="$user" -v s="$sys" 'BEGIN {printf "%.2f", u + s}')
-  echo "$wall $cpu $summary" >>"$work/$tag"
-  printf '%-6s %-28s wall %7.2f s  cpu %7.2f s  summary %s s, %s simulations/s  (load %s)\n' \
-    "$tag" "$(basename "$file")" "$wall" "$cpu" ${summary} "$(cut -d' ' -f1 /proc/loadavg)"
+  echo "$wall $cpu $summary $rss_mb" >>"$work/$tag"
+  printf '%-6s %-28s wall %7.2f s  cpu %7.2f s  summary %s s, %s simulations/s  peak RSS %s MB  (load %s)\n' \
+    "$tag" "$(basename "$file")" "$wall" "$cpu" ${summary} "$rss_mb" "$(cut -d' ' -f1 /proc/loadavg)"
 }
 
 for file in "$@"; do
@@ -65,7 +67,8 @@ for file in "$@"; do
     c=$(cut -d' ' -f2 "$work/$side" | median)
     s=$(cut -d' ' -f3 "$work/$side" | median)
     r=$(cut -d' ' -f4 "$work/$side" | median)
-    row="$row | $w ($s) / $c / $r"
+    m=$(cut -d' ' -f5 "$work/$side" | median)
+    row="$row | $w ($s) / $c / $r / $m MB"
     eval "wall_$side=$w"
   done
   change=$(awk -v b="$wall_before" -v a="$wall_after" 'BEGIN {printf "%+.1f %%", 100 * (a / b - 1)}')
