@@ -45,12 +45,7 @@ pub(crate) fn specs(
                 && named.condition.settings.iter().all(|x| {
                     x.field.allows(x.value) && (x.section != "aero" || spec.aero.is_some())
                 });
-        let valid = if ranges_hold {
-            s.validate_relations()
-        } else {
-            s.validate()
-        };
-        if let Err(source) = valid {
+        if let Err(source) = s.validate_knowing_ranges(ranges_hold) {
             reasons.push(format!("{}invalid design: {source}", layout.run_prefix(c)));
         }
         specs.push(s);

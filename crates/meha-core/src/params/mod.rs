@@ -109,6 +109,19 @@ impl Spec {
         self.validate_relations()
     }
 
+    /// [`Spec::validate`] for a caller that may already know every range holds: with
+    /// `ranges_hold` only [`Spec::validate_relations`] runs, else the whole check. The
+    /// caller's knowledge must be exact (e.g. a grid whose fixed keys were checked once and
+    /// whose axis values were checked against their fields' ranges; issue 16, round twelve):
+    /// then the result is `validate`'s, its first error included.
+    pub fn validate_knowing_ranges(&self, ranges_hold: bool) -> Result<(), ParamError> {
+        if ranges_hold {
+            self.validate_relations()
+        } else {
+            self.validate()
+        }
+    }
+
     /// Check every numeric field of the sections `[design]` … `[limits]` against its
     /// allowed range ([`FieldSpec::check`]), section by section in the order of
     /// [`Spec::numeric_sections`] (`[aero]` only when present), in each the fields in the
@@ -250,6 +263,23 @@ mod tests {
                 .to_string()
                 .contains("whole number")
         );
+    }
+
+    /// Knowing the ranges hold skips exactly the range checks: an out-of-range value is
+    /// `validate`'s error when the caller does not claim the ranges, and passes unseen when it
+    /// (wrongly) does; a cross-field violation is `validate`'s error either way.
+    #[test]
+    fn knowing_the_ranges_skips_only_the_range_checks() {
+        let mut s = Spec::prototype();
+        assert!(s.set("design", "lead_mm", -1.0));
+        assert_eq!(s.validate_knowing_ranges(false), s.validate());
+        assert!(s.validate().is_err());
+        assert_eq!(s.validate_knowing_ranges(true), Ok(()));
+        let mut s = Spec::prototype();
+        s.limits.temperature_nominal_c = s.limits.temperature_max_c + 1.0;
+        assert!(s.validate().is_err());
+        assert_eq!(s.validate_knowing_ranges(true), s.validate());
+        assert_eq!(s.validate_knowing_ranges(false), s.validate());
     }
 
     #[test]

@@ -70,11 +70,7 @@ impl Ranges {
                 .iter()
                 .zip(values)
                 .all(|(f, &v)| f.is_some_and(|f| f.allows(v)));
-        if hold {
-            spec.validate_relations()
-        } else {
-            spec.validate()
-        }
+        spec.validate_knowing_ranges(hold)
     }
 }
 
