@@ -3,6 +3,7 @@
 //! with the back-substitution through the Schur form as its fallback.
 
 use super::{STATES, SchurTransfer, block_poles};
+use crate::lanes::{F64x4, Real};
 use nalgebra::Complex;
 
 /// Largest entry of a coupling X between two diagonal blocks of the Schur form that the
@@ -187,88 +188,76 @@ impl<const K: usize> Sections<K> {
     /// these are the bits of the full evaluation's first `N`.
     #[inline]
     pub(super) fn eval_leading<const N: usize>(&self, w: f64) -> [Complex<f64>; N] {
-        const { assert!(N <= K) };
-        let w2 = w * w;
-        let (mut re, mut im) = ([0.0; N], [0.0; N]);
-        for sec in &self.secs[..self.n_secs] {
-            if sec.rows == 1 {
-                let p = sec.tr;
-                let den = p * p + w2;
-                if den == 0.0 {
-                    return [Complex::new(f64::INFINITY, 0.0); N];
-                }
-                let inv = 1.0 / den;
-                let (fr, fi) = (-p * inv, -w * inv);
-                for k in 0..N {
-                    re[k] += sec.alpha[k] * fr;
-                    im[k] += sec.alpha[k] * fi;
-                }
-            } else {
-                let dr = sec.det - w2;
-                let wt = w * sec.tr;
-                let den = dr * dr + wt * wt;
-                if den == 0.0 {
-                    return [Complex::new(f64::INFINITY, 0.0); N];
-                }
-                let inv = 1.0 / den;
-                let (dr, wt) = (dr * inv, wt * inv);
-                for k in 0..N {
-                    let (a, b) = (w * sec.alpha[k], sec.beta[k]);
-                    re[k] += b * dr - a * wt;
-                    im[k] += a * dr + b * wt;
-                }
-            }
+        match self.sums::<f64, N>(w) {
+            Some((re, im)) => std::array::from_fn(|k| Complex::new(re[k], im[k])),
+            None => [Complex::new(f64::INFINITY, 0.0); N],
         }
-        std::array::from_fn(|k| Complex::new(re[k], im[k]))
     }
 
-    /// [`Sections::eval`] at four frequencies at once, one per lane of `f64x4` (issue 16, round
-    /// eleven: the `auto` rule's grid). Each lane takes the scalar evaluation's operations in
-    /// its order — IEEE additions, multiplications and divisions, no fused or reordered step
-    /// — so each result is bitwise [`Sections::eval`] at its frequency. `None` when a lane
-    /// meets a pole (a zero denominator: the scalar evaluation's infinite value).
+    /// [`Sections::eval`] at four frequencies at once, one per lane of [`F64x4`] (issue 16,
+    /// round eleven: the `auto` rule's grid): [`Sections::sums`] in lanes, so each lane takes
+    /// the scalar evaluation's operations in its order and each result is bitwise
+    /// [`Sections::eval`] at its frequency. `None` when a lane meets a pole (a zero
+    /// denominator: the scalar evaluation's infinite value).
     #[inline]
     pub(super) fn eval4(&self, w: [f64; 4]) -> Option<[[Complex<f64>; K]; 4]> {
-        use wide::f64x4;
-        let zero = f64x4::splat(0.0);
-        let wv = f64x4::from(w);
-        let neg_w = f64x4::from(w.map(|x| -x));
-        let w2 = wv * wv;
-        let (mut re, mut im) = ([zero; K], [zero; K]);
-        for sec in &self.secs[..self.n_secs] {
-            if sec.rows == 1 {
-                let p = f64x4::splat(sec.tr);
-                let den = p * p + w2;
-                if den.simd_eq(zero).any() {
-                    return None;
-                }
-                let inv = f64x4::splat(1.0) / den;
-                let (fr, fi) = (f64x4::splat(-sec.tr) * inv, neg_w * inv);
-                for k in 0..K {
-                    let a = f64x4::splat(sec.alpha[k]);
-                    re[k] += a * fr;
-                    im[k] += a * fi;
-                }
-            } else {
-                let dr = f64x4::splat(sec.det) - w2;
-                let wt = wv * f64x4::splat(sec.tr);
-                let den = dr * dr + wt * wt;
-                if den.simd_eq(zero).any() {
-                    return None;
-                }
-                let inv = f64x4::splat(1.0) / den;
-                let (dr, wt) = (dr * inv, wt * inv);
-                for k in 0..K {
-                    let (a, b) = (wv * f64x4::splat(sec.alpha[k]), f64x4::splat(sec.beta[k]));
-                    re[k] += b * dr - a * wt;
-                    im[k] += a * dr + b * wt;
-                }
-            }
-        }
-        let (re, im) = (re.map(f64x4::to_array), im.map(f64x4::to_array));
+        let (re, im) = self.sums::<F64x4, K>(F64x4::from(w))?;
+        let (re, im) = (re.map(F64x4::to_array), im.map(F64x4::to_array));
         Some(std::array::from_fn(|l| {
             std::array::from_fn(|k| Complex::new(re[k][l], im[k][l]))
         }))
+    }
+
+    /// The real and imaginary parts of the leading `N` ≤ `K` outputs' sums over the sections
+    /// at ω, one frequency per lane of `R` (`f64`: one; [`F64x4`]: four), written once for
+    /// [`Sections::eval_leading`] and [`Sections::eval4`] (issue 16, round thirteen; until then
+    /// `eval4` was a copy in `wide::f64x4`). IEEE additions, multiplications and divisions
+    /// only, no fused or reordered step, so a lane gives the scalar bits. `None` when jω is a
+    /// pole in some lane (a zero denominator). Inlined into both callers (their code before
+    /// the merge was this body).
+    #[allow(clippy::inline_always)]
+    #[inline(always)]
+    fn sums<R: Real, const N: usize>(&self, w: R) -> Option<([R; N], [R; N])> {
+        const { assert!(N <= K) };
+        let zero = w.lit(0.0);
+        let one = w.lit(1.0);
+        let w2 = w * w;
+        let neg_w = -w;
+        // A denominator is a sum of two squares: +0, positive, +∞ or NaN, never −0 or
+        // negative, so `≤ 0` is `= 0` (one compare, as `== 0.0`).
+        let at_pole = |den: R| R::any(den.le(zero));
+        let (mut re, mut im) = ([zero; N], [zero; N]);
+        for sec in &self.secs[..self.n_secs] {
+            if sec.rows == 1 {
+                let p = w.lit(sec.tr);
+                let den = p * p + w2;
+                if at_pole(den) {
+                    return None;
+                }
+                let inv = one / den;
+                let (fr, fi) = (-p * inv, neg_w * inv);
+                for k in 0..N {
+                    let a = w.lit(sec.alpha[k]);
+                    re[k] = re[k] + a * fr;
+                    im[k] = im[k] + a * fi;
+                }
+            } else {
+                let dr = w.lit(sec.det) - w2;
+                let wt = w * w.lit(sec.tr);
+                let den = dr * dr + wt * wt;
+                if at_pole(den) {
+                    return None;
+                }
+                let inv = one / den;
+                let (dr, wt) = (dr * inv, wt * inv);
+                for k in 0..N {
+                    let (a, b) = (w * w.lit(sec.alpha[k]), w.lit(sec.beta[k]));
+                    re[k] = re[k] + (b * dr - a * wt);
+                    im[k] = im[k] + (a * dr + b * wt);
+                }
+            }
+        }
+        Some((re, im))
     }
 }
 
