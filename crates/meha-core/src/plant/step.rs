@@ -21,20 +21,6 @@ use super::state::{Power, State, StepOut};
 use crate::error::SimError;
 use crate::lanes::Real;
 
-/// STUDY (i16-spring, throwaway): the prediction's variant from `MEHA_SPRING`.
-fn spring() -> (u32, f64, f64) {
-    static S: std::sync::OnceLock<(u32, f64, f64)> = std::sync::OnceLock::new();
-    *S.get_or_init(|| {
-        let v = std::env::var("MEHA_SPRING").unwrap_or_default();
-        let f: Vec<f64> = v.split(',').filter_map(|x| x.parse().ok()).collect();
-        (
-            f.first().copied().unwrap_or(0.0) as u32,
-            f.get(1).copied().unwrap_or(-1.0),
-            f.get(2).copied().unwrap_or(0.25),
-        )
-    })
-}
-
 /// Pressure above which the state is declared diverged (Pa): far above any seal rating.
 pub const PRESSURE_BOUND: f64 = 1e9;
 
@@ -219,91 +205,6 @@ pub fn advance_kicked<R: Real>(
         zero,
         predicted,
     );
-    // STUDY (i16-spring, throwaway): a second prediction with the current and the pressures
-    // at t_n - dt/4 (the middle of the half kick the prediction spans) instead of the last
-    // step's end current and the pressures at t_n. MEHA_SPRING="mode,w_current,w_pressure".
-    let (sp_mode, sp_wi, sp_wp) = spring();
-    let omega_mid = if sp_mode >= 4 {
-        // Mode 4/5: the current at t_n - dt/4 in the kick's frame, 1/4 of the last step's
-        // end current + 3/4 of this step's mean current at the first prediction; the
-        // pressure difference at t_n - dt/4 by its rate at the neutral volumes (2B/V_o of
-        // the stored velocities' flow; mode 4: a side at P_ac and falling held).
-        let (_, v0, _) = s.ctrl.output(
-            &p.gains.sampled(half * dt),
-            &p.limits,
-            theta_cmd,
-            s.theta,
-            omega_mid,
-        );
-        let el0 = p.electrics.step(s.current, v0, omega_mid, p.current_limit);
-        let wi = dt.lit(if sp_wi < 0.0 { 0.75 } else { sp_wi });
-        let i_p = wi.mul_add(el0.mean_current - s.current, s.current);
-        let q = c.area_input.mul_add(v_nut, -(c.area_output * s.arm * s.delta_rate));
-        let kq = c.bulk_modulus / c.side_volume * q;
-        let ddp = if sp_mode == 4 {
-            let p_acc0 = p.accumulator.pressure(s.acc_compression);
-            let ka = R::select(s.p_a.le(p_acc0) & q.lt(zero), zero, kq);
-            let kb = R::select(s.p_b.le(p_acc0) & q.gt(zero), zero, kq);
-            ka + kb
-        } else {
-            two * kq
-        };
-        let nut_p = p.screw
-            * c.area_input
-            * (dt.lit(-sp_wp) * dt).mul_add(ddp, two.mul_add(drop_c, s.p_a - s.p_b));
-        let accel1 = (p.electrics.torque_constant.mul_add(i_p, -nut_p)
-            - fr_sliding.copysign(s.omega))
-            * p.inv_inertia_motor;
-        let predicted1 = (half * dt).mul_add(accel1, s.omega);
-        R::select(
-            s.motor_stuck | (predicted1 * s.omega).lt(zero),
-            zero,
-            predicted1,
-        )
-    } else if sp_mode >= 2 {
-        let (_, v0, _) = s.ctrl.output(
-            &p.gains.sampled(half * dt),
-            &p.limits,
-            theta_cmd,
-            s.theta,
-            omega_mid,
-        );
-        let el0 = p.electrics.step(s.current, v0, omega_mid, p.current_limit);
-        let tau_e = p.electrics.inductance * p.electrics.conductance;
-        let wi = if sp_wi < 0.0 {
-            dt.lit(0.75) - tau_e / dt
-        } else {
-            dt.lit(sp_wi)
-        };
-        let i_p = wi.mul_add(el0.steady - s.current, s.current);
-        let mut nut_p = nut_torque;
-        if sp_mode >= 3 {
-            // dP/dt of each side from the stored velocities (no leakage), a side on its
-            // check valve (at P_ac and falling) held.
-            let (x0, _, _) = p.lever.eval(s.delta);
-            let (va0, vb0) = c.volumes(x0, p.screw * s.theta);
-            let q = c.area_input * v_nut - c.area_output * s.arm * s.delta_rate;
-            let p_acc0 = p.accumulator.pressure(s.acc_compression);
-            let dpa = c.bulk_modulus * q / va0;
-            let dpb = -(c.bulk_modulus * q / vb0);
-            let dpa = R::select(s.p_a.le(p_acc0) & dpa.lt(zero), zero, dpa);
-            let dpb = R::select(s.p_b.le(p_acc0) & dpb.lt(zero), zero, dpb);
-            nut_p = p.screw
-                * c.area_input
-                * (dt.lit(-sp_wp) * dt).mul_add(dpa - dpb, two.mul_add(drop_c, s.p_a - s.p_b));
-        }
-        let accel1 = (p.electrics.torque_constant.mul_add(i_p, -nut_p)
-            - fr_sliding.copysign(s.omega))
-            * p.inv_inertia_motor;
-        let predicted1 = (half * dt).mul_add(accel1, s.omega);
-        R::select(
-            s.motor_stuck | (predicted1 * s.omega).lt(zero),
-            zero,
-            predicted1,
-        )
-    } else {
-        omega_mid
-    };
     // The kinetic friction the kick applies (eq. 3-51) at that predicted speed, not at the
     // stored one (issue 16, round eight, docs/MODEL.md "Integrator and step size"): the
     // leapfrog's stored velocity is the last step's mid-step value, half a step before the

@@ -121,17 +121,6 @@ impl Probe {
 
 /// `cap.min(safety × limit)` of the run's exact stability limit — computed only where the
 /// limit is not proven not to bind (the same bits either way: [`Probe::at_least`]).
-/// STUDY (i16-spring, throwaway): the window's cap from `MEHA_DT_MAX` (s), else `DT_MAX`.
-fn study_dt_max() -> f64 {
-    static S: std::sync::OnceLock<f64> = std::sync::OnceLock::new();
-    *S.get_or_init(|| {
-        std::env::var("MEHA_DT_MAX")
-            .ok()
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(DT_MAX)
-    })
-}
-
 fn bounded(probe: &mut Probe, fault_limit: Option<f64>, safety: f64, cap: f64) -> f64 {
     match fault_limit {
         Some(limit) => cap.min(safety * limit),
@@ -320,7 +309,7 @@ impl<'r> Draft<'r> {
                 }
                 dt
             }
-            None => bounded(&mut probe, fault_limit, DT_SAFETY, study_dt_max()),
+            None => bounded(&mut probe, fault_limit, DT_SAFETY, DT_MAX),
         };
         if period > 0.0 {
             dt = period / (period / dt).ceil();
