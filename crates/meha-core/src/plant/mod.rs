@@ -99,10 +99,6 @@ pub struct Plant<R: Real = f64> {
     pub reduction_ratio: R,
     /// Motor speed beyond which the run is declared diverged (rad/s).
     pub omega_bound: R,
-    /// STUDY (i16-spring, throwaway): L/(2π G) · 2A_ip · B / (2 V_o) (N·m·s/m³ per s): the
-    /// nut torque's rate per unit net flow at the neutral volumes, for the prediction's
-    /// pressures at t_n − dt/4.
-    pub prediction_rate: R,
 }
 
 impl Plant {
@@ -185,8 +181,6 @@ impl Plant {
                 * sizing
                     .motor_no_load_speed_rad_per_s
                     .max(sizing.motor_speed_limit_rad_per_s),
-            prediction_rate: screw * sizing.area_input_side_m2 * sizing.bulk_modulus_pa
-                / (2.0 * sizing.side_volume_m3),
         })
     }
 
@@ -381,7 +375,6 @@ impl<L: Real> Plant<L> {
             motor_per_piston: k.gather(p, |p| p.motor_per_piston),
             reduction_ratio: k.gather(p, |p| p.reduction_ratio),
             omega_bound: k.gather(p, |p| p.omega_bound),
-            prediction_rate: k.gather(p, |p| p.prediction_rate),
         }
     }
 }

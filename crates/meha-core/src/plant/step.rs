@@ -205,37 +205,6 @@ pub fn advance_kicked<R: Real>(
         zero,
         predicted,
     );
-    // STUDY (i16-spring, throwaway, the cheap form of round thirteen's mode 5): predicted
-    // again with the current and the pressures at t_n − dt/4, the middle of the half kick the
-    // prediction stands for: 1/4 of the last step's end current + 3/4 of this step's mean
-    // current at the first prediction (its quasi-static current clamped at the current
-    // limit), the pressure difference by its rate at the neutral volumes.
-    let omega_mid = {
-        let (_, v0, _) = s.ctrl.output(
-            &p.gains.sampled(half * dt),
-            &p.limits,
-            theta_cmd,
-            s.theta,
-            omega_mid,
-        );
-        let e = &p.electrics;
-        let i_ss0 = (e.back_emf.neg_mul_add(omega_mid, v0) * e.conductance)
-            .clamp(-p.current_limit, p.current_limit);
-        let mean0 = (s.current - i_ss0).mul_add(e.mean_weight, i_ss0);
-        let i_p = dt.lit(0.75).mul_add(mean0 - s.current, s.current);
-        let q = c
-            .area_input
-            .mul_add(v_nut, -(c.area_output * s.arm * s.delta_rate));
-        let nut_p = (dt * p.prediction_rate).neg_mul_add(q, nut_torque);
-        let accel1 = (e.torque_constant.mul_add(i_p, -nut_p) - fr_sliding.copysign(s.omega))
-            * p.inv_inertia_motor;
-        let predicted1 = (half * dt).mul_add(accel1, s.omega);
-        R::select(
-            s.motor_stuck | (predicted1 * s.omega).lt(zero),
-            zero,
-            predicted1,
-        )
-    };
     // The kinetic friction the kick applies (eq. 3-51) at that predicted speed, not at the
     // stored one (issue 16, round eight, docs/MODEL.md "Integrator and step size"): the
     // leapfrog's stored velocity is the last step's mid-step value, half a step before the
