@@ -492,7 +492,16 @@ fn lockstep<K: Pack, M: Metering>(k: K, sims: Vec<&Sim<'_>>) -> Vec<Ran<M::One>>
         (0..split, &plant_tr, tr_c, tr_s),
         (split..n_steps, &plant, rot_c, rot_s),
     ];
+    // The command's plant (the window's, in both segments) as a local copy, and below each
+    // segment's plant as one (issue 16, round thirteen): a plant whose address is stored
+    // (`segments`) may be written, as far as the optimiser knows, by any call in the loop
+    // (the cold failure and read-out paths), so its fields were loaded anew each step and,
+    // to be used twice, spilled to the stack; a copy whose address never escapes is read
+    // once before the loop, its fields invariant. The same values, so the same bits.
+    let cmd = plant;
     'run: for (steps, p, rc, rs) in segments {
+        let local = *p;
+        let p = &local;
         for k_step in steps {
             let kick = if k_step == 0 {
                 first_kick * p.dt
@@ -517,7 +526,7 @@ fn lockstep<K: Pack, M: Metering>(k: K, sims: Vec<&Sim<'_>>) -> Vec<Ran<M::One>>
             ec = c1;
             es = s1;
             let a_cmd = amplitude * c1;
-            theta_cmd = plant.motor_angle(a_cmd * rad);
+            theta_cmd = cmd.motor_angle(a_cmd * rad);
             acc.add(k_step + 1 > w0, s.delta * deg, a_cmd, c1, s1, &s, &out, dt);
             if k_step + 1 == next_end {
                 alive = read_out::<K, M>(k_step + 1, &ends, &acc, &s, alive, &mut finished, k);
