@@ -8,8 +8,9 @@
 //! allocation, no `dyn`.
 //!
 //! Written once for `f64` and for lanes ([`crate::lanes`]): [`advance`] is branch-free and
-//! reports the divergence checks as masks; [`step`] is the scalar step that turns the first
-//! failed check into a [`SimError::Diverged`].
+//! reports where a divergence check failed as a mask ([`Checks::after`] gives the checks
+//! themselves); [`step`] is the scalar step that turns the first failed check into a
+//! [`SimError::Diverged`].
 #![allow(clippy::inline_always)] // the lane kernels get AVX only where they are inlined
 
 use super::Plant;
@@ -25,7 +26,8 @@ use crate::lanes::Real;
 pub const PRESSURE_BOUND: f64 = 1e9;
 
 /// The divergence checks of one step, in the order the scalar step reports them: each mask
-/// is set where the check failed (NaN fails every check).
+/// is set where the check failed (NaN fails every check). [`advance`] reports only their
+/// union; [`Checks::after`] forms them from the state after the step, where one failed.
 #[derive(Debug, Clone, Copy)]
 pub struct Checks<R: Real> {
     /// |δ| left the lever's fitted range (value: `State::delta`, at the step's start time).
@@ -58,6 +60,67 @@ impl<R: Real> Checks<R> {
     pub fn failed(&self) -> R::Mask {
         self.deflection | self.stroke | self.volume | self.pressure | self.speed
     }
+
+    /// The checks of the state `s` after a step of `p`: the step's own operations on the
+    /// same values (the nut and output-piston positions and the volumes recomputed from the
+    /// new θ and δ), so the same bits, and `failed()` is the mask [`advance`] reported.
+    ///
+    /// Why recomputed (issue 16, round thirteen, docs/MODEL.md "Integrator and step size"):
+    /// the step returned all of them, ten lane values formed before the chambers' update and
+    /// read only where a lane failed, so every lane step kept them to its end and stored
+    /// them to the stack; it now returns their union, formed as they are checked.
+    #[inline(always)]
+    pub fn after(p: &Plant<R>, s: &State<R>) -> Self {
+        let (x, _, _) = p.lever.eval(s.delta);
+        let x_nut = p.screw * s.theta;
+        let (va, vb) = p.circuit.volumes(x, x_nut);
+        let (stroke, stroke_input) = stroke_out(p, x_nut, x);
+        Self {
+            deflection: deflection_out(p, s.delta),
+            stroke,
+            x_nut,
+            x_out: x,
+            stroke_input,
+            volume: volume_out(va, vb),
+            va,
+            vb,
+            pressure: pressure_out(s.p_a, s.p_b),
+            speed: speed_out(p, s.omega),
+        }
+    }
+}
+
+/// |δ| out of the lever's fitted range (or NaN).
+#[inline(always)]
+fn deflection_out<R: Real>(p: &Plant<R>, delta: R) -> R::Mask {
+    !delta.abs().lt(p.lever.range)
+}
+
+/// A piston at its end stop, the designed strokes (`!(|x| <= stroke)` also catches NaN):
+/// (either, the nut's).
+#[inline(always)]
+fn stroke_out<R: Real>(p: &Plant<R>, x_nut: R, x: R) -> (R::Mask, R::Mask) {
+    let nut_out = !x_nut.abs().le(p.input_stroke);
+    (nut_out | !x.abs().le(p.output_stroke), nut_out)
+}
+
+/// A chamber volume not positive.
+#[inline(always)]
+fn volume_out<R: Real>(va: R, vb: R) -> R::Mask {
+    !(va.gt(va.lit(0.0)) & vb.gt(va.lit(0.0)))
+}
+
+/// A chamber pressure not below [`PRESSURE_BOUND`].
+#[inline(always)]
+fn pressure_out<R: Real>(pa: R, pb: R) -> R::Mask {
+    let bound = pa.lit(PRESSURE_BOUND);
+    !(pa.lt(bound) & pb.lt(bound))
+}
+
+/// |ω| not below `Plant::omega_bound`.
+#[inline(always)]
+fn speed_out<R: Real>(p: &Plant<R>, omega: R) -> R::Mask {
+    !omega.abs().lt(p.omega_bound)
 }
 
 impl Checks<f64> {
@@ -129,19 +192,22 @@ pub fn step_kicked(
     kick: f64,
 ) -> Result<StepOut, SimError> {
     let t0 = s.t;
-    let (out, checks) = advance_kicked(p, s, theta_cmd, kick);
-    if checks.failed() {
-        Err(checks.error(t0, s).expect("a failed check is an error"))
+    let (out, failed) = advance_kicked(p, s, theta_cmd, kick);
+    if failed {
+        Err(Checks::after(p, s)
+            .error(t0, s)
+            .expect("a failed check is an error"))
     } else {
         Ok(out)
     }
 }
 
 /// [`step`] for `f64` or lanes, branch-free: the new state, what the step reports, and the
-/// divergence checks (a lane that failed one holds meaningless values from then on).
+/// mask of the lanes where a divergence check failed (a lane that failed one holds
+/// meaningless values from then on; [`Checks::after`] says which check and with what value).
 #[allow(clippy::inline_always)]
 #[inline(always)]
-pub fn advance<R: Real>(p: &Plant<R>, s: &mut State<R>, theta_cmd: R) -> (StepOut<R>, Checks<R>) {
+pub fn advance<R: Real>(p: &Plant<R>, s: &mut State<R>, theta_cmd: R) -> (StepOut<R>, R::Mask) {
     advance_kicked(p, s, theta_cmd, p.dt)
 }
 
@@ -166,7 +232,7 @@ pub fn advance_kicked<R: Real>(
     s: &mut State<R>,
     theta_cmd: R,
     kick: R,
-) -> (StepOut<R>, Checks<R>) {
+) -> (StepOut<R>, R::Mask) {
     let dt = p.dt;
     let c = &p.circuit;
     let zero = dt.lit(0.0);
@@ -320,18 +386,17 @@ pub fn advance_kicked<R: Real>(
     s.delta_rate = rate1;
     s.lever_stuck = l_stuck;
     s.current = el.current;
-    let bad_deflection = !s.delta.abs().lt(p.lever.range);
+    let bad_deflection = deflection_out(p, s.delta);
 
     // Chambers (eqs. 3-52..3-56) with the new flows, then refeed (Figs. 3-14, 3-15).
     let (x, arm1, arm1_d) = p.lever.eval(s.delta);
     s.arm = arm1;
     s.arm_d = arm1_d;
     let x_nut = p.screw * s.theta;
-    // End stops: the designed strokes (`!(|x| <= stroke)` also catches NaN).
-    let nut_out = !x_nut.abs().le(p.input_stroke);
-    let bad_stroke = nut_out | !x.abs().le(p.output_stroke);
     let (va, vb) = c.volumes(x, x_nut);
-    let bad_volume = !(va.gt(zero) & vb.gt(zero));
+    // The checks' union as they are formed (`Checks::failed`'s order), not the checks:
+    // `Checks::after` recomputes them where a lane failed.
+    let failed = bad_deflection | stroke_out(p, x_nut, x).0 | volume_out(va, vb);
     // The output pistons' flow over the step (eq. 3-52, Q = A dx/dt = A a(δ) δ̇) with the arm
     // at mid-step, a(δ) + a'(δ) Δδ/2 = a(δ_{n+½}) + O(Δδ²), so that it moves A (x(δ₁) − x(δ₀))
     // to second order, the volume change the chambers' geometry (eqs. 3-55, 3-56) sees (issue
@@ -364,9 +429,7 @@ pub fn advance_kicked<R: Real>(
     s.p_a = pa;
     s.p_b = pb;
     s.t = s.t + dt;
-    let bound = dt.lit(PRESSURE_BOUND);
-    let bad_pressure = !(pa.lt(bound) & pb.lt(bound));
-    let bad_speed = !s.omega.abs().lt(p.omega_bound);
+    let failed = failed | pressure_out(pa, pb) | speed_out(p, s.omega);
 
     // Input chambers at the end of the step: the nodes ± the channel drop of the new flow.
     let drop1 = channel_drop(c.channel_r, c.channel_k, c.area_input * p.screw * omega1);
@@ -405,18 +468,7 @@ pub fn advance_kicked<R: Real>(
                 mechanical: ld.hinge_slope * half * (delta_old + s.delta) * rate1 / n_act,
             },
         },
-        Checks {
-            deflection: bad_deflection,
-            stroke: bad_stroke,
-            x_nut,
-            x_out: x,
-            stroke_input: nut_out,
-            volume: bad_volume,
-            va,
-            vb,
-            pressure: bad_pressure,
-            speed: bad_speed,
-        },
+        failed,
     )
 }
 

@@ -499,8 +499,8 @@ fn lockstep<K: Pack, M: Metering>(k: K, sims: Vec<&Sim<'_>>) -> Vec<Ran<M::One>>
     // to be used twice, spilled to the stack; a copy whose address never escapes is read
     // once before the loop, its fields invariant. The same values, so the same bits.
     let cmd = plant;
-    'run: for (steps, p, rc, rs) in segments {
-        let local = *p;
+    'run: for (steps, segment_plant, rc, rs) in segments {
+        let local = *segment_plant;
         let p = &local;
         for k_step in steps {
             let kick = if k_step == 0 {
@@ -511,10 +511,10 @@ fn lockstep<K: Pack, M: Metering>(k: K, sims: Vec<&Sim<'_>>) -> Vec<Ran<M::One>>
                 p.dt
             };
             let t0 = s.t;
-            let (out, checks) = advance_kicked(p, &mut s, theta_cmd, kick);
-            let failed = checks.failed() & alive;
+            let (out, failed) = advance_kicked(p, &mut s, theta_cmd, kick);
+            let failed = failed & alive;
             if K::L::any(failed) {
-                record_failures(k, failed, &checks, t0, &mut s, &init, &mut errors);
+                record_failures(k, failed, segment_plant, t0, &mut s, &init, &mut errors);
                 alive = alive & !failed;
                 if !K::L::any(alive) {
                     break 'run;
@@ -576,19 +576,20 @@ fn read_out<K: Pack, M: Metering>(
     alive & kind.pack_mask(&keep[..K::N])
 }
 
-/// Record the scalar step's error for each lane in `failed` and restart those lanes from
-/// their initial state, so that they keep computing finite values (ignored) while the others
-/// finish.
+/// Record the scalar step's error for each lane in `failed` (the checks of the state `s`
+/// after the failed step of `p`) and restart those lanes from their initial state, so that
+/// they keep computing finite values (ignored) while the others finish.
 #[cold]
 fn record_failures<K: Pack>(
     k: K,
     failed: <K::L as Real>::Mask,
-    checks: &Checks<K::L>,
+    p: &Plant<K::L>,
     t0: K::L,
     s: &mut State<K::L>,
     init: &[State],
     errors: &mut [Option<SimError>],
 ) {
+    let checks = Checks::after(p, s);
     let mut states: Vec<State> = (0..K::N).map(|i| s.lane::<K>(i)).collect();
     for (i, state) in states.iter_mut().enumerate() {
         if !K::lane_mask(failed, i) {
