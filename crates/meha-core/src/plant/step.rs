@@ -475,7 +475,80 @@ pub fn advance_kicked<R: Real>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::params::Design;
+    use crate::lanes::{Pack, Portable};
+    use crate::params::{Design, Spec};
+    use crate::plant::{Gains, Partner};
+
+    /// `advance` reports the union of the checks that `Checks::after` forms from the state
+    /// after the step (issue 16, round thirteen): from states that fail none (at rest, at
+    /// 20°, and stuck at twice the speed bound, which the step brings to rest) and states
+    /// crafted to fail each one (the nut 0.1 mm beyond its stroke, the output piston beyond
+    /// its stroke at 23°, δ = 10 rad, P_A at twice the bound, ω at twice its bound and
+    /// sliding, a NaN pressure), the scalar step's mask equals `after(..).failed()` and the
+    /// named check is set; a lane group of four of them (the portable lanes, every case in
+    /// every lane position) reports each lane's scalar mask. A step that checked the speed
+    /// before its update fails the stuck case.
+    #[test]
+    fn the_reported_union_is_the_checks_of_the_state_after_the_step() {
+        let spec = Spec::prototype();
+        let sizing = crate::size(&spec).unwrap();
+        let p = Plant::new(&spec, &sizing, Gains::THESIS, 4e-5, 0.6).unwrap();
+        let acc = sizing.accumulator_compression_m;
+        let rest = |deg: f64| p.state_at_rest(deg.to_radians(), 0.0, Partner::None, acc);
+        let mut cases: Vec<(&str, State, f64)> = vec![("none", rest(0.0), 0.0)];
+        let s = rest(20.0);
+        cases.push(("none", s, s.theta));
+        let mut s = rest(0.0);
+        s.theta = (sizing.input_stroke_m + 1e-4) / p.screw;
+        cases.push(("stroke", s, s.theta));
+        let mut s = rest(23.0);
+        s.theta = 0.0;
+        cases.push(("stroke", s, 0.0));
+        let mut s = rest(0.0);
+        s.delta = 10.0;
+        cases.push(("deflection", s, 0.0));
+        let mut s = rest(0.0);
+        s.p_a = 2.0 * PRESSURE_BOUND;
+        cases.push(("pressure", s, 0.0));
+        let mut s = rest(0.0);
+        s.omega = 2.0 * p.omega_bound;
+        // Stuck (Karnopp), the motor ends the step at rest: no check fails after it.
+        cases.push(("none", s, 0.0));
+        s.motor_stuck = false;
+        cases.push(("speed", s, 0.0));
+        let mut s = rest(0.0);
+        s.p_b = f64::NAN;
+        cases.push(("any", s, 0.0));
+        let mut masks = Vec::new();
+        for (what, s0, cmd) in &cases {
+            let mut s = *s0;
+            let (_, failed) = advance(&p, &mut s, *cmd);
+            let c = Checks::after(&p, &s);
+            assert_eq!(failed, c.failed(), "{what}");
+            let named = match *what {
+                "none" => !failed,
+                "stroke" => c.stroke,
+                "deflection" => c.deflection,
+                "pressure" => c.pressure,
+                "speed" => c.speed,
+                _ => failed,
+            };
+            assert!(named, "{what}: {c:?}");
+            masks.push(failed);
+        }
+        let k = Portable;
+        let lanes = Plant::lanes(k, &[&p; 4]);
+        for first in 0..cases.len() {
+            let pick: Vec<usize> = (0..4).map(|i| (first + i) % cases.len()).collect();
+            let states: Vec<&State> = pick.iter().map(|&j| &cases[j].1).collect();
+            let mut s = State::lanes(k, &states);
+            let cmd = k.gather(&pick.iter().collect::<Vec<_>>(), |&j| cases[j].2);
+            let (_, failed) = advance(&lanes, &mut s, cmd);
+            for (i, &j) in pick.iter().enumerate() {
+                assert_eq!(Portable::lane_mask(failed, i), masks[j], "case {j} in lane {i}");
+            }
+        }
+    }
 
     #[test]
     fn motor_friction_is_the_seal_law_without_its_zero_across_term() {
