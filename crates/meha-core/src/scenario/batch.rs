@@ -514,7 +514,13 @@ fn lockstep<K: Pack, M: Metering>(k: K, sims: Vec<&Sim<'_>>) -> Vec<Ran<M::One>>
             let (out, failed) = advance_kicked(p, &mut s, theta_cmd, kick);
             let failed = failed & alive;
             if K::L::any(failed) {
-                record_failures(k, failed, segment_plant, t0, &mut s, &init, &mut errors);
+                // The lanes' state by a copy, here and at the read-out: a state whose address
+                // reaches a call lives in memory, each step's pressures, speed and angle
+                // stored at its end and loaded at the next one's start, on the step's chain
+                // (issue 16, round thirteen).
+                let mut at = s;
+                record_failures(k, failed, segment_plant, t0, &mut at, &init, &mut errors);
+                s = at;
                 alive = alive & !failed;
                 if !K::L::any(alive) {
                     break 'run;
@@ -529,7 +535,8 @@ fn lockstep<K: Pack, M: Metering>(k: K, sims: Vec<&Sim<'_>>) -> Vec<Ran<M::One>>
             theta_cmd = cmd.motor_angle(a_cmd * rad);
             acc.add(k_step + 1 > w0, s.delta * deg, a_cmd, c1, s1, &s, &out, dt);
             if k_step + 1 == next_end {
-                alive = read_out::<K, M>(k_step + 1, &ends, &acc, &s, alive, &mut finished, k);
+                let at = s;
+                alive = read_out::<K, M>(k_step + 1, &ends, &acc, &at, alive, &mut finished, k);
                 next_end = ends
                     .iter()
                     .copied()
