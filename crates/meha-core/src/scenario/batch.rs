@@ -515,9 +515,9 @@ fn lockstep<K: Pack, M: Metering>(k: K, sims: Vec<&Sim<'_>>) -> Vec<Ran<M::One>>
             let failed = failed & alive;
             if K::L::any(failed) {
                 // The lanes' state by a copy, here and at the read-out: a state whose address
-                // reaches a call lives in memory, each step's pressures, speed and angle
-                // stored at its end and loaded at the next one's start, on the step's chain
-                // (issue 16, round thirteen).
+                // reaches a call lives in memory, every field loaded at a step's start and
+                // stored at its end; by copies, what stays in registers is the register
+                // allocator's choice (issue 16, round thirteen: −8 instructions a step).
                 let mut at = s;
                 record_failures(k, failed, segment_plant, t0, &mut at, &init, &mut errors);
                 s = at;
