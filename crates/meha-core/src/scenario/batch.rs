@@ -492,7 +492,16 @@ fn lockstep<K: Pack, M: Metering>(k: K, sims: Vec<&Sim<'_>>) -> Vec<Ran<M::One>>
         (0..split, &plant_tr, tr_c, tr_s),
         (split..n_steps, &plant, rot_c, rot_s),
     ];
-    'run: for (steps, p, rc, rs) in segments {
+    // The command's plant (the window's, in both segments) as a local copy, and below each
+    // segment's plant as one (issue 16, round thirteen): a plant whose address is stored
+    // (`segments`) may be written, as far as the optimiser knows, by any call in the loop
+    // (the cold failure and read-out paths), so its fields were loaded anew each step and,
+    // to be used twice, spilled to the stack; a copy whose address never escapes is read
+    // once before the loop, its fields invariant. The same values, so the same bits.
+    let cmd = plant;
+    'run: for (steps, segment_plant, rc, rs) in segments {
+        let local = *segment_plant;
+        let p = &local;
         for k_step in steps {
             let kick = if k_step == 0 {
                 first_kick * p.dt
@@ -502,10 +511,16 @@ fn lockstep<K: Pack, M: Metering>(k: K, sims: Vec<&Sim<'_>>) -> Vec<Ran<M::One>>
                 p.dt
             };
             let t0 = s.t;
-            let (out, checks) = advance_kicked(p, &mut s, theta_cmd, kick);
-            let failed = checks.failed() & alive;
+            let (out, failed) = advance_kicked(p, &mut s, theta_cmd, kick);
+            let failed = failed & alive;
             if K::L::any(failed) {
-                record_failures(k, failed, &checks, t0, &mut s, &init, &mut errors);
+                // The lanes' state by a copy, here and at the read-out: a state whose address
+                // reaches a call lives in memory, every field loaded at a step's start and
+                // stored at its end; by copies, what stays in registers is the register
+                // allocator's choice (issue 16, round thirteen: −8 instructions a step).
+                let mut at = s;
+                record_failures(k, failed, segment_plant, t0, &mut at, &init, &mut errors);
+                s = at;
                 alive = alive & !failed;
                 if !K::L::any(alive) {
                     break 'run;
@@ -517,10 +532,11 @@ fn lockstep<K: Pack, M: Metering>(k: K, sims: Vec<&Sim<'_>>) -> Vec<Ran<M::One>>
             ec = c1;
             es = s1;
             let a_cmd = amplitude * c1;
-            theta_cmd = plant.motor_angle(a_cmd * rad);
+            theta_cmd = cmd.motor_angle(a_cmd * rad);
             acc.add(k_step + 1 > w0, s.delta * deg, a_cmd, c1, s1, &s, &out, dt);
             if k_step + 1 == next_end {
-                alive = read_out::<K, M>(k_step + 1, &ends, &acc, &s, alive, &mut finished, k);
+                let at = s;
+                alive = read_out::<K, M>(k_step + 1, &ends, &acc, &at, alive, &mut finished, k);
                 next_end = ends
                     .iter()
                     .copied()
@@ -567,19 +583,20 @@ fn read_out<K: Pack, M: Metering>(
     alive & kind.pack_mask(&keep[..K::N])
 }
 
-/// Record the scalar step's error for each lane in `failed` and restart those lanes from
-/// their initial state, so that they keep computing finite values (ignored) while the others
-/// finish.
+/// Record the scalar step's error for each lane in `failed` (the checks of the state `s`
+/// after the failed step of `p`) and restart those lanes from their initial state, so that
+/// they keep computing finite values (ignored) while the others finish.
 #[cold]
 fn record_failures<K: Pack>(
     k: K,
     failed: <K::L as Real>::Mask,
-    checks: &Checks<K::L>,
+    p: &Plant<K::L>,
     t0: K::L,
     s: &mut State<K::L>,
     init: &[State],
     errors: &mut [Option<SimError>],
 ) {
+    let checks = Checks::after(p, s);
     let mut states: Vec<State> = (0..K::N).map(|i| s.lane::<K>(i)).collect();
     for (i, state) in states.iter_mut().enumerate() {
         if !K::lane_mask(failed, i) {
