@@ -66,18 +66,34 @@ pub fn certifies(rho: f64, safety: f64, cap: f64) -> bool {
 /// [`SCHUR_MARGIN`], which [`certifies`] applies.
 #[inline(never)] // its own entry in profiles
 pub fn fastest_eigenvalue_bound(p: &Plant, partner: Partner, safety: f64, cap: f64) -> f64 {
-    let lin = Linear::new(p, partner);
+    let a = padded(&Linear::new(p, partner));
     let accept = |rho: f64| certifies(rho, safety, cap);
     // The step is cap when the radius is below 2 safety / cap: hopeless above ≈ 3 % over it
     // (`radius_bound` stops early there; a heuristic of cost only).
     let target = 2.0 * safety / cap;
-    if lin.position_integrator {
-        let a: [[f64; 8]; 8] = std::array::from_fn(|i| std::array::from_fn(|j| lin.a[(i, j)]));
-        radius_bound(&a, target, accept)
-    } else {
-        let a: [[f64; 7]; 7] = std::array::from_fn(|i| std::array::from_fn(|j| lin.a[(i, j)]));
-        radius_bound(&a, target, accept)
+    // With AVX2 (`pulp::x86::V3`, detected at run time as the lanes' kernel is) the 8-wide
+    // rows are two 4-wide vectors (issue 16, round thirteen); the same operations otherwise
+    // (mul and add, never contracted): the bound's rounding analysis holds for any order.
+    #[cfg(target_arch = "x86_64")]
+    if let Some(v3) = pulp::x86::V3::try_new() {
+        return v3.vectorize(
+            #[inline(always)]
+            || radius_bound(&a, target, accept),
+        );
     }
+    radius_bound(&a, target, accept)
+}
+
+/// The matrix [`radius_bound`] bounds: the closed loop's A (7 states, or 8 with a position
+/// integrator; see [`Linear`]) in an 8×8 array, a 7-state A padded with a zero row and
+/// column — the spectrum gains a 0 and every power's ∞-norm is unchanged, so ρ and the
+/// bounds are those of the 7×7 — so that each row is whole vectors (issue 16, round
+/// thirteen).
+fn padded(lin: &Linear) -> [[f64; 8]; 8] {
+    let n = if lin.position_integrator { 8 } else { 7 };
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| if i < n && j < n { lin.a[(i, j)] } else { 0.0 })
+    })
 }
 
 /// Unit roundoff of f64 (2⁻⁵³).
@@ -85,15 +101,19 @@ const U: f64 = f64::EPSILON / 2.0;
 
 /// ∞-norm (largest absolute row sum) of `s` as computed. A sum of N nonnegative terms is
 /// within γ_N = N u/(1 − N u) of its computed value (Higham 2002, eq. 3.5 / Lemma 3.1), so
-/// the exact norm ≤ computed × (1 + 2 γ_N): [`radius_bound`] raises it so.
+/// the exact norm ≤ computed × (1 + 2 γ_N) in any order of summation: [`radius_bound`] raises
+/// it so. Each row is summed in four interleaved partial sums (4-wide vectors; issue 16,
+/// round thirteen).
+#[allow(clippy::inline_always)]
+#[inline(always)] // compiled into `radius_bound` with its instruction set
 fn norm_inf<const N: usize>(s: &[[f64; N]; N]) -> f64 {
     let mut m = 0.0_f64;
     for row in s {
-        let mut t = 0.0;
-        for v in row {
-            t += v.abs();
+        let mut acc = [0.0_f64; 4];
+        for (j, v) in row.iter().enumerate() {
+            acc[j % 4] += v.abs();
         }
-        m = m.max(t);
+        m = m.max((acc[0] + acc[2]) + (acc[1] + acc[3]));
     }
     m
 }
@@ -111,24 +131,25 @@ fn exponent(x: f64) -> i32 {
     ((x.to_bits() >> 52) & 0x7ff) as i32 - 1023
 }
 
-/// B = D⁻¹AD of [`radius_bound`] (D the Perron vector of |A| + I after eight power steps,
-/// each entry rounded to a power of two: B is A scaled exactly); `None` where an entry of B
-/// would be subnormal or not finite (inexact), or the power steps fail.
-#[allow(clippy::needless_range_loop)] // index loops over rows and columns
-fn scaled<const N: usize>(a: &[[f64; N]; N]) -> Option<[[f64; N]; N]> {
-    // D: power steps on |A| + I (the identity keeps every entry positive).
+/// The binary exponents e of D = diag(2^eᵢ) of [`radius_bound`]: the Perron vector of |A| + I
+/// after eight power steps (its largest entry 1), each entry rounded down to a power of two;
+/// `None` where the power steps fail or an entry is not normal. So eᵢ ∈ [−1022, 0] and
+/// 2^(eⱼ − eᵢ) is a normal number.
+#[allow(clippy::needless_range_loop, clippy::inline_always)] // index loops over rows and columns
+#[inline(always)] // compiled into `radius_bound` with its instruction set
+fn perron_exponents<const N: usize>(a: &[[f64; N]; N]) -> Option<[i32; N]> {
+    // Power steps on |A| + I (the identity keeps every entry positive), y = x + |A| x
+    // summed column by column over |A|ᵀ (a whole row of y per column: vectors).
+    let at: [[f64; N]; N] = std::array::from_fn(|j| std::array::from_fn(|i| a[i][j].abs()));
     let mut x = [1.0_f64; N];
     for _ in 0..8 {
-        let mut y = [0.0_f64; N];
-        let mut top = 0.0_f64;
-        for i in 0..N {
-            let mut t = x[i];
-            for j in 0..N {
-                t += a[i][j].abs() * x[j];
+        let mut y = x;
+        for j in 0..N {
+            for i in 0..N {
+                y[i] += at[j][i] * x[j];
             }
-            y[i] = t;
-            top = top.max(t);
         }
+        let top = y.iter().fold(0.0_f64, |m, &t| m.max(t));
         if !(top.is_finite() && top > 0.0) {
             return None;
         }
@@ -143,21 +164,31 @@ fn scaled<const N: usize>(a: &[[f64; N]; N]) -> Option<[[f64; N]; N]> {
         }
         e[i] = exponent(x[i]);
     }
+    Some(e)
+}
+
+/// B = D⁻¹AD of [`radius_bound`] (D of [`perron_exponents`]: B is A scaled exactly); `None`
+/// where an entry of B would be subnormal or not finite (inexact), or D cannot be formed.
+/// A product v × 2^k (2^k normal) is exact unless it overflows or falls below the normal
+/// range, so an entry is exact where it is normal or v = 0 (issue 16, round thirteen:
+/// branch-free, instead of scaling each entry back; `tests::the_scaling_is_exact`).
+#[allow(clippy::needless_range_loop, clippy::inline_always)] // index loops over rows and columns
+#[inline(always)] // compiled into `radius_bound` with its instruction set
+fn scaled<const N: usize>(a: &[[f64; N]; N]) -> Option<[[f64; N]; N]> {
+    let e = perron_exponents(a)?;
     let mut s = [[0.0_f64; N]; N];
+    let mut exact = true;
     for i in 0..N {
         for j in 0..N {
             let v = a[i][j];
             let w = v * pow2(e[j] - e[i]);
-            if !(w.is_finite()
-                && (w == 0.0 || w.is_normal())
-                && (w * pow2(e[i] - e[j])).to_bits() == v.to_bits())
-            {
-                return None;
-            }
+            let m = w.abs();
+            // Non-short-circuit `&` / `|`: no branch per entry (NaN fails both tests).
+            exact &= ((m >= f64::MIN_POSITIVE) & (m <= f64::MAX)) | (v == 0.0);
             s[i][j] = w;
         }
     }
-    Some(s)
+    exact.then_some(s)
 }
 
 /// A certified upper bound of the spectral radius ρ(A) of the N×N `a`: the least of the
@@ -176,7 +207,8 @@ fn scaled<const N: usize>(a: &[[f64; N]; N]) -> Option<[[f64; N]; N]> {
 /// `target`: the radius the caller needs a bound below; from k = 16 on, where the bounds
 /// converge as C^{1/k} (`b_{2k}² / b_k` estimates ρ within ≈ 1 %), the squaring stops once
 /// that estimate is 3 % above it (cost only: a bound is never wrong for stopping).
-#[allow(clippy::needless_range_loop)] // index loops over the square's rows and columns
+#[allow(clippy::needless_range_loop, clippy::inline_always)] // index loops over the square's rows and columns
+#[inline(always)] // compiled into `fastest_eigenvalue_bound`'s instruction set
 fn radius_bound<const N: usize>(
     a: &[[f64; N]; N],
     target: f64,

@@ -53,13 +53,7 @@ fn bounds_of<const N: usize>(a: &[[f64; N]; N]) -> (Vec<f64>, f64) {
 }
 
 fn bounds(lin: &Linear) -> (Vec<f64>, f64) {
-    if lin.position_integrator {
-        let a: [[f64; 8]; 8] = std::array::from_fn(|i| std::array::from_fn(|j| lin.a[(i, j)]));
-        bounds_of(&a)
-    } else {
-        let a: [[f64; 7]; 7] = std::array::from_fn(|i| std::array::from_fn(|j| lin.a[(i, j)]));
-        bounds_of(&a)
-    }
+    bounds_of(&padded(lin))
 }
 
 /// The certified bound is an upper bound of the computed |λ|max on 400 random designs and
@@ -150,4 +144,44 @@ fn a_certified_step_is_the_exact_step_bitwise() {
         tracking > 0 && certified[0] * 10 >= tracking * 8,
         "{certified:?} {tracking}"
     );
+}
+
+/// `scaled`'s shortcut (an entry v × 2^(eⱼ − eᵢ) is exact where it is normal or v = 0) is
+/// exact: on the 2 406 matrices of [`the_bound_holds_on_random_and_example_designs`]'s sweep,
+/// every entry of B scaled back by 2^(eᵢ − eⱼ) is A's entry bit for bit (the check the
+/// shortcut replaced), and a matrix whose scaling must underflow an entry is refused
+/// (`None`): a 1e300 coupling makes D span ≈ 2^-1000 (x₂ ≈ 1e-300 beside x₀ = 1), so a
+/// 1e-30 entry a₀₂ scales to ≈ 1e-330, subnormal; as are a NaN and an ∞ entry.
+#[test]
+fn the_scaling_is_exact() {
+    let mut checked = 0_usize;
+    for (_, _, lin) in plants(400, 12) {
+        let a = padded(&lin);
+        let e = perron_exponents(&a).expect("D");
+        let b = scaled(&a).expect("scalable");
+        for i in 0..8 {
+            for j in 0..8 {
+                let back = b[i][j] * pow2(e[i] - e[j]);
+                assert_eq!(back.to_bits(), a[i][j].to_bits(), "({i}, {j})");
+                checked += usize::from(a[i][j] != 0.0);
+            }
+        }
+    }
+    assert!(checked > 2406 * 20, "{checked}");
+    let mut a = [[0.0_f64; 8]; 8];
+    for (i, row) in a.iter_mut().enumerate() {
+        row[i] = -1.0;
+    }
+    a[0][1] = 1e300;
+    a[1][0] = 1e-300;
+    let e = perron_exponents(&a).expect("D");
+    assert!(e[0] == 0 && e[2] < -990, "{e:?}");
+    assert!(scaled(&a).is_some(), "the same D without the small entry is exact");
+    a[0][2] = 1e-30;
+    assert!(scaled(&a).is_none());
+    for bad in [f64::NAN, f64::INFINITY] {
+        let mut c = [[0.0_f64; 8]; 8];
+        c[2][3] = bad;
+        assert!(scaled(&c).is_none());
+    }
 }
