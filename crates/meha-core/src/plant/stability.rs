@@ -172,7 +172,11 @@ fn perron_exponents<const N: usize>(a: &[[f64; N]; N]) -> Option<[i32; N]> {
 /// A product v × 2^k (2^k normal) is exact unless it overflows or falls below the normal
 /// range, so an entry is exact where it is normal or v = 0 (issue 16, round thirteen:
 /// branch-free, instead of scaling each entry back; `tests::the_scaling_is_exact`).
-#[allow(clippy::needless_range_loop, clippy::inline_always)] // index loops over rows and columns
+#[allow(
+    clippy::needless_range_loop, // index loops over rows and columns
+    clippy::inline_always,
+    clippy::needless_bitwise_bool // branch-free on purpose
+)]
 #[inline(always)] // compiled into `radius_bound` with its instruction set
 fn scaled<const N: usize>(a: &[[f64; N]; N]) -> Option<[[f64; N]; N]> {
     let e = perron_exponents(a)?;
@@ -183,8 +187,8 @@ fn scaled<const N: usize>(a: &[[f64; N]; N]) -> Option<[[f64; N]; N]> {
             let v = a[i][j];
             let w = v * pow2(e[j] - e[i]);
             let m = w.abs();
-            // Non-short-circuit `&` / `|`: no branch per entry (NaN fails both tests).
-            exact &= ((m >= f64::MIN_POSITIVE) & (m <= f64::MAX)) | (v == 0.0);
+            // Non-short-circuit `|`: no branch per entry (a NaN is in no range).
+            exact &= (f64::MIN_POSITIVE..=f64::MAX).contains(&m) | (v == 0.0);
             s[i][j] = w;
         }
     }
