@@ -8,7 +8,8 @@
 # e.g. build each tree with `cargo build --release -p meha-explore`, copy the binaries, then
 #   benches/side_by_side.sh /tmp/meha-before /tmp/meha-after 2 examples/quick.toml examples/grid.toml
 #
-# For each file and round it runs before, then after (`--out DIR --quiet --force`), times each
+# For each file and round it runs before and after (`--out DIR --quiet --force`; before first
+# in odd rounds, after first in even ones, so use an even ROUNDS on a drifting VM), times each
 # with /usr/bin/time (wall, user + system CPU, peak RSS) and reads summary.json's
 # run.wall_time_s (which stops before report.html) and run.simulations_per_s. It prints one
 # line per run and, per file, a markdown row of the medians (wall (summary) / CPU /
@@ -30,7 +31,7 @@ case $rounds in '' | *[!0-9]* | 0) echo "side_by_side: ROUNDS = '$rounds': a who
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-median() { sort -g | awk '{a[NR] = $1} END {if (NR % 2) print a[(NR + 1) / 2]; else printf "%.2f\n", (a[NR / 2] + a[NR / 2 + 1]) / 2}'; }
+median() { sort -g | awk '{a[NR] = $1} END {if (NR % 2) print a[(NR + 1) / 2]; else print (a[NR / 2] + a[NR / 2 + 1]) / 2}'; }
 
 one() { # one TAG BIN FILE -> appends "wall cpu summary_wall sims_per_s rss_mb" to $work/TAG
   local tag=$1 bin=$2 file=$3 out=$work/out_$1
@@ -50,9 +51,16 @@ one() { # one TAG BIN FILE -> appends "wall cpu summary_wall sims_per_s rss_mb" 
 for file in "$@"; do
   [ -f "$file" ] || { echo "side_by_side: $file: no such file" >&2; exit 2; }
   rm -f "$work/before" "$work/after"
-  for _ in $(seq "$rounds"); do
-    one before "$before" "$file"
-    one after "$after" "$file"
+  for r in $(seq "$rounds"); do
+    # ABBA: odd rounds run before first, even rounds after first, so that a VM whose speed
+    # drifts steadily during the run favours neither side.
+    if [ $((r % 2)) = 1 ]; then
+      one before "$before" "$file"
+      one after "$after" "$file"
+    else
+      one after "$after" "$file"
+      one before "$before" "$file"
+    fi
     same=yes
     for f in designs.csv pareto.csv; do
       if [ -f "$work/out_before/$f" ] || [ -f "$work/out_after/$f" ]; then
