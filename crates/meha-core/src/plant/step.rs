@@ -545,7 +545,11 @@ mod tests {
             let cmd = k.gather(&pick.iter().collect::<Vec<_>>(), |&j| cases[j].2);
             let (_, failed) = advance(&lanes, &mut s, cmd);
             for (i, &j) in pick.iter().enumerate() {
-                assert_eq!(Portable::lane_mask(failed, i), masks[j], "case {j} in lane {i}");
+                assert_eq!(
+                    Portable::lane_mask(failed, i),
+                    masks[j],
+                    "case {j} in lane {i}"
+                );
             }
         }
     }

@@ -176,7 +176,10 @@ fn the_scaling_is_exact() {
     a[1][0] = 1e-300;
     let e = perron_exponents(&a).expect("D");
     assert!(e[0] == 0 && e[2] < -990, "{e:?}");
-    assert!(scaled(&a).is_some(), "the same D without the small entry is exact");
+    assert!(
+        scaled(&a).is_some(),
+        "the same D without the small entry is exact"
+    );
     a[0][2] = 1e-30;
     assert!(scaled(&a).is_none());
     for bad in [f64::NAN, f64::INFINITY] {
